@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.20)
+project(soilunit VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: every timing in BENCHMARKS.md is a Release build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SOILUNIT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SOILUNIT_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+set(SOILUNIT_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
+
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+# No FMA contraction: the serial and the threaded force paths must round
+# identically, so results are bit-identical whatever OMP_NUM_THREADS is.
+add_compile_options(-ffp-contract=off)
+if(SOILUNIT_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(SOILUNIT_SANITIZE)
+  add_compile_options(-fsanitize=${SOILUNIT_SANITIZE} -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=${SOILUNIT_SANITIZE})
+endif()
+
+execute_process(COMMAND git rev-parse --short HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE SOILUNIT_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SOILUNIT_GIT_COMMIT)
+  set(SOILUNIT_GIT_COMMIT "unknown")
+endif()
+
+add_subdirectory(engine)
+
+if(SOILUNIT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,27 @@
+# libsoilunit_engine: the DEM engine (no NLopt/SQLite dependency).
+add_library(soilunit_engine
+  core/materials.cpp
+  core/particles.cpp
+  core/domain.cpp
+  core/walls.cpp
+  core/simulation.cpp
+  core/measure.cpp
+  contact/relations.cpp
+  neighbor/neighbor_list.cpp
+  forces/forces.cpp
+  io/scene_config.cpp
+  io/output.cpp
+  scenes/bed_scene.cpp
+)
+target_include_directories(soilunit_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(soilunit_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+target_compile_definitions(soilunit_engine PUBLIC
+  SOILUNIT_VERSION="${PROJECT_VERSION}" SOILUNIT_GIT_COMMIT="${SOILUNIT_GIT_COMMIT}")
+
+# The one command-line binary.
+add_executable(soilunit
+  app/main.cpp
+  app/cmd_run.cpp
+  app/cmd_bench.cpp
+)
+target_link_libraries(soilunit PRIVATE soilunit_engine CLI11::CLI11)

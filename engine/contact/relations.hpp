@@ -1,0 +1,32 @@
+// Closed-form relations between the contact parameters that the report
+// derives (Sec. 2.4.1–2.4.6). They are the helpers a user calibrates with and
+// the references the verification tests compare the engine against.
+#pragma once
+
+namespace soilunit::contact {
+
+/// NDAMP that gives normal restitution e_N: -ln e / sqrt(ln^2 e + pi^2) (Eqn 2.4.5.2).
+double ndamp_from_restitution(double e_N);
+/// Inverse of Eqn 2.4.5.2: e_N = exp(-pi NDAMP / sqrt(1 - NDAMP^2)).
+double restitution_from_ndamp(double ndamp);
+/// Restitution of the *clamped* linear spring–dashpot (force never attractive):
+/// the spheres part when k delta + c delta_dot reaches 0, before delta does
+/// (Schwager & Pöschel 2007). Closed form, valid for 0 <= NDAMP < 1.
+double clamped_restitution_from_ndamp(double ndamp);
+/// Contact duration pi / omega_N / sqrt(1 - NDAMP^2), omega_N = sqrt(k_N/m_eff) (Eqns 2.4.4.4, 2.4.1.11).
+double contact_duration_s(double k_N_N_m, double effective_mass_kg, double ndamp);
+/// Tangential restitution of a sticking impact of equal spheres:
+/// e_T = -cos(pi sqrt(7/2) sqrt(k_T/k_N)) (Eqn 2.4.1.13).
+double tangential_restitution(double shear_k);
+/// Cundall critical step for one species: 0.2 pi sqrt((4/3) rho pi R^2 / (K NormK)) (Eqn 2.4.1.4).
+/// For NormK < 0 (absolute k_N), the equivalent K NormK is |NormK| * 2 / R.
+double cundall_critical_step_s(double density_kg_m3, double radius_m, double bulk_modulus_Pa, double norm_k);
+/// TDAMP/NDAMP that matches damped frequencies: 1 / sqrt(3.5 kappa) (Eqn 2.4.4.8), with the
+/// Mindlin/Hertz stiffness ratio kappa of two like spheres = 2(1 - nu)/(2 - nu).
+double tdamp_over_ndamp(double poisson_ratio);
+/// Linear E that makes k_N equal the Hertz secant stiffness 4/3 E* sqrt(R*) delta^(1/2) at the
+/// reference overlap delta_ref (like spheres of radius R, NormK = 1; Eqns 2.4.6.3–2.4.6.7).
+double linear_modulus_matching_hertz_secant(double youngs_modulus_Pa, double poisson_ratio, double radius_m,
+                                            double delta_ref_m);
+
+}  // namespace soilunit::contact

@@ -1,0 +1,249 @@
+#include "core/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "contact/kernels.hpp"
+#include "contact/relations.hpp"
+#include "core/error.hpp"
+#include "forces/forces.hpp"
+#include "neighbor/neighbor_list.hpp"
+
+namespace soilunit {
+namespace {
+
+std::string number(double x) {
+  std::ostringstream out;
+  out.precision(6);
+  out << x;
+  return out.str();
+}
+
+void validate(const SimModel& m, const SimState& s) {
+  const std::string& file = m.source;
+  const std::size_t n = m.species.size();
+  if (n == 0) throw InputError(file, "/species", "at least one species is required");
+  for (std::size_t k = 0; k < n; ++k) {
+    const Species& sp = m.species[k];
+    const std::string at = "/species/" + std::to_string(k);
+    if (!(sp.density_kg_m3 > 0))
+      throw InputError(file, at + "/density_kg_m3", number(sp.density_kg_m3) + " is not allowed; must be > 0");
+    if (!(sp.youngs_modulus_Pa > 0))
+      throw InputError(file, at + "/youngs_modulus_Pa", number(sp.youngs_modulus_Pa) + " is not allowed; must be > 0");
+    if (!(sp.poisson_ratio >= 0 && sp.poisson_ratio < 0.5))
+      throw InputError(file, at + "/poisson_ratio",
+                       number(sp.poisson_ratio) + " is not allowed; Poisson's ratio must be in [0, 0.5)");
+  }
+  if (m.pair_coefficients.size() != n * n)
+    throw InputError(file, "/pairs", "need coefficients for all " + std::to_string(n * n) + " species pairs");
+  for (std::size_t k = 0; k < n * n; ++k) {
+    const PairCoefficients& c = m.pair_coefficients[k];
+    const std::string at = "/pairs/" + m.species[k / n].name + "-" + m.species[k % n].name;
+    auto in01 = [&](double x, const char* key) {
+      if (!(x >= 0 && x <= 1)) throw InputError(file, at + "/" + key, number(x) + " is not allowed; must be in [0, 1]");
+    };
+    in01(c.ndamp, "NDAMP");
+    in01(c.tdamp, "TDAMP");
+    if (c.norm_k == 0 || !std::isfinite(c.norm_k))
+      throw InputError(file, at + "/NormK", number(c.norm_k) + " is not allowed; must be non-zero");
+    if (!(c.shear_k > 0)) throw InputError(file, at + "/ShearK", number(c.shear_k) + " is not allowed; must be > 0");
+    for (auto [x, key] : {std::pair{c.mu_sliding, "mu_sliding"}, {c.mu_jamming, "mu_jamming"},
+                          {c.mu_rolling, "mu_rolling"}, {c.capillary_gamma_N_m, "GAMMA_N_m"}, {c.capillary_vol, "VOL"}})
+      if (!(x >= 0)) throw InputError(file, at + "/" + key, number(x) + " is not allowed; must be >= 0");
+    if (!(c.capillary_angle_deg >= 0 && c.capillary_angle_deg < 90))
+      throw InputError(file, at + "/ANG_deg", number(c.capillary_angle_deg) + " is not allowed; must be in [0, 90)");
+  }
+  const ParticleArrays& p = s.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p.radius_m[i] > 0))
+      throw InputError(file, "/particles", "particle " + std::to_string(p.id[i]) + " has radius " +
+                                               number(p.radius_m[i]) + " m; radius_m must be > 0");
+    if (p.species[i] >= n)
+      throw InputError(file, "/particles", "particle " + std::to_string(p.id[i]) + " names species " +
+                                               std::to_string(p.species[i]) + "; only " + std::to_string(n) + " exist");
+  }
+  for (std::size_t w = 0; w < m.walls.size(); ++w) {
+    const WallSpec& spec = m.walls[w];
+    const std::string at = "/walls/" + std::to_string(w);
+    if (spec.species >= n) throw InputError(file, at + "/species", "unknown species " + std::to_string(spec.species));
+    if (std::abs(spec.direction.norm() - 1.0) > 1e-9)
+      throw InputError(file, at, "direction must be a unit vector");
+    if (spec.shape == WallShape::kCylinder && !(spec.radius_m > 0))
+      throw InputError(file, at + "/radius_m", number(spec.radius_m) + " is not allowed; must be > 0");
+  }
+  if (!(m.local_damping >= 0 && m.local_damping < 1))
+    throw InputError(file, "/local_damping", number(m.local_damping) + " is not allowed; must be in [0, 1)");
+  if (!(m.skin_m >= 0)) throw InputError(file, "/skin_m", number(m.skin_m) + " is not allowed; must be >= 0");
+}
+
+Features detect_features(const SimModel& m) {
+  Features f;
+  for (const PairCoefficients& c : m.pair_coefficients) {
+    f.rolling = f.rolling || c.mu_rolling > 0;
+    f.capillary = f.capillary || (c.capillary_gamma_N_m > 0 && c.capillary_vol > 0);
+  }
+  f.hertz = m.law.normal_law == NormalLaw::kHertzMindlin;
+  return f;
+}
+
+}  // namespace
+
+Simulation::Simulation(SimModel model, SimState state) : model_(std::move(model)), state_(std::move(state)) {
+  validate(model_, state_);
+  model_.pair_table = build_pair_table(model_.species, model_.pair_coefficients, model_.law);
+  model_.features = detect_features(model_);
+  const ParticleArrays& p = state_.particles;
+  const std::size_t n = model_.species.size();
+
+  // Critical step: the minimum over the species in use, at their smallest radius (Eqn 2.4.1.4).
+  std::vector<double> smallest(n, 1e300);
+  double r_min = 1e300, r_max = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    smallest[p.species[i]] = std::min(smallest[p.species[i]], p.radius_m[i]);
+    r_min = std::min(r_min, p.radius_m[i]);
+    r_max = std::max(r_max, p.radius_m[i]);
+  }
+  double dt_c = 1e300;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (smallest[k] == 1e300) continue;
+    const Species& sp = model_.species[k];
+    dt_c = std::min(dt_c, contact::cundall_critical_step_s(sp.density_kg_m3, smallest[k], sp.bulk_modulus_Pa(),
+                                                           model_.pair_coefficients[k * n + k].norm_k));
+  }
+  model_.critical_time_step_s = dt_c;
+  if (model_.time_step_s > 0) {
+    if (model_.time_step_s > dt_c * (1 + 1e-12))
+      throw InputError(model_.source, "/time_step_s",
+                       number(model_.time_step_s) + " s is above the critical step dt_c = " + number(dt_c) +
+                           " s (Cundall, Eqn 2.4.1.4); allowed: (0, " + number(dt_c) + "] s");
+    dt_s_ = model_.time_step_s;
+  } else {
+    if (!(model_.time_step_factor > 0 && model_.time_step_factor <= 1))
+      throw InputError(model_.source, "/time_step_factor",
+                       number(model_.time_step_factor) + " is not allowed; must be in (0, 1]");
+    dt_s_ = model_.time_step_factor * dt_c;
+  }
+  if (p.size() == 0) dt_s_ = model_.time_step_s > 0 ? model_.time_step_s : 1e-6;
+  if (model_.skin_m == 0) model_.skin_m = p.size() ? 0.5 * r_min : 1e-3;
+
+  model_.capillary_margin_m = 0;
+  if (model_.features.capillary) {
+    for (const PairConstants& c : model_.pair_table) {
+      if (c.capillary_volume_factor <= 0) continue;
+      const double volume = c.capillary_volume_factor * 2 * r_max * r_max * r_max;
+      model_.capillary_margin_m = std::max(model_.capillary_margin_m,
+                                           contact::capillary_rupture_distance(c.capillary_rupture_factor, volume));
+    }
+  }
+
+  state_.walls.resize(model_.walls.size());
+  for (std::size_t w = 0; w < model_.walls.size(); ++w) {
+    WallState& ws = state_.walls[w];
+    ws.point_m = model_.walls[w].point_m;
+    ws.radius_m = model_.walls[w].radius_m;
+    ws.velocity_m_s = model_.walls[w].velocity_m_s;
+    ws.radial_velocity_m_s = model_.walls[w].radial_velocity_m_s;
+  }
+  rebuild_neighbor_lists(model_, state_);
+  compute_forces();
+}
+
+void Simulation::rebuild_neighbors() { rebuild_neighbor_lists(model_, state_); }
+
+bool Simulation::needs_rebuild() const { return neighbor_lists_stale(model_, state_); }
+
+void Simulation::compute_forces() { soilunit::compute_forces(model_, state_, dt_s_); }
+
+namespace {
+
+/// v += dt/2 (f/m + g), w += dt/2 T/I, with optional Cundall local damping
+/// (each component of the unbalanced force reduced by alpha |F| against v).
+void half_kick(const SimModel& m, ParticleArrays& p, double dt) {
+  const double h = 0.5 * dt;
+  const double gx = m.gravity_m_s2.x(), gy = m.gravity_m_s2.y(), gz = m.gravity_m_s2.z();
+  const double alpha = m.local_damping;
+  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (p.fixed[i]) continue;
+    const double im = p.inv_mass_1_kg[i], ii = p.inv_inertia_1_kgm2[i], mass = p.mass_kg[i];
+    double fx = p.fx[i] + mass * gx, fy = p.fy[i] + mass * gy, fz = p.fz[i] + mass * gz;
+    double tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
+    if (alpha > 0) {
+      auto damp = [alpha](double f, double v) { return v == 0 ? f : f - alpha * std::abs(f) * (v > 0 ? 1 : -1); };
+      fx = damp(fx, p.vx[i]), fy = damp(fy, p.vy[i]), fz = damp(fz, p.vz[i]);
+      tx = damp(tx, p.wx[i]), ty = damp(ty, p.wy[i]), tz = damp(tz, p.wz[i]);
+    }
+    p.vx[i] += h * fx * im, p.vy[i] += h * fy * im, p.vz[i] += h * fz * im;
+    p.wx[i] += h * tx * ii, p.wy[i] += h * ty * ii, p.wz[i] += h * tz * ii;
+  }
+}
+
+void drift(const SimModel&, SimState& s, double dt) {
+  ParticleArrays& p = s.particles;
+  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
+  const bool deforming = s.domain.deforming();
+  const Mat3 l = s.domain.velocity_gradient_1_s;
+  const Vec3 o = s.domain.origin_m;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (p.fixed[i]) continue;
+    double ux = p.vx[i], uy = p.vy[i], uz = p.vz[i];
+    if (deforming) {
+      const Vec3 affine = l * (Vec3(p.x[i], p.y[i], p.z[i]) - o);
+      ux += affine.x(), uy += affine.y(), uz += affine.z();
+    }
+    p.x[i] += ux * dt, p.y[i] += uy * dt, p.z[i] += uz * dt;
+  }
+  if (deforming) s.domain.cell_m = (Mat3::Identity() + l * dt) * s.domain.cell_m;
+}
+
+}  // namespace
+
+void Simulation::check_finite() const {
+  const ParticleArrays& p = state_.particles;
+  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(| : bad)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const bool ok = std::isfinite(p.vx[i]) && std::isfinite(p.vy[i]) && std::isfinite(p.vz[i]) &&
+                    std::isfinite(p.wx[i]) && std::isfinite(p.wy[i]) && std::isfinite(p.wz[i]);
+    bad |= ok ? 0 : 1;
+  }
+  if (!bad) return;
+  // Report the bad particle with the smallest id so the message is reproducible.
+  std::size_t worst = p.size();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool ok = std::isfinite(p.vx[i]) && std::isfinite(p.vy[i]) && std::isfinite(p.vz[i]) &&
+                    std::isfinite(p.wx[i]) && std::isfinite(p.wy[i]) && std::isfinite(p.wz[i]);
+    if (!ok && (worst == p.size() || p.id[i] < p.id[worst])) worst = i;
+  }
+  std::ostringstream msg;
+  msg << "non-finite velocity of particle " << p.id[worst] << " at step " << state_.step << " (t = " << state_.time_s
+      << " s, position (" << p.x[worst] << ", " << p.y[worst] << ", " << p.z[worst] << ") m); likely cause: dt = "
+      << dt_s_ << " s too large for the stiffest contact (critical " << model_.critical_time_step_s
+      << " s), or a huge initial overlap";
+  throw SimulationError(msg.str());
+}
+
+void Simulation::step() {
+  if (hook_) hook_(*this);
+  half_kick(model_, state_.particles, dt_s_);
+  drift(model_, state_, dt_s_);
+  for (std::size_t w = 0; w < model_.walls.size(); ++w) advance_wall(model_.walls[w], state_.walls[w], dt_s_);
+  if (needs_rebuild()) rebuild_neighbor_lists(model_, state_);
+  compute_forces();
+  half_kick(model_, state_.particles, dt_s_);
+  state_.time_s += dt_s_;
+  ++state_.step;
+  check_finite();
+}
+
+void Simulation::run(std::uint64_t steps) {
+  for (std::uint64_t k = 0; k < steps; ++k) step();
+}
+
+}  // namespace soilunit

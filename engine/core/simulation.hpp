@@ -1,0 +1,109 @@
+// The simulation: an immutable model (materials, contact law, walls, dt) and
+// the mutable state (particles, cell, walls, contact lists), advanced by
+// velocity Verlet (MODEL.md §3).
+//
+// One step is a fixed sequence of stages:
+//   half kick -> drift (+ affine cell flow, wall motion) -> neighbor rebuild
+//   if anything moved more than the skin allows -> forces (pairs, then walls)
+//   -> half kick -> non-finite check.
+// Forces are bit-identical whatever the thread count: see forces.cpp.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/domain.hpp"
+#include "core/materials.hpp"
+#include "core/particles.hpp"
+#include "core/walls.hpp"
+#include "neighbor/contact_list.hpp"
+
+namespace soilunit {
+
+/// Features a scene uses; the force kernel is compiled for each combination so
+/// a scene pays only for what it uses ("model only what a scene needs").
+struct Features {
+  bool rolling = false;    ///< some pair has mu_rolling > 0
+  bool capillary = false;  ///< some pair has GAMMA > 0
+  bool hertz = false;      ///< Hertz–Mindlin instead of the linear law
+};
+
+/// Default fraction of the Cundall critical step (Eqn 2.4.1.4). 0.5 gives
+/// about ten steps per undamped contact duration of like spheres, which keeps
+/// the restitution error of a head-on impact below 1% (tests/verification).
+inline constexpr double kDefaultTimeStepFactor = 0.5;
+
+struct SimModel {
+  std::string source;  ///< where the model came from, for error messages (a file name)
+  std::vector<Species> species;
+  std::vector<PairCoefficients> pair_coefficients;  ///< species.size()^2, row-major, symmetric
+  ContactLawOptions law;
+  std::vector<WallSpec> walls;
+  Vec3 gravity_m_s2 = Vec3::Zero();
+  double time_step_s = 0.0;       ///< explicit dt; 0: time_step_factor * critical step
+  double time_step_factor = kDefaultTimeStepFactor;  ///< f in dt = f dt_c, (0, 1]
+  double skin_m = 0.0;            ///< Verlet skin; 0: half the smallest radius
+  double local_damping = 0.0;     ///< Cundall non-viscous damping in [0, 1); reported when used
+
+  // Derived by Simulation::Simulation, read-only afterwards.
+  std::vector<PairConstants> pair_table;
+  Features features;
+  double critical_time_step_s = 0.0;
+  double capillary_margin_m = 0.0;  ///< largest rupture distance of any bridge
+};
+
+/// Positions and cell at the last neighbor rebuild (for the rebuild test).
+struct NeighborReference {
+  std::vector<double> x, y, z;
+  Mat3 cell_m = Mat3::Identity();
+  double largest_cutoff_m = 0.0;
+};
+
+struct SimState {
+  ParticleArrays particles;
+  Domain domain;
+  std::vector<WallState> walls;  ///< one per model wall
+  PairContacts pairs;
+  WallContacts wall_contacts;
+  NeighborReference reference;
+  double time_s = 0.0;
+  std::uint64_t step = 0;
+  std::uint64_t rebuilds = 0;
+};
+
+class Simulation {
+ public:
+  /// Validates the model against the state (throws InputError naming the
+  /// key and allowed range), derives the pair table, dt and features, builds
+  /// the first neighbor list and computes the initial forces.
+  Simulation(SimModel model, SimState state);
+
+  void step();
+  void run(std::uint64_t steps);
+
+  /// Called at the start of every step, before the first half kick: the place
+  /// for servos that steer walls or the cell (later tests use it).
+  void set_step_hook(std::function<void(Simulation&)> hook) { hook_ = std::move(hook); }
+
+  const SimModel& model() const { return model_; }
+  const SimState& state() const { return state_; }
+  SimState& mutable_state() { return state_; }
+  double dt_s() const { return dt_s_; }
+
+  /// Recomputes the neighbor list now (after external changes to positions).
+  void rebuild_neighbors();
+
+ private:
+  void compute_forces();
+  bool needs_rebuild() const;
+  void check_finite() const;
+
+  SimModel model_;
+  SimState state_;
+  double dt_s_ = 0.0;
+  std::function<void(Simulation&)> hook_;
+};
+
+}  // namespace soilunit

@@ -1,0 +1,346 @@
+#include "forces/forces.hpp"
+
+#include <omp.h>
+
+#include <array>
+#include <cmath>
+
+#include "contact/kernels.hpp"
+
+namespace soilunit {
+namespace {
+
+/// Raw views of everything the pair kernel reads, so the hot loop does no
+/// container indirection.
+struct PairView {
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+  const double *radius, *inv_mass, *bulk_radius;
+  const std::uint16_t* species;
+  std::size_t species_count;
+  const PairConstants* table;
+  std::array<Vec3, 27> shift;
+  Mat3 velocity_gradient;
+  bool clamp;
+  double dt;
+};
+
+/// Result of one contact: force on j, torques on i and j.
+struct PairResult {
+  double fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
+};
+
+/// Contact state of a contact after the kernel: 0 no force, 1 mechanical
+/// contact, 2 capillary bridge only.
+enum : std::uint8_t { kApart = 0, kTouching = 1, kBridgeOnly = 2 };
+
+template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
+inline std::uint8_t pair_kernel(const PairView& v, PairContacts& pc, std::size_t k, PairResult& out) {
+  const Index i = pc.i[k], j = pc.j[k];
+  const Vec3& sh = v.shift[pc.image[k]];
+  const double dx = v.x[j] - v.x[i] + sh.x();
+  const double dy = v.y[j] - v.y[i] + sh.y();
+  const double dz = v.z[j] - v.z[i] + sh.z();
+  const double r2 = dx * dx + dy * dy + dz * dz;
+  const double ri = v.radius[i], rj = v.radius[j];
+  const double sum = ri + rj;
+  const PairConstants& c = v.table[v.species[i] * v.species_count + v.species[j]];
+  const double inv_mass_sum = v.inv_mass[i] + v.inv_mass[j];
+
+  if (r2 >= sum * sum || inv_mass_sum == 0.0) {
+    pc.shear_x[k] = pc.shear_y[k] = pc.shear_z[k] = 0.0;
+    if constexpr (Rolling) pc.roll_x[k] = pc.roll_y[k] = pc.roll_z[k] = 0.0;
+    if constexpr (Capillary) {
+      // A bridge formed at contact pulls until it ruptures (Lian et al. 1993).
+      if (pc.bridge[k] && inv_mass_sum > 0.0) {
+        const double r = std::sqrt(r2);
+        const double separation = r - sum;
+        const double volume = c.capillary_volume_factor * (ri * ri * ri + rj * rj * rj);
+        if (separation < contact::capillary_rupture_distance(c.capillary_rupture_factor, volume)) {
+          const double r_harm = 2.0 * ri * rj / sum;
+          const double f = -contact::capillary_attraction(c.capillary_force_N_m, volume, r_harm, separation) / r;
+          out = {f * dx, f * dy, f * dz, 0, 0, 0, 0, 0, 0};
+          return kBridgeOnly;
+        }
+        pc.bridge[k] = 0;
+      }
+    }
+    return kApart;
+  }
+
+  const double r = std::sqrt(r2);
+  const double inv_r = 1.0 / r;
+  const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
+  const double delta = sum - r;
+  const double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
+
+  double vrx = v.vx[j] - v.vx[i], vry = v.vy[j] - v.vy[i], vrz = v.vz[j] - v.vz[i];
+  if constexpr (Affine) {
+    const Vec3 affine = v.velocity_gradient * Vec3(dx, dy, dz);
+    vrx += affine.x(), vry += affine.y(), vrz += affine.z();
+  }
+  // Contact-point velocity of j relative to i: v_rel - (a_i w_i + a_j w_j) x n.
+  const double sx = arm_i * v.wx[i] + arm_j * v.wx[j];
+  const double sy = arm_i * v.wy[i] + arm_j * v.wy[j];
+  const double sz = arm_i * v.wz[i] + arm_j * v.wz[j];
+  const double vcx = vrx - (sy * nz - sz * ny);
+  const double vcy = vry - (sz * nx - sx * nz);
+  const double vcz = vrz - (sx * ny - sy * nx);
+  const double vn = vrx * nx + vry * ny + vrz * nz;  // > 0: separating
+  const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
+
+  const double m_eff = 1.0 / inv_mass_sum;
+  double f_n, k_t, c_t;
+  if constexpr (Hertz) {
+    const double r_star = ri * rj / sum;
+    const contact::HertzStiffness hm = contact::hertz_mindlin(c.hertz_E_star_Pa, c.hertz_G_star_Pa, r_star, delta);
+    const double c_n = contact::dashpot(c.two_ndamp, m_eff, hm.normal_tangent_N_m);
+    f_n = hm.force_N - c_n * vn;
+    if (v.clamp && f_n < 0.0) f_n = 0.0;
+    k_t = hm.tangential_N_m;
+  } else {
+    const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m, v.bulk_radius[i],
+                                                        v.bulk_radius[j]);
+    const double c_n = contact::dashpot(c.two_ndamp, m_eff, k_n);
+    f_n = contact::normal_force(k_n, c_n, delta, -vn, v.clamp);
+    k_t = c.shear_k * k_n;
+  }
+  c_t = c.two_tdamp > 0.0 ? contact::dashpot(c.two_tdamp, m_eff, k_t) : 0.0;
+
+  double shx = pc.shear_x[k], shy = pc.shear_y[k], shz = pc.shear_z[k];
+  contact::rotate_into_plane(shx, shy, shz, nx, ny, nz);
+  shx += vtx * v.dt, shy += vty * v.dt, shz += vtz * v.dt;
+  double ftx, fty, ftz;
+  contact::tangential_force(k_t, c_t, c.mu * f_n, shx, shy, shz, vtx, vty, vtz, ftx, fty, ftz);
+  pc.shear_x[k] = shx, pc.shear_y[k] = shy, pc.shear_z[k] = shz;
+
+  double f_total_n = f_n;
+  if constexpr (Capillary) {
+    if (c.capillary_volume_factor > 0.0) {
+      pc.bridge[k] = 1;
+      f_total_n -= c.capillary_force_N_m * 2.0 * ri * rj / sum;
+    }
+  }
+  out.fx = f_total_n * nx + ftx;
+  out.fy = f_total_n * ny + fty;
+  out.fz = f_total_n * nz + ftz;
+  // n x f_t; torque on i is -a_i (n x f_t), on j -a_j (n x f_t).
+  const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+  out.tix = -arm_i * cx, out.tiy = -arm_i * cy, out.tiz = -arm_i * cz;
+  out.tjx = -arm_j * cx, out.tjy = -arm_j * cy, out.tjz = -arm_j * cz;
+
+  if constexpr (Rolling) {
+    if (c.mu_rolling > 0.0) {
+      double wrx = v.wx[i] - v.wx[j], wry = v.wy[i] - v.wy[j], wrz = v.wz[i] - v.wz[j];
+      const double wn = wrx * nx + wry * ny + wrz * nz;
+      wrx -= wn * nx, wry -= wn * ny, wrz -= wn * nz;  // twisting is not resisted
+      double ax = pc.roll_x[k], ay = pc.roll_y[k], az = pc.roll_z[k];
+      contact::rotate_into_plane(ax, ay, az, nx, ny, nz);
+      ax += wrx * v.dt, ay += wry * v.dt, az += wrz * v.dt;
+      const double r_eff = ri * rj / sum;
+      double mx, my, mz;
+      contact::rolling_torque(k_t, r_eff, c.mu_rolling * f_n * r_eff, ax, ay, az, mx, my, mz);
+      pc.roll_x[k] = ax, pc.roll_y[k] = ay, pc.roll_z[k] = az;
+      out.tix += mx, out.tiy += my, out.tiz += mz;
+      out.tjx -= mx, out.tjy -= my, out.tjz -= mz;
+    }
+  }
+  return kTouching;
+}
+
+PairView make_view(const SimModel& model, const SimState& s, double dt) {
+  const ParticleArrays& p = s.particles;
+  PairView v{p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(), p.vz.data(), p.wx.data(), p.wy.data(),
+             p.wz.data(), p.radius_m.data(), p.inv_mass_1_kg.data(), p.bulk_radius_N_m.data(), p.species.data(),
+             model.species.size(), model.pair_table.data(), {}, s.domain.velocity_gradient_1_s,
+             model.law.clamp_normal_force, dt};
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c) v.shift[(a + 1) * 9 + (b + 1) * 3 + (c + 1)] = s.domain.cell_m * Vec3(a, b, c);
+  return v;
+}
+
+template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
+void pair_forces(const SimModel& model, SimState& s, double dt) {
+  const PairView v = make_view(model, s, dt);
+  PairContacts& pc = s.pairs;
+  ParticleArrays& p = s.particles;
+  const std::size_t m = pc.size();
+  const int threads = omp_get_max_threads();
+  if (threads == 1) {
+    for (std::size_t k = 0; k < m; ++k) {
+      PairResult r;
+      const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, pc, k, r);
+      pc.touching[k] = state;
+      if (state == kApart) continue;
+      const Index i = pc.i[k], j = pc.j[k];
+      p.fx[i] -= r.fx, p.fy[i] -= r.fy, p.fz[i] -= r.fz;
+      p.tx[i] += r.tix, p.ty[i] += r.tiy, p.tz[i] += r.tiz;
+      p.fx[j] += r.fx, p.fy[j] += r.fy, p.fz[j] += r.fz;
+      p.tx[j] += r.tjx, p.ty[j] += r.tjy, p.tz[j] += r.tjz;
+    }
+    return;
+  }
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(m); ++kk) {
+      const std::size_t k = std::size_t(kk);
+      PairResult r;
+      const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, pc, k, r);
+      pc.touching[k] = state;
+      if (state == kApart) continue;
+      pc.force_x[k] = r.fx, pc.force_y[k] = r.fy, pc.force_z[k] = r.fz;
+      pc.torque_i_x[k] = r.tix, pc.torque_i_y[k] = r.tiy, pc.torque_i_z[k] = r.tiz;
+      pc.torque_j_x[k] = r.tjx, pc.torque_j_y[k] = r.tjy, pc.torque_j_z[k] = r.tjz;
+    }
+    const std::ptrdiff_t n = std::ptrdiff_t(p.size());
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+      double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+      for (std::uint32_t e = pc.offsets[ii]; e < pc.offsets[ii + 1]; ++e) {
+        const std::uint32_t entry = pc.entries[e];
+        const std::uint32_t k = entry >> 1;
+        if (pc.touching[k] == kApart) continue;
+        if ((entry & 1u) == 0) {
+          fx -= pc.force_x[k], fy -= pc.force_y[k], fz -= pc.force_z[k];
+          tx += pc.torque_i_x[k], ty += pc.torque_i_y[k], tz += pc.torque_i_z[k];
+        } else {
+          fx += pc.force_x[k], fy += pc.force_y[k], fz += pc.force_z[k];
+          tx += pc.torque_j_x[k], ty += pc.torque_j_y[k], tz += pc.torque_j_z[k];
+        }
+      }
+      p.fx[ii] = fx, p.fy[ii] = fy, p.fz[ii] = fz;
+      p.tx[ii] = tx, p.ty[ii] = ty, p.tz[ii] = tz;
+    }
+  }
+}
+
+using PairForceFn = void (*)(const SimModel&, SimState&, double);
+
+template <bool R, bool C, bool H>
+PairForceFn pick_affine(bool affine) {
+  return affine ? &pair_forces<R, C, H, true> : &pair_forces<R, C, H, false>;
+}
+template <bool R, bool C>
+PairForceFn pick_hertz(bool hertz, bool affine) {
+  return hertz ? pick_affine<R, C, true>(affine) : pick_affine<R, C, false>(affine);
+}
+template <bool R>
+PairForceFn pick_capillary(bool capillary, bool hertz, bool affine) {
+  return capillary ? pick_hertz<R, true>(hertz, affine) : pick_hertz<R, false>(hertz, affine);
+}
+PairForceFn pick_pair_forces(const Features& f, bool affine) {
+  return f.rolling ? pick_capillary<true>(f.capillary, f.hertz, affine)
+                   : pick_capillary<false>(f.capillary, f.hertz, affine);
+}
+
+/// One wall contact; the wall plays sphere i (an image sphere of the
+/// particle's radius, infinite mass), the particle plays j.
+bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
+  WallContacts& wc = s.wall_contacts;
+  const ParticleArrays& p = s.particles;
+  const Index q = wc.particle[k];
+  const WallSpec& spec = model.walls[wc.wall[k]];
+  const WallState& ws = s.walls[wc.wall[k]];
+  const Vec3 centre(p.x[q], p.y[q], p.z[q]);
+  const double radius = p.radius_m[q];
+  const WallGap g = wall_gap(spec, ws, centre, radius);
+  if (g.gap_m >= 0.0 || p.inv_mass_1_kg[q] == 0.0) {
+    wc.shear_x[k] = wc.shear_y[k] = wc.shear_z[k] = 0.0;
+    if (model.features.rolling) wc.roll_x[k] = wc.roll_y[k] = wc.roll_z[k] = 0.0;
+    return false;
+  }
+  const Vec3 n = g.normal;
+  const double delta = -g.gap_m;
+  const double arm = radius - 0.5 * delta;
+  const PairConstants& c = model.pair_table[spec.species * model.species.size() + p.species[q]];
+  const double wall_bulk_radius = model.species[spec.species].bulk_modulus_Pa() * radius;
+  const double m_eff = 1.0 / p.inv_mass_1_kg[q];
+
+  Vec3 v_rel = Vec3(p.vx[q], p.vy[q], p.vz[q]) - wall_surface_velocity(spec, ws, n);
+  if (s.domain.deforming()) v_rel += s.domain.velocity_gradient_1_s * (centre - s.domain.origin_m);
+  const Vec3 w(p.wx[q], p.wy[q], p.wz[q]);
+  const Vec3 v_c = v_rel - arm * w.cross(n);
+  const double vn = v_rel.dot(n);
+  const Vec3 vt = v_c - vn * n;
+
+  double f_n, k_t;
+  if (model.features.hertz) {
+    const contact::HertzStiffness hm = contact::hertz_mindlin(c.hertz_E_star_Pa, c.hertz_G_star_Pa, 0.5 * radius, delta);
+    f_n = hm.force_N - contact::dashpot(c.two_ndamp, m_eff, hm.normal_tangent_N_m) * vn;
+    if (model.law.clamp_normal_force && f_n < 0.0) f_n = 0.0;
+    k_t = hm.tangential_N_m;
+  } else {
+    const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m, wall_bulk_radius,
+                                                        p.bulk_radius_N_m[q]);
+    f_n = contact::normal_force(k_n, contact::dashpot(c.two_ndamp, m_eff, k_n), delta, -vn,
+                                model.law.clamp_normal_force);
+    k_t = c.shear_k * k_n;
+  }
+  const double c_t = c.two_tdamp > 0.0 ? contact::dashpot(c.two_tdamp, m_eff, k_t) : 0.0;
+  double shx = wc.shear_x[k], shy = wc.shear_y[k], shz = wc.shear_z[k];
+  contact::rotate_into_plane(shx, shy, shz, n.x(), n.y(), n.z());
+  shx += vt.x() * dt, shy += vt.y() * dt, shz += vt.z() * dt;
+  Vec3 ft;
+  contact::tangential_force(k_t, c_t, c.mu * f_n, shx, shy, shz, vt.x(), vt.y(), vt.z(), ft.x(), ft.y(), ft.z());
+  wc.shear_x[k] = shx, wc.shear_y[k] = shy, wc.shear_z[k] = shz;
+
+  const Vec3 force = f_n * n + ft;
+  Vec3 torque = -arm * n.cross(ft);
+  if (model.features.rolling && c.mu_rolling > 0.0) {
+    Vec3 w_roll = -w;  // wall (i) minus particle (j); the wall does not spin
+    w_roll -= w_roll.dot(n) * n;
+    double ax = wc.roll_x[k], ay = wc.roll_y[k], az = wc.roll_z[k];
+    contact::rotate_into_plane(ax, ay, az, n.x(), n.y(), n.z());
+    ax += w_roll.x() * dt, ay += w_roll.y() * dt, az += w_roll.z() * dt;
+    const double r_eff = 0.5 * radius;
+    double mx, my, mz;
+    contact::rolling_torque(k_t, r_eff, c.mu_rolling * f_n * r_eff, ax, ay, az, mx, my, mz);
+    wc.roll_x[k] = ax, wc.roll_y[k] = ay, wc.roll_z[k] = az;
+    torque -= Vec3(mx, my, mz);  // torque on j is minus the torque on i
+  }
+  wc.force_x[k] = force.x(), wc.force_y[k] = force.y(), wc.force_z[k] = force.z();
+  wc.torque_x[k] = torque.x(), wc.torque_y[k] = torque.y(), wc.torque_z[k] = torque.z();
+  const Vec3 point = centre - arm * n;
+  wc.contact_x[k] = point.x(), wc.contact_y[k] = point.y(), wc.contact_z[k] = point.z();
+  return true;
+}
+
+void wall_forces(const SimModel& model, SimState& s, double dt) {
+  WallContacts& wc = s.wall_contacts;
+  const std::ptrdiff_t m = std::ptrdiff_t(wc.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < m; ++k) wc.touching[k] = wall_kernel(model, s, std::size_t(k), dt) ? 1 : 0;
+  for (WallState& w : s.walls) w.force_N = w.torque_Nm = Vec3::Zero(), w.compressive_force_N = 0;
+  ParticleArrays& p = s.particles;
+  for (std::ptrdiff_t k = 0; k < m; ++k) {
+    if (!wc.touching[k]) continue;
+    const Index q = wc.particle[k];
+    const Vec3 f(wc.force_x[k], wc.force_y[k], wc.force_z[k]);
+    p.fx[q] += f.x(), p.fy[q] += f.y(), p.fz[q] += f.z();
+    p.tx[q] += wc.torque_x[k], p.ty[q] += wc.torque_y[k], p.tz[q] += wc.torque_z[k];
+    WallState& w = s.walls[wc.wall[k]];
+    const Vec3 point(wc.contact_x[k], wc.contact_y[k], wc.contact_z[k]);
+    w.force_N -= f;
+    w.torque_Nm -= (point - w.point_m).cross(f);
+    const WallGap g = wall_gap(model.walls[wc.wall[k]], w, Vec3(p.x[q], p.y[q], p.z[q]), p.radius_m[q]);
+    w.compressive_force_N += f.dot(g.normal);
+  }
+}
+
+}  // namespace
+
+void compute_forces(const SimModel& model, SimState& s, double dt_s) {
+  ParticleArrays& p = s.particles;
+  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
+  const int threads = omp_get_max_threads();
+  if (threads == 1) {
+    for (auto* column : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz}) std::fill(column->begin(), column->end(), 0.0);
+  }
+  // (On several threads the gather overwrites every particle's force.)
+  (void)n;
+  pick_pair_forces(model.features, s.domain.deforming())(model, s, dt_s);
+  wall_forces(model, s, dt_s);
+}
+
+}  // namespace soilunit

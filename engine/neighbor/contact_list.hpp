@@ -1,0 +1,58 @@
+// Candidate contacts (Verlet list) with their history, as structure-of-arrays.
+//
+// Design: one entry per candidate pair (i, j) found within cutoff + skin at the
+// last rebuild, in a deterministic order (owner i ascending, then j ascending).
+// The history columns (tangential spring, rolling angle, capillary bridge) sit
+// beside the pair columns and survive rebuilds: before a rebuild they are
+// saved under the pair's stable particle ids, after it they are looked up
+// again (transfer_history in neighbor_list.cpp), with the sign flipped when
+// the pair's orientation changed. A pair that separates keeps zero history.
+//
+// Rejected alternative: history in a hash map keyed by ids, looked up every
+// step: simpler to keep, but a hash probe per contact per step costs more than
+// the whole force kernel of the linear law.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace soilunit {
+
+/// Image code: (a+1)*9 + (b+1)*3 + (c+1) for the periodic shift a*A + b*B + c*C.
+inline constexpr std::uint8_t kNoImage = 13;
+
+struct PairContacts {
+  std::vector<Index> i, j;
+  std::vector<std::uint8_t> image;  ///< j is taken at x_j + shift(image)
+  // history, orientation i -> j
+  std::vector<double> shear_x, shear_y, shear_z;  ///< tangential spring displacement [m]
+  std::vector<double> roll_x, roll_y, roll_z;     ///< rolling angle [rad]; empty without rolling
+  std::vector<std::uint8_t> bridge;               ///< 1: capillary bridge alive; empty without capillarity
+  std::vector<std::uint8_t> touching;             ///< 1: overlapping at the last force evaluation
+  // per-pair results, filled only on the threaded (gathered) path
+  std::vector<double> force_x, force_y, force_z;        ///< force on j [N]
+  std::vector<double> torque_i_x, torque_i_y, torque_i_z;  ///< torque on i [N m]
+  std::vector<double> torque_j_x, torque_j_y, torque_j_z;  ///< torque on j [N m]
+  // gather index: for particle p, entries[offsets[p] .. offsets[p+1]) are
+  // (pair << 1 | side), side 0 = p is i, 1 = p is j, in ascending pair order
+  std::vector<std::uint32_t> offsets, entries;
+
+  std::size_t size() const { return i.size(); }
+};
+
+struct WallContacts {
+  std::vector<std::uint32_t> wall;
+  std::vector<Index> particle;
+  std::vector<double> shear_x, shear_y, shear_z;
+  std::vector<double> roll_x, roll_y, roll_z;
+  std::vector<std::uint8_t> touching;
+  std::vector<double> force_x, force_y, force_z;     ///< force on the particle [N]
+  std::vector<double> torque_x, torque_y, torque_z;  ///< torque on the particle [N m]
+  std::vector<double> contact_x, contact_y, contact_z;  ///< contact point, for the wall torque [m]
+
+  std::size_t size() const { return particle.size(); }
+};
+
+}  // namespace soilunit

@@ -1,0 +1,37 @@
+// The reference benchmark scene of ../shared/bench/README.md: a granular bed
+// settling under gravity on a frictional floor, periodic in x and y.
+#pragma once
+
+#include <cstdint>
+
+#include "core/simulation.hpp"
+
+namespace soilunit {
+
+struct BedSceneOptions {
+  std::size_t particles = 20000;
+  double mu_rolling = 0.0;   ///< 0: no rolling resistance (the peers' gran/hooke/history)
+  double time_step_s = 1.5e-5;
+  std::uint64_t seed = 12345;
+};
+
+/// Builds model and state: R = 2.5 mm, rho = 2650 kg/m^3, E = 1.724e8 Pa,
+/// nu = 0.17, NormK 1, ShearK 0.9, NDAMP 0.69, TDAMP 0, mu 0.5; a jittered
+/// simple-cubic lattice (18 sites per 0.1 m) filled layer by layer from
+/// z = 3 mm, velocities uniform in +-0.05 m/s; box side 0.1 sqrt(N/20000) m.
+struct BedScene {
+  SimModel model;
+  SimState state;
+  double box_side_m;
+};
+BedScene make_bed_scene(const BedSceneOptions& options);
+
+struct BedMeasurement {
+  double surface_height_m;  ///< mean over 1 cm x 1 cm columns of the top sphere's z + R
+  double porosity_bulk;     ///< from centres in 0.03 m < z < h_s - 0.03 m
+  double porosity_bed;      ///< 1 - N V_p / (A h_s)
+  double coordination;      ///< particle-particle contacts per particle
+};
+BedMeasurement measure_bed(const SimState& state, double box_side_m);
+
+}  // namespace soilunit

@@ -1,0 +1,21 @@
+include(GoogleTest)
+
+# Each test file is its own executable so a crash names the file.
+function(soilunit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE soilunit_engine GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    SOILUNIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SOILUNIT_BINARY="$<TARGET_FILE:soilunit>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+soilunit_test(test_contact_kernels engine/contact_kernels_test.cpp)
+soilunit_test(test_neighbor_list engine/neighbor_list_test.cpp)
+soilunit_test(test_determinism engine/determinism_test.cpp)
+soilunit_test(test_scene_config engine/scene_config_test.cpp)
+soilunit_test(test_restitution verification/restitution_test.cpp)
+soilunit_test(test_oblique_impact verification/oblique_impact_test.cpp)
+soilunit_test(test_energy verification/energy_conservation_test.cpp)
+soilunit_test(test_capillary verification/capillary_test.cpp)
+soilunit_test(test_rolling verification/rolling_resistance_test.cpp)

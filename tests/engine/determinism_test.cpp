@@ -1,0 +1,95 @@
+// Results must be bit-identical whatever the thread count (the calibrator
+// needs a deterministic objective). Each case runs the same scene on 1, 2
+// and 3 threads and compares every coordinate, bit for bit, by particle id.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+#include <map>
+
+#include "core/measure.hpp"
+#include "scenes/bed_scene.hpp"
+
+namespace soilunit {
+namespace {
+
+/// Every kinematic column, ordered by particle id.
+std::vector<double> snapshot(const SimState& s) {
+  const ParticleArrays& p = s.particles;
+  std::map<ParticleId, Index> by_id;
+  for (std::size_t i = 0; i < p.size(); ++i) by_id[p.id[i]] = Index(i);
+  std::vector<double> out;
+  for (auto [id, i] : by_id)
+    for (const auto* c : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) out.push_back((*c)[i]);
+  return out;
+}
+
+std::vector<double> run_with_threads(const BedScene& scene, int threads, std::uint64_t steps,
+                                     const Mat3& velocity_gradient = Mat3::Zero()) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  SimState state = scene.state;
+  state.domain.velocity_gradient_1_s = velocity_gradient;
+  Simulation sim(scene.model, state);
+  sim.run(steps);
+  omp_set_num_threads(saved);
+  std::vector<double> snap = snapshot(sim.state());
+  for (const WallState& w : sim.state().walls)
+    for (int k = 0; k < 3; ++k) snap.push_back(w.force_N[k]);
+  return snap;
+}
+
+void expect_bit_identical(const std::vector<double>& a, const std::vector<double>& b, const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(double))) << what;
+}
+
+BedScene small_bed(double mu_rolling) {
+  BedSceneOptions o;
+  o.particles = 1500;
+  o.mu_rolling = mu_rolling;
+  return make_bed_scene(o);
+}
+
+TEST(Determinism, SettlingBedSameBitsOn1To3Threads) {
+  const BedScene scene = small_bed(0.0);
+  // 6,000 steps: the bed collapses, thousands of contacts form, tens of rebuilds.
+  const auto one = run_with_threads(scene, 1, 6000);
+  expect_bit_identical(one, run_with_threads(scene, 2, 6000), "2 threads");
+  expect_bit_identical(one, run_with_threads(scene, 3, 6000), "3 threads");
+}
+
+TEST(Determinism, RollingCapillaryHertzSameBitsOn1To3Threads) {
+  BedScene scene = small_bed(0.1);
+  scene.model.pair_coefficients[0].capillary_gamma_N_m = 0.072;
+  scene.model.pair_coefficients[0].capillary_vol = 0.1;
+  scene.model.pair_coefficients[0].capillary_angle_deg = 10;
+  scene.model.law.normal_law = NormalLaw::kHertzMindlin;
+  scene.model.time_step_s = 5e-6;
+  const auto one = run_with_threads(scene, 1, 4000);
+  expect_bit_identical(one, run_with_threads(scene, 2, 4000), "2 threads");
+  expect_bit_identical(one, run_with_threads(scene, 3, 4000), "3 threads");
+}
+
+TEST(Determinism, DeformingPeriodicCellSameBitsOn1To3Threads) {
+  BedScene scene = small_bed(0.05);
+  Mat3 shear = Mat3::Zero();
+  shear(0, 2) = 0.5;  // simple shear of the periodic cell, 1/s
+  const auto one = run_with_threads(scene, 1, 4000, shear);
+  expect_bit_identical(one, run_with_threads(scene, 2, 4000, shear), "2 threads");
+  expect_bit_identical(one, run_with_threads(scene, 3, 4000, shear), "3 threads");
+}
+
+// The check above must be able to fail: a different seed changes the bits.
+TEST(Determinism, ComparisonDetectsADifferentRun) {
+  BedSceneOptions o;
+  o.particles = 1500;
+  o.seed = 99;
+  const auto other = run_with_threads(make_bed_scene(o), 1, 500);
+  const auto base = run_with_threads(small_bed(0.0), 1, 500);
+  ASSERT_EQ(other.size(), base.size());
+  EXPECT_NE(0, std::memcmp(other.data(), base.data(), base.size() * sizeof(double)));
+}
+
+}  // namespace
+}  // namespace soilunit
