@@ -161,25 +161,44 @@ namespace {
 
 /// v += dt/2 (f/m + g), w += dt/2 T/I, with optional Cundall local damping
 /// (each component of the unbalanced force reduced by alpha |F| against v).
-void half_kick(const SimModel& m, ParticleArrays& p, double dt) {
+/// Returns true if any velocity became non-finite.
+template <bool Damped>
+bool half_kick(const SimModel& m, ParticleArrays& p, double dt) {
   const double h = 0.5 * dt;
   const double gx = m.gravity_m_s2.x(), gy = m.gravity_m_s2.y(), gz = m.gravity_m_s2.z();
   const double alpha = m.local_damping;
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
-#pragma omp parallel for schedule(static)
+  const std::uint8_t* __restrict fixed = p.fixed.data();
+  const double* __restrict im = p.inv_mass_1_kg.data();
+  const double* __restrict ii = p.inv_inertia_1_kgm2.data();
+  const double* __restrict mass = p.mass_kg.data();
+  const double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
+  const double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
+  double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
+  double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(| : bad)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.fixed[i]) continue;
-    const double im = p.inv_mass_1_kg[i], ii = p.inv_inertia_1_kgm2[i], mass = p.mass_kg[i];
-    double fx = p.fx[i] + mass * gx, fy = p.fy[i] + mass * gy, fz = p.fz[i] + mass * gz;
-    double tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
-    if (alpha > 0) {
+    if (fixed[i]) continue;
+    double ax = fx[i] + mass[i] * gx, ay = fy[i] + mass[i] * gy, az = fz[i] + mass[i] * gz;
+    double bx = tx[i], by = ty[i], bz = tz[i];
+    if constexpr (Damped) {
       auto damp = [alpha](double f, double v) { return v == 0 ? f : f - alpha * std::abs(f) * (v > 0 ? 1 : -1); };
-      fx = damp(fx, p.vx[i]), fy = damp(fy, p.vy[i]), fz = damp(fz, p.vz[i]);
-      tx = damp(tx, p.wx[i]), ty = damp(ty, p.wy[i]), tz = damp(tz, p.wz[i]);
+      ax = damp(ax, vx[i]), ay = damp(ay, vy[i]), az = damp(az, vz[i]);
+      bx = damp(bx, wx[i]), by = damp(by, wy[i]), bz = damp(bz, wz[i]);
     }
-    p.vx[i] += h * fx * im, p.vy[i] += h * fy * im, p.vz[i] += h * fz * im;
-    p.wx[i] += h * tx * ii, p.wy[i] += h * ty * ii, p.wz[i] += h * tz * ii;
+    vx[i] += h * ax * im[i], vy[i] += h * ay * im[i], vz[i] += h * az * im[i];
+    wx[i] += h * bx * ii[i], wy[i] += h * by * ii[i], wz[i] += h * bz * ii[i];
+    // x - x is 0 for finite x and NaN for NaN or Inf: one test for all six.
+    const double probe = (vx[i] - vx[i]) + (vy[i] - vy[i]) + (vz[i] - vz[i]) + (wx[i] - wx[i]) +
+                         (wy[i] - wy[i]) + (wz[i] - wz[i]);
+    bad |= probe == 0.0 ? 0 : 1;
   }
+  return bad != 0;
+}
+
+bool half_kick(const SimModel& m, ParticleArrays& p, double dt) {
+  return m.local_damping > 0 ? half_kick<true>(m, p, dt) : half_kick<false>(m, p, dt);
 }
 
 void drift(const SimModel&, SimState& s, double dt) {
@@ -203,17 +222,8 @@ void drift(const SimModel&, SimState& s, double dt) {
 
 }  // namespace
 
-void Simulation::check_finite() const {
+void Simulation::report_non_finite() const {
   const ParticleArrays& p = state_.particles;
-  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
-  int bad = 0;
-#pragma omp parallel for schedule(static) reduction(| : bad)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const bool ok = std::isfinite(p.vx[i]) && std::isfinite(p.vy[i]) && std::isfinite(p.vz[i]) &&
-                    std::isfinite(p.wx[i]) && std::isfinite(p.wy[i]) && std::isfinite(p.wz[i]);
-    bad |= ok ? 0 : 1;
-  }
-  if (!bad) return;
   // Report the bad particle with the smallest id so the message is reproducible.
   std::size_t worst = p.size();
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -236,10 +246,10 @@ void Simulation::step() {
   for (std::size_t w = 0; w < model_.walls.size(); ++w) advance_wall(model_.walls[w], state_.walls[w], dt_s_);
   if (needs_rebuild()) rebuild_neighbor_lists(model_, state_);
   compute_forces();
-  half_kick(model_, state_.particles, dt_s_);
+  const bool bad = half_kick(model_, state_.particles, dt_s_);
   state_.time_s += dt_s_;
   ++state_.step;
-  check_finite();
+  if (bad) report_non_finite();
 }
 
 void Simulation::run(std::uint64_t steps) {

@@ -98,7 +98,7 @@ class Simulation {
  private:
   void compute_forces();
   bool needs_rebuild() const;
-  void check_finite() const;
+  [[noreturn]] void report_non_finite() const;  ///< throws SimulationError naming the particle
 
   SimModel model_;
   SimState state_;

@@ -24,6 +24,28 @@ struct PairView {
   double dt;
 };
 
+/// Raw, non-aliasing views of the pair columns: without them the compiler
+/// reloads every column pointer after each history store.
+struct PairColumns {
+  const Index* __restrict i;
+  const Index* __restrict j;
+  const std::uint8_t* __restrict image;
+  std::uint8_t* __restrict touching;
+  double* __restrict shear_x;
+  double* __restrict shear_y;
+  double* __restrict shear_z;
+  double* __restrict roll_x;
+  double* __restrict roll_y;
+  double* __restrict roll_z;
+  std::uint8_t* __restrict bridge;
+};
+
+PairColumns columns_of(PairContacts& pc) {
+  return {pc.i.data(),       pc.j.data(),       pc.image.data(),  pc.touching.data(),
+          pc.shear_x.data(), pc.shear_y.data(), pc.shear_z.data(), pc.roll_x.data(),
+          pc.roll_y.data(),  pc.roll_z.data(),  pc.bridge.data()};
+}
+
 /// Result of one contact: force on j, torques on i and j.
 struct PairResult {
   double fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
@@ -34,7 +56,7 @@ struct PairResult {
 enum : std::uint8_t { kApart = 0, kTouching = 1, kBridgeOnly = 2 };
 
 template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
-inline std::uint8_t pair_kernel(const PairView& v, PairContacts& pc, std::size_t k, PairResult& out) {
+inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::size_t k, PairResult& out) {
   const Index i = pc.i[k], j = pc.j[k];
   const Vec3& sh = v.shift[pc.image[k]];
   const double dx = v.x[j] - v.x[i] + sh.x();
@@ -47,8 +69,11 @@ inline std::uint8_t pair_kernel(const PairView& v, PairContacts& pc, std::size_t
   const double inv_mass_sum = v.inv_mass[i] + v.inv_mass[j];
 
   if (r2 >= sum * sum || inv_mass_sum == 0.0) {
-    pc.shear_x[k] = pc.shear_y[k] = pc.shear_z[k] = 0.0;
-    if constexpr (Rolling) pc.roll_x[k] = pc.roll_y[k] = pc.roll_z[k] = 0.0;
+    // History is already zero unless the pair touched at the last step.
+    if (pc.touching[k] == kTouching) {
+      pc.shear_x[k] = pc.shear_y[k] = pc.shear_z[k] = 0.0;
+      if constexpr (Rolling) pc.roll_x[k] = pc.roll_y[k] = pc.roll_z[k] = 0.0;
+    }
     if constexpr (Capillary) {
       // A bridge formed at contact pulls until it ruptures (Lian et al. 1993).
       if (pc.bridge[k] && inv_mass_sum > 0.0) {
@@ -163,16 +188,17 @@ template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
 void pair_forces(const SimModel& model, SimState& s, double dt) {
   const PairView v = make_view(model, s, dt);
   PairContacts& pc = s.pairs;
+  const PairColumns cols = columns_of(pc);
   ParticleArrays& p = s.particles;
   const std::size_t m = pc.size();
   const int threads = omp_get_max_threads();
   if (threads == 1) {
     for (std::size_t k = 0; k < m; ++k) {
       PairResult r;
-      const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, pc, k, r);
-      pc.touching[k] = state;
+      const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, cols, k, r);
+      cols.touching[k] = state;
       if (state == kApart) continue;
-      const Index i = pc.i[k], j = pc.j[k];
+      const Index i = cols.i[k], j = cols.j[k];
       p.fx[i] -= r.fx, p.fy[i] -= r.fy, p.fz[i] -= r.fz;
       p.tx[i] += r.tix, p.ty[i] += r.tiy, p.tz[i] += r.tiz;
       p.fx[j] += r.fx, p.fy[j] += r.fy, p.fz[j] += r.fz;
@@ -186,8 +212,8 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
     for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(m); ++kk) {
       const std::size_t k = std::size_t(kk);
       PairResult r;
-      const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, pc, k, r);
-      pc.touching[k] = state;
+      const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, cols, k, r);
+      cols.touching[k] = state;
       if (state == kApart) continue;
       pc.force_x[k] = r.fx, pc.force_y[k] = r.fy, pc.force_z[k] = r.fz;
       pc.torque_i_x[k] = r.tix, pc.torque_i_y[k] = r.tiy, pc.torque_i_z[k] = r.tiz;

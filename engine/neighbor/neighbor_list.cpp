@@ -296,6 +296,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
       const ParticleId a = p.id[pc.i[k]], b = p.id[pc.j[k]];
       const SavedHistory* h_old = find_saved(saved_pairs, pair_key(a, b));
       if (!h_old) continue;
+      pc.touching[k] = 1;  // "history may be non-zero": the force kernel clears it on separation
       const double sign = a < b ? 1.0 : -1.0;
       pc.shear_x[k] = sign * h_old->values[0];
       pc.shear_y[k] = sign * h_old->values[1];
