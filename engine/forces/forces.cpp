@@ -190,53 +190,57 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   PairContacts& pc = s.pairs;
   const PairColumns cols = columns_of(pc);
   ParticleArrays& p = s.particles;
-  const std::size_t m = pc.size();
-  const int threads = omp_get_max_threads();
-  if (threads == 1) {
-    for (std::size_t k = 0; k < m; ++k) {
-      PairResult r;
-      const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, cols, k, r);
-      cols.touching[k] = state;
-      if (state == kApart) continue;
-      const Index i = cols.i[k], j = cols.j[k];
-      p.fx[i] -= r.fx, p.fy[i] -= r.fy, p.fz[i] -= r.fz;
-      p.tx[i] += r.tix, p.ty[i] += r.tiy, p.tz[i] += r.tiz;
-      p.fx[j] += r.fx, p.fy[j] += r.fy, p.fz[j] += r.fz;
-      p.tx[j] += r.tjx, p.ty[j] += r.tjy, p.tz[j] += r.tjz;
-    }
-    return;
-  }
-#pragma omp parallel
+  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
+  // One thread adds the j-side contributions straight into these sums, in
+  // ascending pair order; several threads store them per pair and each
+  // particle gathers its own, in the same order.
+  const bool direct = omp_get_max_threads() == 1;
+  thread_local std::vector<double> jx, jy, jz, jtx, jty, jtz;
+  if (direct)
+    for (auto* column : {&jx, &jy, &jz, &jtx, &jty, &jtz}) column->assign(std::size_t(n), 0.0);
+  const std::uint32_t* __restrict owner_offsets = pc.owner_offsets.data();
+  double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
+  double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
+#pragma omp parallel if (!direct)
   {
 #pragma omp for schedule(static)
-    for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(m); ++kk) {
-      const std::size_t k = std::size_t(kk);
-      PairResult r;
-      const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, cols, k, r);
-      cols.touching[k] = state;
-      if (state == kApart) continue;
-      pc.force_x[k] = r.fx, pc.force_y[k] = r.fy, pc.force_z[k] = r.fz;
-      pc.torque_i_x[k] = r.tix, pc.torque_i_y[k] = r.tiy, pc.torque_i_z[k] = r.tiz;
-      pc.torque_j_x[k] = r.tjx, pc.torque_j_y[k] = r.tjy, pc.torque_j_z[k] = r.tjz;
-    }
-    const std::ptrdiff_t n = std::ptrdiff_t(p.size());
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-      double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-      for (std::uint32_t e = pc.offsets[ii]; e < pc.offsets[ii + 1]; ++e) {
-        const std::uint32_t entry = pc.entries[e];
-        const std::uint32_t k = entry >> 1;
-        if (pc.touching[k] == kApart) continue;
-        if ((entry & 1u) == 0) {
-          fx -= pc.force_x[k], fy -= pc.force_y[k], fz -= pc.force_z[k];
-          tx += pc.torque_i_x[k], ty += pc.torque_i_y[k], tz += pc.torque_i_z[k];
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;  // i side, ascending pairs
+      for (std::uint32_t k = owner_offsets[i]; k < owner_offsets[i + 1]; ++k) {
+        PairResult r;
+        const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, cols, k, r);
+        cols.touching[k] = state;
+        if (state == kApart) continue;
+        sfx -= r.fx, sfy -= r.fy, sfz -= r.fz;
+        stx += r.tix, sty += r.tiy, stz += r.tiz;
+        if (direct) {
+          const Index j = cols.j[k];
+          jx[j] += r.fx, jy[j] += r.fy, jz[j] += r.fz;
+          jtx[j] += r.tjx, jty[j] += r.tjy, jtz[j] += r.tjz;
         } else {
-          fx += pc.force_x[k], fy += pc.force_y[k], fz += pc.force_z[k];
-          tx += pc.torque_j_x[k], ty += pc.torque_j_y[k], tz += pc.torque_j_z[k];
+          pc.force_x[k] = r.fx, pc.force_y[k] = r.fy, pc.force_z[k] = r.fz;
+          pc.torque_j_x[k] = r.tjx, pc.torque_j_y[k] = r.tjy, pc.torque_j_z[k] = r.tjz;
         }
       }
-      p.fx[ii] = fx, p.fy[ii] = fy, p.fz[ii] = fz;
-      p.tx[ii] = tx, p.ty[ii] = ty, p.tz[ii] = tz;
+      fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
+      tx[i] = stx, ty[i] = sty, tz[i] = stz;
+    }
+    // (implicit barrier: every pair is evaluated before any gather)
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t q = 0; q < n; ++q) {
+      double gx = 0, gy = 0, gz = 0, gtx = 0, gty = 0, gtz = 0;  // j side, ascending pairs
+      if (direct) {
+        gx = jx[q], gy = jy[q], gz = jz[q], gtx = jtx[q], gty = jty[q], gtz = jtz[q];
+      } else {
+        for (std::uint32_t e = pc.j_offsets[q]; e < pc.j_offsets[q + 1]; ++e) {
+          const std::uint32_t k = pc.j_pairs[e];
+          if (cols.touching[k] == kApart) continue;
+          gx += pc.force_x[k], gy += pc.force_y[k], gz += pc.force_z[k];
+          gtx += pc.torque_j_x[k], gty += pc.torque_j_y[k], gtz += pc.torque_j_z[k];
+        }
+      }
+      fx[q] += gx, fy[q] += gy, fz[q] += gz;
+      tx[q] += gtx, ty[q] += gty, tz[q] += gtz;
     }
   }
 }
@@ -357,14 +361,8 @@ void wall_forces(const SimModel& model, SimState& s, double dt) {
 }  // namespace
 
 void compute_forces(const SimModel& model, SimState& s, double dt_s) {
-  ParticleArrays& p = s.particles;
-  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
-  const int threads = omp_get_max_threads();
-  if (threads == 1) {
-    for (auto* column : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz}) std::fill(column->begin(), column->end(), 0.0);
-  }
-  // (On several threads the gather overwrites every particle's force.)
-  (void)n;
+  // Every particle's force and torque is assigned by the pair stage (a sum
+  // that starts at zero), then the walls add theirs.
   pick_pair_forces(model.features, s.domain.deforming())(model, s, dt_s);
   wall_forces(model, s, dt_s);
 }

@@ -1,12 +1,14 @@
 // The force stage: every candidate pair, then every wall candidate.
 //
-// Determinism: each contact is evaluated once into its own slot; each
-// particle's force is the sum of its contacts in ascending contact order,
-// starting from zero. On one thread the sums are accumulated directly in that
-// order; on several threads the per-contact results are stored and each
-// particle gathers its own (no atomics, no write conflicts). Both paths add
-// the same numbers in the same order, so results are bit-identical whatever
-// OMP_NUM_THREADS is. Wall contacts are added after the pairs, serially.
+// Determinism: each contact is evaluated once. A particle's force is the sum
+// of its contacts as owner i (ascending pair order, from zero), plus the sum of
+// its contacts as partner j (ascending pair order, from zero), plus its wall
+// contacts in list order. Pairs are sorted by owner, so threads that take
+// whole owners never write the same particle; the j-side contributions are
+// stored per pair and gathered by each particle (on one thread they are
+// summed directly, in the same order). No atomics, no write conflicts, and
+// the same additions in the same order on any number of threads: results are
+// bit-identical whatever OMP_NUM_THREADS is.
 #pragma once
 
 #include "core/simulation.hpp"

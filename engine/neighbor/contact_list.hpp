@@ -31,13 +31,14 @@ struct PairContacts {
   std::vector<double> roll_x, roll_y, roll_z;     ///< rolling angle [rad]; empty without rolling
   std::vector<std::uint8_t> bridge;               ///< 1: capillary bridge alive; empty without capillarity
   std::vector<std::uint8_t> touching;             ///< 1: overlapping at the last force evaluation
-  // per-pair results, filled only on the threaded (gathered) path
-  std::vector<double> force_x, force_y, force_z;        ///< force on j [N]
-  std::vector<double> torque_i_x, torque_i_y, torque_i_z;  ///< torque on i [N m]
+  // Per-pair results for the j side: force on j and torque on j.
+  std::vector<double> force_x, force_y, force_z;           ///< force on j [N]
   std::vector<double> torque_j_x, torque_j_y, torque_j_z;  ///< torque on j [N m]
-  // gather index: for particle p, entries[offsets[p] .. offsets[p+1]) are
-  // (pair << 1 | side), side 0 = p is i, 1 = p is j, in ascending pair order
-  std::vector<std::uint32_t> offsets, entries;
+  /// Pairs are sorted by owner i: owner i's pairs are [owner_offsets[i], owner_offsets[i+1]).
+  std::vector<std::uint32_t> owner_offsets;
+  /// Pairs in which particle p is the j side, ascending:
+  /// j_pairs[j_offsets[p] .. j_offsets[p+1]).
+  std::vector<std::uint32_t> j_offsets, j_pairs;
 
   std::size_t size() const { return i.size(); }
 };

@@ -283,8 +283,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   const bool rolling = model.features.rolling;
   const bool capillary = model.features.capillary;
   for (auto* column : {&pc.shear_x, &pc.shear_y, &pc.shear_z, &pc.force_x, &pc.force_y, &pc.force_z,
-                       &pc.torque_i_x, &pc.torque_i_y, &pc.torque_i_z, &pc.torque_j_x, &pc.torque_j_y,
-                       &pc.torque_j_z})
+                       &pc.torque_j_x, &pc.torque_j_y, &pc.torque_j_z})
     column->assign(total, 0.0);
   for (auto* column : {&pc.roll_x, &pc.roll_y, &pc.roll_z}) column->assign(rolling ? total : 0, 0.0);
   pc.bridge.assign(capillary ? total : 0, 0);
@@ -309,16 +308,17 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
       if (capillary) pc.bridge[k] = h_old->bridge;
     }
   }
-  pc.offsets.assign(n + 1, 0);
-  for (std::size_t k = 0; k < total; ++k) ++pc.offsets[pc.i[k] + 1], ++pc.offsets[pc.j[k] + 1];
-  for (std::size_t i = 0; i < n; ++i) pc.offsets[i + 1] += pc.offsets[i];
-  pc.entries.resize(2 * total);
+  pc.owner_offsets.assign(n + 1, 0);
+  pc.j_offsets.assign(n + 1, 0);
+  for (std::size_t k = 0; k < total; ++k) ++pc.owner_offsets[pc.i[k] + 1], ++pc.j_offsets[pc.j[k] + 1];
+  for (std::size_t i = 0; i < n; ++i) {
+    pc.owner_offsets[i + 1] += pc.owner_offsets[i];
+    pc.j_offsets[i + 1] += pc.j_offsets[i];
+  }
+  pc.j_pairs.resize(total);
   {
-    std::vector<std::uint32_t> fill(pc.offsets.begin(), pc.offsets.end() - 1);
-    for (std::size_t k = 0; k < total; ++k) {
-      pc.entries[fill[pc.i[k]]++] = static_cast<std::uint32_t>(k << 1);
-      pc.entries[fill[pc.j[k]]++] = static_cast<std::uint32_t>((k << 1) | 1u);
-    }
+    std::vector<std::uint32_t> fill(pc.j_offsets.begin(), pc.j_offsets.end() - 1);
+    for (std::size_t k = 0; k < total; ++k) pc.j_pairs[fill[pc.j[k]]++] = static_cast<std::uint32_t>(k);
   }
 
   // 7. Wall candidates, ordered by (wall, particle).
