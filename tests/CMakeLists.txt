@@ -7,7 +7,10 @@ function(soilunit_test name)
   target_compile_definitions(${name} PRIVATE
     SOILUNIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     SOILUNIT_BINARY="$<TARGET_FILE:soilunit>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  # Passive waiting: ctest runs two test processes on two cores, and spinning
+  # OpenMP threads of one would starve the other.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endfunction()
 
 soilunit_test(test_contact_kernels engine/contact_kernels_test.cpp)

@@ -177,7 +177,7 @@ bool half_kick(const SimModel& m, ParticleArrays& p, double dt) {
   double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
   double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
   int bad = 0;
-#pragma omp parallel for schedule(static) reduction(| : bad)
+#pragma omp parallel for schedule(static) reduction(| : bad) if (n >= kMinParallelItems)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (fixed[i]) continue;
     double ax = fx[i] + mass[i] * gx, ay = fy[i] + mass[i] * gy, az = fz[i] + mass[i] * gz;
@@ -207,7 +207,7 @@ void drift(const SimModel&, SimState& s, double dt) {
   const bool deforming = s.domain.deforming();
   const Mat3 l = s.domain.velocity_gradient_1_s;
   const Vec3 o = s.domain.origin_m;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (p.fixed[i]) continue;
     double ux = p.vx[i], uy = p.vy[i], uz = p.vz[i];

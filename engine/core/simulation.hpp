@@ -30,10 +30,14 @@ struct Features {
   bool hertz = false;      ///< Hertz–Mindlin instead of the linear law
 };
 
-/// Default fraction of the Cundall critical step (Eqn 2.4.1.4). 0.5 gives
-/// about ten steps per undamped contact duration of like spheres, which keeps
-/// the restitution error of a head-on impact below 1% (tests/verification).
-inline constexpr double kDefaultTimeStepFactor = 0.5;
+/// Default fraction of the Cundall critical step (Eqn 2.4.1.4). Velocity
+/// Verlet with a velocity-dependent dashpot is first-order accurate in the
+/// dissipation: a head-on impact with the clamped dashpot loses too little
+/// energy by about 2% (NDAMP 0.3) to 3% (NDAMP 0.7) of e_N at 0.2, against
+/// 6–8% at 0.5 and 14–25% at 1.0 (BENCHMARKS.md, "time step against error").
+/// 0.2 keeps that error within the report's own scatter; quasi-static tests may
+/// choose a larger factor after the speed-against-error study.
+inline constexpr double kDefaultTimeStepFactor = 0.2;
 
 struct SimModel {
   std::string source;  ///< where the model came from, for error messages (a file name)

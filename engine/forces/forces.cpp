@@ -194,7 +194,7 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   // One thread adds the j-side contributions straight into these sums, in
   // ascending pair order; several threads store them per pair and each
   // particle gathers its own, in the same order.
-  const bool direct = omp_get_max_threads() == 1;
+  const bool direct = omp_get_max_threads() == 1 || n < kMinParallelItems;
   thread_local std::vector<double> jx, jy, jz, jtx, jty, jtz;
   if (direct)
     for (auto* column : {&jx, &jy, &jz, &jtx, &jty, &jtz}) column->assign(std::size_t(n), 0.0);
@@ -339,7 +339,7 @@ bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
 void wall_forces(const SimModel& model, SimState& s, double dt) {
   WallContacts& wc = s.wall_contacts;
   const std::ptrdiff_t m = std::ptrdiff_t(wc.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (m >= kMinParallelItems)
   for (std::ptrdiff_t k = 0; k < m; ++k) wc.touching[k] = wall_kernel(model, s, std::size_t(k), dt) ? 1 : 0;
   for (WallState& w : s.walls) w.force_N = w.torque_Nm = Vec3::Zero(), w.compressive_force_N = 0;
   ParticleArrays& p = s.particles;

@@ -205,7 +205,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
     Index j;
     std::uint8_t image;
   };
-  const int threads = omp_get_max_threads();
+  const int threads = std::ptrdiff_t(n) >= kMinParallelItems ? omp_get_max_threads() : 1;
   std::vector<std::vector<Index>> part_i(threads);
   std::vector<std::vector<Found>> part_found(threads);
 #pragma omp parallel num_threads(threads)
@@ -289,7 +289,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   pc.bridge.assign(capillary ? total : 0, 0);
   pc.touching.assign(total, 0);
   if (!saved_pairs.empty()) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (std::ptrdiff_t(total) >= kMinParallelItems)
     for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(total); ++kk) {
       const std::size_t k = std::size_t(kk);
       const ParticleId a = p.id[pc.i[k]], b = p.id[pc.j[k]];
@@ -361,7 +361,7 @@ bool neighbor_lists_stale(const SimModel& model, const SimState& s) {
   const Mat3 map = s.domain.cell_m * ref.cell_m.inverse();
   const Vec3 o = s.domain.origin_m;
   double max2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : max2)
+#pragma omp parallel for schedule(static) reduction(max : max2) if (n >= kMinParallelItems)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     double dx, dy, dz;
     if (deformed) {

@@ -46,7 +46,7 @@ void expect_bit_identical(const std::vector<double>& a, const std::vector<double
 
 BedScene small_bed(double mu_rolling) {
   BedSceneOptions o;
-  o.particles = 1500;
+  o.particles = 2500;  // above kMinParallelItems, so the threaded paths run
   o.mu_rolling = mu_rolling;
   return make_bed_scene(o);
 }
@@ -83,7 +83,7 @@ TEST(Determinism, DeformingPeriodicCellSameBitsOn1To3Threads) {
 // The check above must be able to fail: a different seed changes the bits.
 TEST(Determinism, ComparisonDetectsADifferentRun) {
   BedSceneOptions o;
-  o.particles = 1500;
+  o.particles = 2500;  // above kMinParallelItems, so the threaded paths run
   o.seed = 99;
   const auto other = run_with_threads(make_bed_scene(o), 1, 500);
   const auto base = run_with_threads(small_bed(0.0), 1, 500);

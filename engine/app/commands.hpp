@@ -1,0 +1,25 @@
+// Subcommands of the `soilunit` binary. Each registers itself on the root
+// CLI::App; its callback reports failure by throwing (InputError,
+// SimulationError, OutputError, ...), and main.cpp maps the exception to the
+// exit codes below and prints the message on stderr, so every command fails
+// the same way.
+#pragma once
+
+namespace CLI {
+class App;
+}
+
+namespace soilunit {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitOtherError = 1;       ///< anything not listed below
+inline constexpr int kExitInputError = 2;       ///< bad scene file or option value (InputError)
+inline constexpr int kExitSimulationError = 3;  ///< the run became unstable (SimulationError)
+inline constexpr int kExitOutputError = 4;      ///< a result file could not be written (OutputError)
+
+/// `soilunit run CONFIG.json [--out DIR] [--threads N]` (cmd_run.cpp).
+void register_run_command(CLI::App& app);
+/// `soilunit bench ...` (cmd_bench.cpp).
+void register_bench_command(CLI::App& app);
+
+}  // namespace soilunit

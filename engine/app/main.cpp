@@ -1,0 +1,36 @@
+// The `soilunit` command-line binary: parses the command line, runs the chosen
+// subcommand, and turns its errors into a message on stderr and an exit code.
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "io/output.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"soilunit: discrete-element engine for granular soil"};
+  app.set_version_flag("--version", std::string("soilunit ") + SOILUNIT_VERSION + " (" + SOILUNIT_GIT_COMMIT + ")");
+  app.require_subcommand(1);
+  soilunit::register_run_command(app);
+  soilunit::register_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const soilunit::InputError& e) {
+    std::cerr << "soilunit: input error: " << e.what() << '\n';
+    return soilunit::kExitInputError;
+  } catch (const soilunit::SimulationError& e) {
+    std::cerr << "soilunit: simulation error: " << e.what() << '\n';
+    return soilunit::kExitSimulationError;
+  } catch (const soilunit::OutputError& e) {
+    std::cerr << "soilunit: output error: " << e.what() << '\n';
+    return soilunit::kExitOutputError;
+  } catch (const std::exception& e) {
+    std::cerr << "soilunit: error: " << e.what() << '\n';
+    return soilunit::kExitOtherError;
+  }
+  return soilunit::kExitOk;
+}
