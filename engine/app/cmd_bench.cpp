@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "contact/relations.hpp"
+#include "core/types.hpp"
 #include "scenes/bed_scene.hpp"
 
 namespace soilunit {
@@ -65,6 +67,62 @@ void run_bed_bench(const BedBenchArgs& args) {
 
 }
 
+/// Head-on impact of a free sphere on a fixed one (the report's ball drop,
+/// started at contact with the 1.1 m fall speed): measured e_N against the
+/// closed form, for each time-step factor. Speed against error for dt.
+struct ImpactBenchArgs {
+  std::vector<double> ndamp = {0.1, 0.3, 0.7};
+  std::vector<double> factors = {1.0, 0.5, 0.2, 0.1, 0.05};
+  bool clamp = true;
+};
+
+double impact_restitution(double factor, double ndamp, bool clamp, std::uint64_t& steps) {
+  const double radius = 0.025, density = 2650.0, v0 = std::sqrt(2 * 9.81 * (1.1 - 2 * radius));
+  SimModel m;
+  m.source = "bench impact";
+  m.species = {Species{"sphere", density, 1.724e8, 0.17}};
+  PairCoefficients c;
+  c.ndamp = ndamp;
+  m.pair_coefficients = {c};
+  m.law.clamp_normal_force = clamp;
+  m.time_step_factor = factor;
+  SimState s;
+  s.domain.origin_m = Vec3(-1, -1, -1);
+  s.domain.cell_m = Eigen::DiagonalMatrix<double, 3>(2, 2, 3);
+  const double bulk = m.species[0].bulk_modulus_Pa();
+  s.particles.add(0, 0, Vec3(0, 0, 0), radius, density, bulk, true);
+  s.particles.add(1, 0, Vec3(0, 0, 2 * radius), radius, density, bulk, false);
+  s.particles.set_velocity(1, Vec3(0, 0, -v0));
+  Simulation sim(std::move(m), std::move(s));
+  for (steps = 1; steps < 10000000; ++steps) {
+    sim.step();
+    const ParticleArrays& p = sim.state().particles;
+    const Index top = p.index_of(1);
+    if (p.z[top] - p.z[p.index_of(0)] > 2 * radius && p.vz[top] > 0) return p.vz[top] / v0;
+  }
+  return 0.0;
+}
+
+void run_impact_bench(const ImpactBenchArgs& args) {
+  nlohmann::json rows = nlohmann::json::array();
+  std::printf("%6s %7s %8s %10s %10s %9s\n", "NDAMP", "factor", "steps", "e_measured", "e_exact", "error_%");
+  for (double ndamp : args.ndamp) {
+    const double exact = args.clamp ? contact::clamped_restitution_from_ndamp(ndamp)
+                                    : contact::restitution_from_ndamp(ndamp);
+    for (double factor : args.factors) {
+      std::uint64_t steps = 0;
+      const double e = impact_restitution(factor, ndamp, args.clamp, steps);
+      const double error = 100.0 * (e / exact - 1.0);
+      std::printf("%6.2f %7.3f %8llu %10.4f %10.4f %+9.2f\n", ndamp, factor, (unsigned long long)steps, e, exact,
+                  error);
+      rows.push_back({{"ndamp", ndamp}, {"factor", factor}, {"steps", steps}, {"e", e}, {"e_exact", exact},
+                      {"error_percent", error}});
+    }
+  }
+  std::cout << nlohmann::json{{"scene", "impact"}, {"clamp_normal_force", args.clamp}, {"rows", rows}}.dump()
+            << std::endl;
+}
+
 }  // namespace
 
 void register_bench_command(CLI::App& app) {
@@ -81,6 +139,15 @@ void register_bench_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 10.0));
   bed->add_option("--seed", args->seed, "seed of the lattice jitter and initial velocities");
   bed->callback([args]() { run_bed_bench(*args); });
+
+  auto impact = std::make_shared<ImpactBenchArgs>();
+  CLI::App* imp = bench->add_subcommand("impact", "Restitution error of a head-on impact against the time-step factor");
+  imp->add_option("--ndamp", impact->ndamp, "NDAMP values")->check(CLI::Range(0.0, 0.99))->delimiter(',');
+  imp->add_option("--factors", impact->factors, "time-step factors f in dt = f dt_c")
+      ->check(CLI::Range(1e-4, 1.0))
+      ->delimiter(',');
+  imp->add_flag("!--no-clamp", impact->clamp, "unclamped dashpot (compare with Eqn 2.4.5.2)");
+  imp->callback([impact]() { run_impact_bench(*impact); });
 }
 
 }  // namespace soilunit

@@ -86,7 +86,7 @@ Oblique impact(double angle_deg, double mu_rolling, double ndamp, double shear_k
   const double m = test::sphere_mass(Species{}.density_kg_m3, kRadius);
   const Vec3 v0 = velocity_of(sim.state(), 2);
   bool touched = false;
-  for (long k = 0; k < 1'000'000; ++k) {
+  for (long k = 0; k < 100'000; ++k) {  // 140x the contact
     sim.step();
     const double d = 2 * kRadius - (position_of(sim.state(), 2) - position_of(sim.state(), 1)).norm();
     if (d > 0) touched = true;
@@ -165,6 +165,8 @@ TEST(ObliqueImpact, WaltonBranchesWithoutRollingResistance) {
   expect_abs(-1.0, b1, 2e-3, "slope of the sticking line, -e_T/e_N");
   expect_abs(1.0, b2, 2e-3, "slope of the sliding line, 1/e_N");
   expect_rel(psi_star, (a2 - a1) / (b1 - b2), 0.01, "transition tan(incidence) where the lines meet");
+  test::note("stick slope " + test::num(b1) + ", slide slope " + test::num(b2) + ", lines meet at psi1 = " +
+             test::num((a2 - a1) / (b1 - b2)) + " (closed form " + test::num(psi_star) + ")");
 }
 
 TEST(ObliqueImpact, RollingResistanceKeepsSlidingBranchExact) {
@@ -209,6 +211,10 @@ TEST(ObliqueImpact, RollingResistanceKeepsSlidingBranchExact) {
         expect_rel(spin_per_vn, w, 1e-3, "spin per approach speed, same on the whole sliding branch" + at);
         const double walton = (o.psi1 - 3.5 * kMu * (1 + o.e_n)) / o.e_n;
         const double shift = o.psi2 - walton;
+        if (o.angle_deg == 80)
+          test::note("mu_r/mu " + test::num(ratio) + ": sliding-branch shift " + test::num(shift) + " (bound " +
+                     test::num(1.25 * mu_r * (1 + o.e_n) / o.e_n) + "), psi2/psi1 at 2 deg " +
+                     test::num(run[0].psi2 / run[0].psi1));
         EXPECT_GT(shift, previous_shift[k] + 1e-3) << "more rolling resistance must shift the recoil more" << at;
         EXPECT_LE(shift, 1.25 * mu_r * (1 + o.e_n) / o.e_n + 1e-3) << "shift above the rolling-torque bound" << at;
         previous_shift[k] = shift;
@@ -248,6 +254,8 @@ TEST(ObliqueImpact, DampedImpactNormalRestitutionAndCoulombBound) {
     if (o.angle_deg == 80) {
       const double deficit = 1 - std::abs(o.j_t) / (kMu * o.j_n);
       const double estimate = 2 * kMu * ndamp * ndamp / ((1 + o.e_n) * (shear_k * o.psi1 - kMu));
+      test::note("damped 80 deg: e_N " + test::num(o.e_n) + " (closed form " + test::num(e_ref) + "), deficit " +
+                 test::num(deficit) + " vs estimate " + test::num(estimate));
       EXPECT_GT(deficit, 0.6 * estimate) << at;
       EXPECT_LT(deficit, 1.25 * estimate) << at;
     }

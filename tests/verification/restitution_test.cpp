@@ -65,7 +65,7 @@ Impact measure_impact(Simulation& sim) {
   auto overlap = [&] { return 2 * kRadius - (position_of(sim.state(), 2) - position_of(sim.state(), 1)).norm(); };
   double prev_overlap = overlap(), prev_v = velocity_of(sim.state(), 2).z();
   double t_in = -1.0;
-  for (long n = 0; n < 5'000'000; ++n) {
+  for (long n = 0; n < 100'000; ++n) {  // 30x the longest contact here
     sim.step();
     const double d = overlap(), v = velocity_of(sim.state(), 2).z();
     const double t_end = sim.state().time_s, t_start = t_end - out.dt_s;
@@ -80,7 +80,7 @@ Impact measure_impact(Simulation& sim) {
     }
     prev_overlap = d, prev_v = v;
   }
-  ADD_FAILURE() << "the spheres did not separate within 5e6 steps";
+  ADD_FAILURE() << "the spheres did not separate within 1e5 steps";
   return out;
 }
 
@@ -89,7 +89,7 @@ Impact measure_impact(Simulation& sim) {
 /// forms (Eqns 2.4.4.4, 2.4.5.2 and the clamped form) describe the free
 /// damped oscillator, and gravity adds m g to the contact force for the
 /// ~1.3 ms of contact, a perturbation of relative size g / (omega e v) that
-/// reaches 60% of e at NDAMP 0.9 without the clamp (e = 0.0015 there). The
+/// reaches 57% of e at NDAMP 0.9 without the clamp (e = 0.0015 there). The
 /// gravity case is BallDropFromRestMatchesReport.
 Impact head_on(double ndamp, bool clamp, double time_step_factor) {
   Scene scene;
@@ -131,6 +131,7 @@ TEST(Restitution, UnclampedMatchesEqn2452) {
     // jumps moves the effective damping ratio by at most ~NDAMP^2 omega dt.
     // Measured: |delta NDAMP| <= 0.0018 (at 0.9), band omega dt = 0.0044.
     const double e_ref = contact::restitution_from_ndamp(ndamp);
+    test::note("unclamped" + at + ": e " + test::num(im.restitution) + " vs " + test::num(e_ref));
     EXPECT_GT(im.restitution, 0.0) << at;
     if (im.restitution <= 0.0 || im.restitution >= 1.0) continue;
     expect_abs(ndamp, contact::ndamp_from_restitution(im.restitution), im.omega_dt,
@@ -151,6 +152,7 @@ TEST(Restitution, ClampedMatchesClosedForm) {
     const Impact im = head_on(ndamp, /*clamp=*/true, kFineFactor);
     const std::string at = " at NDAMP " + std::to_string(ndamp);
     const double e_ref = contact::clamped_restitution_from_ndamp(ndamp);
+    test::note("clamped" + at + ": e " + test::num(im.restitution) + " vs " + test::num(e_ref));
     // With the clamp the force vanishes continuously at separation; the only
     // O(omega dt) error left is the entry jump of the dashpot. Measured
     // relative error: 0.15 f = 0.33 omega dt for all NDAMP; band: omega dt.
@@ -201,6 +203,8 @@ TEST(Restitution, ContactDurationMatchesEqn2444) {
     // at 0.9 against 2.1e-2, 8e-7 at 0 against 2e-5).
     const double tol = im.omega_dt * (im.omega_dt + ndamp + std::pow(ndamp, 3) / (1 - ndamp * ndamp));
     expect_rel(contact::contact_duration_s(k_n, m_eff, ndamp), im.duration_s, tol, "unclamped duration" + at);
+    test::note("duration" + at + ": unclamped " + test::num(im.duration_s) + " vs " +
+               test::num(contact::contact_duration_s(k_n, m_eff, ndamp)));
     // Clamped (the default law): shorter, as the spheres part when the force
     // reaches zero instead of being pulled back by the dashpot.
     const Impact ic = head_on(ndamp, true, kFineFactor);
@@ -242,10 +246,11 @@ TEST(Restitution, BallDropFromRestMatchesReport) {
     fine_model.time_step_factor = kFineFactor;
     Simulation contact_sim(fine_model, fall.state());
     const Impact im = measure_impact(contact_sim);
-    // 3. The rebound flight: apex of the upper sphere.
+    if (im.restitution <= 0) continue;  // no separation: already reported
+    // 3. The rebound flight: apex of the upper sphere (a 1.1 m flight takes 0.5 s).
     Simulation flight(scene.model, contact_sim.state());
     double apex = position_of(flight.state(), 2).z();
-    while (velocity_of(flight.state(), 2).z() > 0) {
+    while (velocity_of(flight.state(), 2).z() > 0 && flight.state().time_s < 5.0) {
       flight.step();
       apex = std::max(apex, position_of(flight.state(), 2).z());
     }
@@ -261,6 +266,8 @@ TEST(Restitution, BallDropFromRestMatchesReport) {
     const double e_ref = contact::clamped_restitution_from_ndamp(ndamp);
     const double t_max = contact::contact_duration_s(pair_stiffness(), sphere_mass(), ndamp);
     const double tol = im.omega_dt + kGravity * t_max / (e_ref * impact_speed());
+    test::note("ball drop" + at + ": e " + test::num(im.restitution) + " vs " + test::num(e_ref) + ", h1/h0 " +
+               test::num((apex - 2 * kRadius) / kFallHeight));
     expect_rel(e_ref, im.restitution, tol, "ball-drop velocity restitution" + at);
     // The report's e_N = h1/h0 (Eqn 2.4.5.1) is the square of the velocity
     // restitution: flight under constant gravity is integrated exactly, the apex
@@ -311,7 +318,7 @@ TEST(Restitution, TangentialRestitutionOfStickingImpactMatchesEqn24113) {
     const Vec3 before = contact_point_velocity();
     ASSERT_NEAR(u0, before.norm(), 1e-12);
     bool touched = false;
-    for (long n = 0; n < 1'000'000; ++n) {
+    for (long n = 0; n < 100'000; ++n) {
       sim.step();
       const double d = 2 * kRadius - (position_of(sim.state(), 2) - position_of(sim.state(), 1)).norm();
       if (d > 0) touched = true;
@@ -325,6 +332,8 @@ TEST(Restitution, TangentialRestitutionOfStickingImpactMatchesEqn24113) {
     // (<= 2.2e-3 here); band: twice that.
     const double omega_n = std::sqrt(pair_stiffness() / (0.5 * sphere_mass()));
     const double tol = 2 * std::sqrt(3.5 * shear_k) * omega_n * sim.dt_s();
+    test::note("e_T at ShearK " + test::num(shear_k) + ": " + test::num(e_t) + " vs " +
+               test::num(contact::tangential_restitution(shear_k)) + " (band " + test::num(tol) + ")");
     expect_abs(contact::tangential_restitution(shear_k), e_t, tol,
                "e_T at ShearK " + std::to_string(shear_k));
     // And the contact point stays on its line (no sideways slip).
