@@ -32,9 +32,10 @@ struct Features {
 
 /// Default fraction of the Cundall critical step (Eqn 2.4.1.4). Velocity
 /// Verlet with a velocity-dependent dashpot is first-order accurate in the
-/// dissipation: a head-on impact with the clamped dashpot loses too little
-/// energy by about 2% (NDAMP 0.3) to 3% (NDAMP 0.7) of e_N at 0.2, against
-/// 6–8% at 0.5 and 14–25% at 1.0 (BENCHMARKS.md, "time step against error").
+/// dissipation: a sphere hitting a fixed sphere with the clamped dashpot
+/// rebounds with e_N too high by about 2% (NDAMP 0.3) to 3% (NDAMP 0.7) at
+/// 0.2, against 6–8% at 0.5 and 14–25% at 1.0 (`soilunit bench impact`,
+/// BENCHMARKS.md); two free spheres (m_eff = m/2) see about twice that.
 /// 0.2 keeps that error within the report's own scatter; quasi-static tests may
 /// choose a larger factor after the speed-against-error study.
 inline constexpr double kDefaultTimeStepFactor = 0.2;

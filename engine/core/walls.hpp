@@ -2,10 +2,13 @@
 // outside), each with prescribed motion, an optional servo, and a readout of
 // the force and torque the particles exert on it.
 //
-// A wall contact uses the same contact law as a sphere pair, with the wall
-// standing in as an "image sphere" of the particle's own radius and the wall
-// species' material (so k_N of a wall contact equals that of two equal
-// spheres, as in the peers' bench scene) and infinite mass (m_eff = m).
+// A wall contact uses the same contact law as a sphere pair. Geometrically the
+// wall is flat and infinitely heavy: m_eff = m, the contact point lies on the
+// wall surface, and R_eff = R for rolling resistance and the Hertz law. The
+// linear normal stiffness of Eqn 2.4.1.1, which has no flat-wall limit in the
+// report, follows the "image sphere" convention: k_N is that of the particle
+// and a sphere of its own radius made of the wall species (for one material,
+// K R / 2, the same k_N as a pair, as in the peers' bench scene).
 #pragma once
 
 #include <cstdint>

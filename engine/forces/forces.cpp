@@ -264,8 +264,10 @@ PairForceFn pick_pair_forces(const Features& f, bool affine) {
                    : pick_capillary<false>(f.capillary, f.hertz, affine);
 }
 
-/// One wall contact; the wall plays sphere i (an image sphere of the
-/// particle's radius, infinite mass), the particle plays j.
+/// One wall contact; the wall plays sphere i, the particle plays j. The wall
+/// is flat and infinitely heavy: contact point on its surface (arm R - delta),
+/// R_eff = R for rolling and Hertz. Only the linear k_N follows the image-sphere
+/// convention of walls.hpp.
 bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
   WallContacts& wc = s.wall_contacts;
   const ParticleArrays& p = s.particles;
@@ -282,7 +284,7 @@ bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
   }
   const Vec3 n = g.normal;
   const double delta = -g.gap_m;
-  const double arm = radius - 0.5 * delta;
+  const double arm = radius - delta;
   const PairConstants& c = model.pair_table[spec.species * model.species.size() + p.species[q]];
   const double wall_bulk_radius = model.species[spec.species].bulk_modulus_Pa() * radius;
   const double m_eff = 1.0 / p.inv_mass_1_kg[q];
@@ -296,7 +298,7 @@ bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
 
   double f_n, k_t;
   if (model.features.hertz) {
-    const contact::HertzStiffness hm = contact::hertz_mindlin(c.hertz_E_star_Pa, c.hertz_G_star_Pa, 0.5 * radius, delta);
+    const contact::HertzStiffness hm = contact::hertz_mindlin(c.hertz_E_star_Pa, c.hertz_G_star_Pa, radius, delta);
     f_n = hm.force_N - contact::dashpot(c.two_ndamp, m_eff, hm.normal_tangent_N_m) * vn;
     if (model.law.clamp_normal_force && f_n < 0.0) f_n = 0.0;
     k_t = hm.tangential_N_m;
@@ -323,7 +325,7 @@ bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
     double ax = wc.roll_x[k], ay = wc.roll_y[k], az = wc.roll_z[k];
     contact::rotate_into_plane(ax, ay, az, n.x(), n.y(), n.z());
     ax += w_roll.x() * dt, ay += w_roll.y() * dt, az += w_roll.z() * dt;
-    const double r_eff = 0.5 * radius;
+    const double r_eff = radius;  // R R_wall / (R + R_wall) as R_wall -> infinity
     double mx, my, mz;
     contact::rolling_torque(k_t, r_eff, c.mu_rolling * f_n * r_eff, ax, ay, az, mx, my, mz);
     wc.roll_x[k] = ax, wc.roll_y[k] = ay, wc.roll_z[k] = az;

@@ -2,22 +2,22 @@
 // Eqns 2.1.7.3-2.1.7.5; MODEL.md §2 "Rolling resistance").
 //
 // Model under test: the rolling torque opposes the relative spin, is elastic
-// with stiffness k_T R_eff^2 and capped at M_R = mu_r F_N R_eff. A wall acts as
-// an image sphere of the particle's own radius (engine/core/walls.hpp), so for
-// a wall contact R_eff = R R/(R + R) = R/2: the cap is M_R = mu_r F_N R / 2.
+// with stiffness k_T R_eff^2 and capped at M_R = mu_r F_N R_eff. A wall is flat
+// (engine/core/walls.hpp): R_eff = R R_wall/(R + R_wall) -> R, so the cap is
+// M_R = mu_r F_N R.
 //
 // Closed forms for a solid sphere (m, R, I = 2/5 m R^2) rolling without slip
 // on a horizontal plane under a constant resisting torque M (friction f at the
 // contact, a = R alpha):
 //   m a = f,  I alpha = -R f - M  ->  a = -M / (m R (1 + 2/5)) = -5 M / (7 m R).
-// With M = mu_r m g R/2: a = -(5/14) mu_r g, and from v0 the sphere stops after
-//   d = v0^2 / (2|a|) = 7 v0^2 / (5 mu_r g)
+// With M = mu_r m g R: a = -(5/7) mu_r g, and from v0 the sphere stops after
+//   d = v0^2 / (2|a|) = 7 v0^2 / (10 mu_r g)
 // (energy check: 7/10 m v0^2 = M d / R). On an incline alpha (gravity tilted,
 // the plane's normal is +z), static equilibrium needs f = m g sin(alpha) and
-// R f <= M_R = mu_r m g cos(alpha) R/2, so the sphere stays put iff
-//   tan(alpha) < mu_r R_eff / R = mu_r / 2
+// R f <= M_R = mu_r m g cos(alpha) R, so the sphere stays put iff
+//   tan(alpha) < mu_r R_eff / R = mu_r
 // (and tan(alpha) < mu for no sliding); above, it rolls with
-//   a = (5/7) g cos(alpha) (tan(alpha) - mu_r / 2).
+//   a = (5/7) g cos(alpha) (tan(alpha) - mu_r).
 //
 // Elastic phase: the rolling spring reaches its cap after a rotation
 // mu_r F_N / (k_T R_eff) = 1.8e-5 rad here, i.e. 4e-8 m of rolling, and the
@@ -83,7 +83,7 @@ TEST(RollingResistance, RollingSphereStopsWithinAnalyticalDistance) {
     Scene scene = sphere_on_plane(Vec3(0, 0, -kGravity), Vec3(v0, 0, 0), Vec3(0, v0 / kRadius, 0));
     Simulation sim(scene.model, scene.state);
     const double x0 = position_of(sim.state(), 1).x();
-    const double distance = 7 * v0 * v0 / (5 * kMuRolling * kGravity);
+    const double distance = 7 * v0 * v0 / (10 * kMuRolling * kGravity);
     const double t_stop = 2 * distance / v0;
     double x_stop = 0;
     bool stopped = false;
@@ -95,7 +95,7 @@ TEST(RollingResistance, RollingSphereStopsWithinAnalyticalDistance) {
       if (!stopped && v.x() <= 0) {
         stopped = true;
         x_stop = position_of(sim.state(), 1).x();
-        // Stopping time of a constant deceleration (5/14) mu_r g.
+        // Stopping time of a constant deceleration (5/7) mu_r g.
         expect_rel(t_stop, sim.state().time_s, 1e-3, "stopping time" + at);
       }
     }
@@ -103,16 +103,15 @@ TEST(RollingResistance, RollingSphereStopsWithinAnalyticalDistance) {
     test::note("stopping distance" + at + ": " + test::num(x_stop - x0) + " m, closed form " + test::num(distance));
     // Tolerance 1e-3: the elastic phases above shift the stop by ~1e-7 m of
     // 4e-3..6e-2 m, the stop is resolved to v dt ~ 0 (v -> 0 there), and the
-    // lever arm R - delta/2 differs from R by 1e-5. A wall with R_eff = R
-    // would halve the distance, R_eff = R/4 double it.
-    expect_rel(distance, x_stop - x0, 1e-3, "stopping distance 7 v0^2/(5 mu_r g)" + at);
-    // It rolled (no gross slip) all the way: friction needed 5/14 mu_r m g << mu m g.
+    // lever arm R - delta differs from R by 2e-5. A wall with R_eff = R/2
+    // (an image sphere) would double the distance.
+    expect_rel(distance, x_stop - x0, 1e-3, "stopping distance 7 v0^2/(10 mu_r g)" + at);
+    // It rolled (no gross slip) all the way: friction needed 2/7 mu_r m g << mu m g.
     // The only slip is the start-up response of the tangential spring to the
     // rolling torque switched on at t = 0: the contact point accelerates at
-    // R M_R / I = (5/4) mu_r g for ~1/omega_T; band twice that (1.96e-4 m/s,
-    // measured 5.2e-5 m/s).
+    // R M_R / I = (5/2) mu_r g for ~1/omega_T; band twice that (3.9e-4 m/s).
     const double omega_t = std::sqrt(test::like_pair_stiffness(Species{}, kRadius) / mass());  // = sqrt(7/2 k_T/m)
-    EXPECT_LT(max_slip * v0, 2 * 1.25 * kMuRolling * kGravity / omega_t) << at;
+    EXPECT_LT(max_slip * v0, 2 * 2.5 * kMuRolling * kGravity / omega_t) << at;
     // And it stays stopped: one more t_stop later it has moved < 1e-6 m.
     EXPECT_NEAR(x_stop, position_of(sim.state(), 1).x(), 1e-6) << at;
   }
@@ -145,7 +144,7 @@ InclineRun incline(double tan_alpha, double t1, double t2) {
 
 TEST(RollingResistance, InclineHoldsBelowThresholdAndRollsAbove) {
   test::use_one_thread();
-  const double tan_threshold = kMuRolling / 2;  // mu_r R_eff / R with R_eff = R/2 (2.86 deg)
+  const double tan_threshold = kMuRolling;  // mu_r R_eff / R with R_eff = R (5.71 deg)
   // Below: 0.8 of the threshold. The springs load from zero at release, so the
   // rolling torque overshoots its static value 0.8 M_R dynamically and creeps
   // plastically once, by ~ the elastic rotation: 1e-7 m (measured 1.2e-7 m).
@@ -157,7 +156,7 @@ TEST(RollingResistance, InclineHoldsBelowThresholdAndRollsAbove) {
     EXPECT_LT(std::abs(r.x2 - r.x1), 1e-7) << "and must not creep";
     EXPECT_LT(std::abs(r.v2), 1e-5);
   }
-  // Above: 1.2x and 2x. Uniform acceleration a = (5/7) g cos(alpha)(tan(alpha) - mu_r/2),
+  // Above: 1.2x and 2x. Uniform acceleration a = (5/7) g cos(alpha)(tan(alpha) - mu_r),
   // measured between t1 = 0.05 s (the start-up transient has decayed by a
   // factor e^-180 under TDAMP 0.3) and t2 = 0.3 s, so that the transient's
   // velocity offset cancels. What is left: the lever arm R - delta/2 (1e-5
