@@ -40,7 +40,7 @@ peer() {  # tag logfile command...  (the peers' inputs write their own log file)
   local tag=$1 log=$2; shift 2
   taskset -c 0 "$@" > "peer_${tag}.out" 2>&1
   local loop
-  loop=$(cat "peer_${tag}.out" "$log" 2>/dev/null | grep -E "^Loop time of" | tail -1 | awk '{print $4}')
+  loop=$(cat "peer_${tag}.out" "$log" 2>/dev/null | grep -E "^Loop time of .* for ${timed} steps" | tail -1 | awk '{print $4}')
   python3 -c "print('$tag\t1\t%.4g\t%.2f\t' % ($n*$timed/$loop, $loop))" >> "$results"
 }
 

@@ -24,6 +24,7 @@ struct BedBenchArgs {
   int threads = 0;
   double mu_rolling = 0.0;
   std::uint64_t seed = 12345;
+  bool clamp = false;
 };
 
 void run_bed_bench(const BedBenchArgs& args) {
@@ -32,6 +33,7 @@ void run_bed_bench(const BedBenchArgs& args) {
   options.particles = args.particles;
   options.mu_rolling = args.mu_rolling;
   options.seed = args.seed;
+  options.clamp_normal_force = args.clamp;
   BedScene scene = make_bed_scene(options);
   using clock = std::chrono::steady_clock;
   Simulation sim(std::move(scene.model), std::move(scene.state));
@@ -50,6 +52,7 @@ void run_bed_bench(const BedBenchArgs& args) {
       {"particles", args.particles},
       {"threads", omp_get_max_threads()},
       {"mu_rolling", args.mu_rolling},
+      {"clamp_normal_force", args.clamp},
       {"dt_s", sim.dt_s()},
       {"settle_steps", args.settle_steps},
       {"settle_seconds", settle_s},
@@ -138,6 +141,7 @@ void register_bench_command(CLI::App& app) {
   bed->add_option("--rolling", args->mu_rolling, "rolling friction coefficient mu_r (0: off)")
       ->check(CLI::Range(0.0, 10.0));
   bed->add_option("--seed", args->seed, "seed of the lattice jitter and initial velocities");
+  bed->add_flag("--clamp", args->clamp, "clamp the normal force at zero (the peers do not; off by default)");
   bed->callback([args]() { run_bed_bench(*args); });
 
   auto impact = std::make_shared<ImpactBenchArgs>();

@@ -10,11 +10,19 @@
 namespace soilunit {
 namespace {
 
+/// Per-particle data the pair kernel reads, packed per particle for this
+/// stage: position and radius in one 32-byte record, velocities and inverse
+/// mass in one 64-byte record. The particle arrays stay structure-of-arrays
+/// for every other stage; this copy (one pass over N per step) lets a
+/// contact load its partner from two cache lines instead of eleven.
+inline constexpr int kPosStride = 4;  // x, y, z [m], radius [m]
+inline constexpr int kVelStride = 8;  // vx, vy, vz [m/s], wx, wy, wz [rad/s], 1/m [1/kg], unused
+
 /// Raw views of everything the pair kernel reads, so the hot loop does no
 /// container indirection.
 struct PairView {
-  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
-  const double *radius, *inv_mass, *bulk_radius;
+  const double* __restrict pos;
+  const double* __restrict vel;
   const std::uint16_t* species;
   std::size_t species_count;
   const PairConstants* table;
@@ -38,12 +46,16 @@ struct PairColumns {
   double* __restrict roll_y;
   double* __restrict roll_z;
   std::uint8_t* __restrict bridge;
+  const double* __restrict stiffness;
+  const double* __restrict normal_damping;
+  const double* __restrict tangential_damping;
 };
 
 PairColumns columns_of(PairContacts& pc) {
   return {pc.i.data(),       pc.j.data(),       pc.image.data(),  pc.touching.data(),
           pc.shear_x.data(), pc.shear_y.data(), pc.shear_z.data(), pc.roll_x.data(),
-          pc.roll_y.data(),  pc.roll_z.data(),  pc.bridge.data()};
+          pc.roll_y.data(),  pc.roll_z.data(),  pc.bridge.data(),  pc.stiffness_N_m.data(),
+          pc.normal_damping_Ns_m.data(), pc.tangential_damping_Ns_m.data()};
 }
 
 /// Result of one contact: force on j, torques on i and j.
@@ -59,14 +71,14 @@ template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
 inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::size_t k, PairResult& out) {
   const Index i = pc.i[k], j = pc.j[k];
   const Vec3& sh = v.shift[pc.image[k]];
-  const double dx = v.x[j] - v.x[i] + sh.x();
-  const double dy = v.y[j] - v.y[i] + sh.y();
-  const double dz = v.z[j] - v.z[i] + sh.z();
+  const double dx = v.pos[kPosStride * j + 0] - v.pos[kPosStride * i + 0] + sh.x();
+  const double dy = v.pos[kPosStride * j + 1] - v.pos[kPosStride * i + 1] + sh.y();
+  const double dz = v.pos[kPosStride * j + 2] - v.pos[kPosStride * i + 2] + sh.z();
   const double r2 = dx * dx + dy * dy + dz * dz;
-  const double ri = v.radius[i], rj = v.radius[j];
+  const double ri = v.pos[kPosStride * i + 3], rj = v.pos[kPosStride * j + 3];
   const double sum = ri + rj;
   const PairConstants& c = v.table[v.species[i] * v.species_count + v.species[j]];
-  const double inv_mass_sum = v.inv_mass[i] + v.inv_mass[j];
+  const double inv_mass_sum = v.vel[kVelStride * i + 6] + v.vel[kVelStride * j + 6];
 
   if (r2 >= sum * sum || inv_mass_sum == 0.0) {
     // History is already zero unless the pair touched at the last step.
@@ -98,38 +110,37 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
   const double delta = sum - r;
   const double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
 
-  double vrx = v.vx[j] - v.vx[i], vry = v.vy[j] - v.vy[i], vrz = v.vz[j] - v.vz[i];
+  double vrx = v.vel[kVelStride * j + 0] - v.vel[kVelStride * i + 0], vry = v.vel[kVelStride * j + 1] - v.vel[kVelStride * i + 1], vrz = v.vel[kVelStride * j + 2] - v.vel[kVelStride * i + 2];
   if constexpr (Affine) {
     const Vec3 affine = v.velocity_gradient * Vec3(dx, dy, dz);
     vrx += affine.x(), vry += affine.y(), vrz += affine.z();
   }
   // Contact-point velocity of j relative to i: v_rel - (a_i w_i + a_j w_j) x n.
-  const double sx = arm_i * v.wx[i] + arm_j * v.wx[j];
-  const double sy = arm_i * v.wy[i] + arm_j * v.wy[j];
-  const double sz = arm_i * v.wz[i] + arm_j * v.wz[j];
+  const double sx = arm_i * v.vel[kVelStride * i + 3] + arm_j * v.vel[kVelStride * j + 3];
+  const double sy = arm_i * v.vel[kVelStride * i + 4] + arm_j * v.vel[kVelStride * j + 4];
+  const double sz = arm_i * v.vel[kVelStride * i + 5] + arm_j * v.vel[kVelStride * j + 5];
   const double vcx = vrx - (sy * nz - sz * ny);
   const double vcy = vry - (sz * nx - sx * nz);
   const double vcz = vrz - (sx * ny - sy * nx);
   const double vn = vrx * nx + vry * ny + vrz * nz;  // > 0: separating
   const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
 
-  const double m_eff = 1.0 / inv_mass_sum;
   double f_n, k_t, c_t;
   if constexpr (Hertz) {
+    const double m_eff = 1.0 / inv_mass_sum;
     const double r_star = ri * rj / sum;
     const contact::HertzStiffness hm = contact::hertz_mindlin(c.hertz_E_star_Pa, c.hertz_G_star_Pa, r_star, delta);
     const double c_n = contact::dashpot(c.two_ndamp, m_eff, hm.normal_tangent_N_m);
     f_n = hm.force_N - c_n * vn;
     if (v.clamp && f_n < 0.0) f_n = 0.0;
     k_t = hm.tangential_N_m;
+    c_t = c.two_tdamp > 0.0 ? contact::dashpot(c.two_tdamp, m_eff, k_t) : 0.0;
   } else {
-    const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m, v.bulk_radius[i],
-                                                        v.bulk_radius[j]);
-    const double c_n = contact::dashpot(c.two_ndamp, m_eff, k_n);
-    f_n = contact::normal_force(k_n, c_n, delta, -vn, v.clamp);
+    const double k_n = pc.stiffness[k];
+    f_n = contact::normal_force(k_n, pc.normal_damping[k], delta, -vn, v.clamp);
     k_t = c.shear_k * k_n;
+    c_t = pc.tangential_damping[k];
   }
-  c_t = c.two_tdamp > 0.0 ? contact::dashpot(c.two_tdamp, m_eff, k_t) : 0.0;
 
   double shx = pc.shear_x[k], shy = pc.shear_y[k], shz = pc.shear_z[k];
   contact::rotate_into_plane(shx, shy, shz, nx, ny, nz);
@@ -155,7 +166,7 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
 
   if constexpr (Rolling) {
     if (c.mu_rolling > 0.0) {
-      double wrx = v.wx[i] - v.wx[j], wry = v.wy[i] - v.wy[j], wrz = v.wz[i] - v.wz[j];
+      double wrx = v.vel[kVelStride * i + 3] - v.vel[kVelStride * j + 3], wry = v.vel[kVelStride * i + 4] - v.vel[kVelStride * j + 4], wrz = v.vel[kVelStride * i + 5] - v.vel[kVelStride * j + 5];
       const double wn = wrx * nx + wry * ny + wrz * nz;
       wrx -= wn * nx, wry -= wn * ny, wrz -= wn * nz;  // twisting is not resisted
       double ax = pc.roll_x[k], ay = pc.roll_y[k], az = pc.roll_z[k];
@@ -172,12 +183,26 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
   return kTouching;
 }
 
+/// Packs the kernel's per-particle inputs (see kPosStride) into scratch
+/// buffers owned by the calling thread.
 PairView make_view(const SimModel& model, const SimState& s, double dt) {
   const ParticleArrays& p = s.particles;
-  PairView v{p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(), p.vz.data(), p.wx.data(), p.wy.data(),
-             p.wz.data(), p.radius_m.data(), p.inv_mass_1_kg.data(), p.bulk_radius_N_m.data(), p.species.data(),
-             model.species.size(), model.pair_table.data(), {}, s.domain.velocity_gradient_1_s,
-             model.law.clamp_normal_force, dt};
+  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
+  thread_local std::vector<double> pos, vel;
+  pos.resize(std::size_t(n) * kPosStride);
+  vel.resize(std::size_t(n) * kVelStride);
+  double* __restrict pp = pos.data();
+  double* __restrict vv = vel.data();
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    pp[kPosStride * i + 0] = p.x[i], pp[kPosStride * i + 1] = p.y[i], pp[kPosStride * i + 2] = p.z[i];
+    pp[kPosStride * i + 3] = p.radius_m[i];
+    vv[kVelStride * i + 0] = p.vx[i], vv[kVelStride * i + 1] = p.vy[i], vv[kVelStride * i + 2] = p.vz[i];
+    vv[kVelStride * i + 3] = p.wx[i], vv[kVelStride * i + 4] = p.wy[i], vv[kVelStride * i + 5] = p.wz[i];
+    vv[kVelStride * i + 6] = p.inv_mass_1_kg[i], vv[kVelStride * i + 7] = 0.0;
+  }
+  PairView v{pp, vv, p.species.data(), model.species.size(), model.pair_table.data(), {},
+             s.domain.velocity_gradient_1_s, model.law.clamp_normal_force, dt};
   for (int a = -1; a <= 1; ++a)
     for (int b = -1; b <= 1; ++b)
       for (int c = -1; c <= 1; ++c) v.shift[(a + 1) * 9 + (b + 1) * 3 + (c + 1)] = s.domain.cell_m * Vec3(a, b, c);
@@ -195,9 +220,9 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   // ascending pair order; several threads store them per pair and each
   // particle gathers its own, in the same order.
   const bool direct = omp_get_max_threads() == 1 || n < kMinParallelItems;
-  thread_local std::vector<double> jx, jy, jz, jtx, jty, jtz;
-  if (direct)
-    for (auto* column : {&jx, &jy, &jz, &jtx, &jty, &jtz}) column->assign(std::size_t(n), 0.0);
+  thread_local std::vector<double> j_sums;  // per particle: fx, fy, fz, tx, ty, tz, 2 unused (one cache line)
+  if (direct) j_sums.assign(std::size_t(n) * 8, 0.0);
+  double* __restrict js = j_sums.data();
   const std::uint32_t* __restrict owner_offsets = pc.owner_offsets.data();
   double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
   double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
@@ -214,9 +239,9 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
         sfx -= r.fx, sfy -= r.fy, sfz -= r.fz;
         stx += r.tix, sty += r.tiy, stz += r.tiz;
         if (direct) {
-          const Index j = cols.j[k];
-          jx[j] += r.fx, jy[j] += r.fy, jz[j] += r.fz;
-          jtx[j] += r.tjx, jty[j] += r.tjy, jtz[j] += r.tjz;
+          double* sj = js + 8 * std::size_t(cols.j[k]);
+          sj[0] += r.fx, sj[1] += r.fy, sj[2] += r.fz;
+          sj[3] += r.tjx, sj[4] += r.tjy, sj[5] += r.tjz;
         } else {
           pc.force_x[k] = r.fx, pc.force_y[k] = r.fy, pc.force_z[k] = r.fz;
           pc.torque_j_x[k] = r.tjx, pc.torque_j_y[k] = r.tjy, pc.torque_j_z[k] = r.tjz;
@@ -230,7 +255,8 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
     for (std::ptrdiff_t q = 0; q < n; ++q) {
       double gx = 0, gy = 0, gz = 0, gtx = 0, gty = 0, gtz = 0;  // j side, ascending pairs
       if (direct) {
-        gx = jx[q], gy = jy[q], gz = jz[q], gtx = jtx[q], gty = jty[q], gtz = jtz[q];
+        const double* sq = js + 8 * std::size_t(q);
+        gx = sq[0], gy = sq[1], gz = sq[2], gtx = sq[3], gty = sq[4], gtz = sq[5];
       } else {
         for (std::uint32_t e = pc.j_offsets[q]; e < pc.j_offsets[q + 1]; ++e) {
           const std::uint32_t k = pc.j_pairs[e];

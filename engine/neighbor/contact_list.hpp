@@ -31,6 +31,10 @@ struct PairContacts {
   std::vector<double> roll_x, roll_y, roll_z;     ///< rolling angle [rad]; empty without rolling
   std::vector<std::uint8_t> bridge;               ///< 1: capillary bridge alive; empty without capillarity
   std::vector<std::uint8_t> touching;             ///< 1: overlapping at the last force evaluation
+  // Constants of the linear law for this pair, computed once per rebuild (the
+  // radii and masses do not change): k_N [N/m], c_N and c_T [N s/m]. They
+  // save two divisions and one or two square roots per contact per step.
+  std::vector<double> stiffness_N_m, normal_damping_Ns_m, tangential_damping_Ns_m;
   // Per-pair results for the j side: force on j and torque on j.
   std::vector<double> force_x, force_y, force_z;           ///< force on j [N]
   std::vector<double> torque_j_x, torque_j_y, torque_j_z;  ///< torque on j [N m]

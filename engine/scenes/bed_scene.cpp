@@ -31,6 +31,7 @@ BedScene make_bed_scene(const BedSceneOptions& o) {
   c.mu_sliding = 0.5;
   c.mu_rolling = o.mu_rolling;
   m.pair_coefficients = {c};
+  m.law.clamp_normal_force = o.clamp_normal_force;
   m.gravity_m_s2 = Vec3(0, 0, -9.81);
   m.time_step_s = o.time_step_s;
   m.skin_m = 0.5 * radius;  // the peers' 1.25 mm

@@ -12,6 +12,12 @@ struct BedSceneOptions {
   std::size_t particles = 20000;
   double mu_rolling = 0.0;   ///< 0: no rolling resistance (the peers' gran/hooke/history)
   double time_step_s = 1.5e-5;
+  /// The peers' laws (LAMMPS gran/hooke/history, LIGGGHTS hooke/stiffness)
+  /// do not clamp the normal force, so neither does the bench by default:
+  /// same physics, same settled bed (coordination 3.61 in both), fair timing.
+  /// Clamped (soilunit's default elsewhere), the bed settles with ~25% more
+  /// contacts (coordination 4.5) at the same porosity.
+  bool clamp_normal_force = false;
   std::uint64_t seed = 12345;
 };
 
