@@ -61,7 +61,9 @@ inline void rotate_into_plane(double& hx, double& hy, double& hz, double nx, dou
 }
 
 /// Incremental tangential spring with dashpot and Coulomb truncation
-/// (Eqns 2.3.3.6–2.3.3.7, Cundall & Strack): the spring displacement s has
+/// (Eqns 2.3.3.6–2.3.3.7, Cundall & Strack). limit_N >= 0 is mu |F_N|: with
+/// the clamp off, the dashpot can make F_N attractive, and the limit then
+/// follows its magnitude (as LAMMPS does). The spring displacement s has
 /// already been rotated and incremented by v_t dt. Returns the tangential
 /// force on j in (fx, fy, fz); when sliding, s is reset so that the spring
 /// alone would give the truncated force minus the dashpot part.

@@ -146,7 +146,7 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
   contact::rotate_into_plane(shx, shy, shz, nx, ny, nz);
   shx += vtx * v.dt, shy += vty * v.dt, shz += vtz * v.dt;
   double ftx, fty, ftz;
-  contact::tangential_force(k_t, c_t, c.mu * f_n, shx, shy, shz, vtx, vty, vtz, ftx, fty, ftz);
+  contact::tangential_force(k_t, c_t, c.mu * std::abs(f_n), shx, shy, shz, vtx, vty, vtz, ftx, fty, ftz);
   pc.shear_x[k] = shx, pc.shear_y[k] = shy, pc.shear_z[k] = shz;
 
   double f_total_n = f_n;
@@ -174,7 +174,7 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
       ax += wrx * v.dt, ay += wry * v.dt, az += wrz * v.dt;
       const double r_eff = ri * rj / sum;
       double mx, my, mz;
-      contact::rolling_torque(k_t, r_eff, c.mu_rolling * f_n * r_eff, ax, ay, az, mx, my, mz);
+      contact::rolling_torque(k_t, r_eff, c.mu_rolling * std::abs(f_n) * r_eff, ax, ay, az, mx, my, mz);
       pc.roll_x[k] = ax, pc.roll_y[k] = ay, pc.roll_z[k] = az;
       out.tix += mx, out.tiy += my, out.tiz += mz;
       out.tjx -= mx, out.tjy -= my, out.tjz -= mz;
@@ -340,7 +340,7 @@ bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
   contact::rotate_into_plane(shx, shy, shz, n.x(), n.y(), n.z());
   shx += vt.x() * dt, shy += vt.y() * dt, shz += vt.z() * dt;
   Vec3 ft;
-  contact::tangential_force(k_t, c_t, c.mu * f_n, shx, shy, shz, vt.x(), vt.y(), vt.z(), ft.x(), ft.y(), ft.z());
+  contact::tangential_force(k_t, c_t, c.mu * std::abs(f_n), shx, shy, shz, vt.x(), vt.y(), vt.z(), ft.x(), ft.y(), ft.z());
   wc.shear_x[k] = shx, wc.shear_y[k] = shy, wc.shear_z[k] = shz;
 
   const Vec3 force = f_n * n + ft;
@@ -353,7 +353,7 @@ bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
     ax += w_roll.x() * dt, ay += w_roll.y() * dt, az += w_roll.z() * dt;
     const double r_eff = radius;  // R R_wall / (R + R_wall) as R_wall -> infinity
     double mx, my, mz;
-    contact::rolling_torque(k_t, r_eff, c.mu_rolling * f_n * r_eff, ax, ay, az, mx, my, mz);
+    contact::rolling_torque(k_t, r_eff, c.mu_rolling * std::abs(f_n) * r_eff, ax, ay, az, mx, my, mz);
     wc.roll_x[k] = ax, wc.roll_y[k] = ay, wc.roll_z[k] = az;
     torque -= Vec3(mx, my, mz);  // torque on j is minus the torque on i
   }
