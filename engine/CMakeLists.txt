@@ -9,6 +9,7 @@ add_library(soilunit_engine
   contact/relations.cpp
   neighbor/neighbor_list.cpp
   forces/forces.cpp
+  io/json_reader.cpp
   io/scene_config.cpp
   io/output.cpp
   scenes/bed_scene.cpp
