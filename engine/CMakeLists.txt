@@ -12,7 +12,15 @@ add_library(soilunit_engine
   io/json_reader.cpp
   io/scene_config.cpp
   io/output.cpp
+  io/staged_dir.cpp
   scenes/bed_scene.cpp
+  lab/specimen.cpp
+  lab/cell_servo.cpp
+  lab/periodic_tests.cpp
+  lab/macro_properties.cpp
+  lab/lab_config.cpp
+  lab/lab_program.cpp
+  lab/regular_packings.cpp
 )
 target_include_directories(soilunit_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(soilunit_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
@@ -24,5 +32,6 @@ add_executable(soilunit
   app/main.cpp
   app/cmd_run.cpp
   app/cmd_bench.cpp
+  app/cmd_lab.cpp
 )
 target_link_libraries(soilunit PRIVATE soilunit_engine CLI11::CLI11)

@@ -1,7 +1,10 @@
 include(GoogleTest)
 
 # Each test file is its own executable so a crash names the file.
-function(soilunit_test name)
+# soilunit_test(name files...): label "unit", the default suite.
+# soilunit_validation_test(name files...): label "validation", the longer
+# physics validation runs (ctest -L validation; CI runs both).
+function(soilunit_labelled_test label name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE soilunit_engine GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -10,7 +13,13 @@ function(soilunit_test name)
   # Passive waiting: ctest runs two test processes on two cores, and spinning
   # OpenMP threads of one would starve the other.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=passive")
+    PROPERTIES LABELS ${label} ENVIRONMENT "OMP_WAIT_POLICY=passive")
+endfunction()
+function(soilunit_test name)
+  soilunit_labelled_test(unit ${name} ${ARGN})
+endfunction()
+function(soilunit_validation_test name)
+  soilunit_labelled_test(validation ${name} ${ARGN})
 endfunction()
 
 soilunit_test(test_contact_kernels engine/contact_kernels_test.cpp)
@@ -23,3 +32,4 @@ soilunit_test(test_energy verification/energy_conservation_test.cpp)
 soilunit_test(test_capillary verification/capillary_test.cpp)
 soilunit_test(test_rolling verification/rolling_resistance_test.cpp)
 soilunit_test(test_friction_direction verification/friction_direction_test.cpp)
+soilunit_validation_test(test_regular_packings lab/regular_packings_test.cpp)

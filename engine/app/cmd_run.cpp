@@ -25,6 +25,7 @@
 #include "core/measure.hpp"
 #include "io/output.hpp"
 #include "io/scene_config.hpp"
+#include "io/staged_dir.hpp"
 
 namespace soilunit {
 namespace {
@@ -45,54 +46,6 @@ bool is_run_output(const std::string& name) {
   return name == kSeriesFile || name == kSummaryFile ||
          (name.rfind(kSnapshotPrefix, 0) == 0 && fs::path(name).extension() == ".vtk");
 }
-
-/// A run's output folder with all-or-nothing semantics (see the file comment).
-class StagedOutputDir {
- public:
-  explicit StagedOutputDir(fs::path dir) : dir_(std::move(dir)) {
-    std::error_code error;
-    created_dir_ = !fs::exists(dir_);
-    fs::create_directories(dir_, error);
-    if (error) throw OutputError("cannot create the output folder " + dir_.string() + ": " + error.message());
-    staging_ = dir_ / (".partial-" + std::to_string(::getpid()));
-    fs::remove_all(staging_, error);  // left over by a killed run with the same pid
-    fs::create_directory(staging_, error);
-    if (error) throw OutputError("cannot create " + staging_.string() + ": " + error.message());
-  }
-  ~StagedOutputDir() {
-    if (committed_) return;
-    std::error_code ignored;  // cleaning up after a failure; the original error is what matters
-    fs::remove_all(staging_, ignored);
-    if (created_dir_ && fs::is_empty(dir_, ignored)) fs::remove(dir_, ignored);
-  }
-  StagedOutputDir(const StagedOutputDir&) = delete;
-  StagedOutputDir& operator=(const StagedOutputDir&) = delete;
-
-  fs::path file(const std::string& name) const { return staging_ / name; }
-
-  /// Replaces the outputs of any earlier run in the folder with this run's files.
-  void commit() {
-    std::error_code error;
-    // Stale snapshots of a longer earlier run would otherwise mix with ours.
-    std::vector<fs::path> stale;
-    for (const auto& entry : fs::directory_iterator(dir_))
-      if (entry.is_regular_file() && is_run_output(entry.path().filename().string())) stale.push_back(entry.path());
-    for (const fs::path& p : stale) fs::remove(p, error);
-    for (const auto& entry : fs::directory_iterator(staging_)) {
-      fs::rename(entry.path(), dir_ / entry.path().filename(), error);
-      if (error) throw OutputError("cannot move " + entry.path().string() + " into " + dir_.string() + ": " +
-                                   error.message());
-    }
-    fs::remove(staging_, error);
-    committed_ = true;
-  }
-
- private:
-  fs::path dir_;
-  fs::path staging_;
-  bool created_dir_ = false;
-  bool committed_ = false;
-};
 
 /// particles_000120.vtk; one width for the whole run so the files sort and
 /// ParaView opens them as one series.
@@ -125,7 +78,7 @@ void run_scene(const RunArgs& args) {
   const SimModel& model = sim.model();
   const std::uint64_t steps = run.steps_for(sim.dt_s());
 
-  StagedOutputDir out(args.out_dir);
+  StagedOutputDir out(args.out_dir, is_run_output);
   std::optional<SeriesCsvWriter> csv;
   if (output.csv) {
     csv.emplace(out.file(kSeriesFile), model);

@@ -21,5 +21,7 @@ inline constexpr int kExitOutputError = 4;      ///< a result file could not be 
 void register_run_command(CLI::App& app);
 /// `soilunit bench ...` (cmd_bench.cpp).
 void register_bench_command(CLI::App& app);
+/// `soilunit pack ...` and `soilunit triaxial ...` (cmd_lab.cpp).
+void register_lab_commands(CLI::App& app);
 
 }  // namespace soilunit

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   soilunit::register_run_command(app);
   soilunit::register_bench_command(app);
+  soilunit::register_lab_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

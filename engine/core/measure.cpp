@@ -1,6 +1,9 @@
 #include "core/measure.hpp"
 
 #include <cmath>
+#include <stdexcept>
+
+#include <array>
 
 #include "contact/kernels.hpp"
 
@@ -83,6 +86,100 @@ std::vector<int> contacts_per_particle(const SimState& s) {
   for (std::size_t k = 0; k < s.wall_contacts.size(); ++k)
     if (s.wall_contacts.touching[k]) ++count[s.wall_contacts.particle[k]];
   return count;
+}
+
+double mechanical_coordination_number(const SimState& s) {
+  // Removing a rattler can make a neighbour a rattler: iterate to a fixed point.
+  const std::size_t n = s.particles.size();
+  std::vector<int> count(n, 0);
+  std::vector<std::uint8_t> active(s.pairs.size(), 0);
+  for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+    if (s.pairs.touching[k] != 1) continue;
+    active[k] = 1;
+    ++count[s.pairs.i[k]], ++count[s.pairs.j[k]];
+  }
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+      if (!active[k]) continue;
+      const Index i = s.pairs.i[k], j = s.pairs.j[k];
+      if (count[i] < 2 || count[j] < 2) {
+        active[k] = 0, --count[i], --count[j], changed = true;
+      }
+    }
+  }
+  std::size_t contacts = 0, members = 0;
+  for (std::size_t k = 0; k < active.size(); ++k) contacts += active[k];
+  for (std::size_t i = 0; i < n; ++i) members += count[i] >= 2;
+  return members ? 2.0 * double(contacts) / double(members) : 0.0;
+}
+
+StressReport average_stress(const SimState& s, double volume_m3) {
+  if (!s.record_pair_forces) throw std::logic_error("average_stress needs SimState::record_pair_forces");
+  const ParticleArrays& p = s.particles;
+  const PairContacts& pc = s.pairs;
+  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
+  // Per owner: 6 stress sums, 3 stiffness sums, |f| sum, count.
+  constexpr int kStride = 11;
+  thread_local std::vector<double> sums;
+  sums.assign(std::size_t(n) * kStride, 0.0);
+  std::array<Vec3, 27> shift;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c) shift[(a + 1) * 9 + (b + 1) * 3 + (c + 1)] = s.domain.cell_m * Vec3(a, b, c);
+  double* out = sums.data();
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    double* o = out + kStride * i;
+    for (std::uint32_t k = pc.owner_offsets[i]; k < pc.owner_offsets[i + 1]; ++k) {
+      if (pc.touching[k] == 0) continue;
+      const Index j = pc.j[k];
+      const Vec3 l = p.position(j) - p.position(Index(i)) + shift[pc.image[k]];
+      const Vec3 f(pc.force_x[k], pc.force_y[k], pc.force_z[k]);
+      o[0] += f.x() * l.x(), o[1] += f.y() * l.y(), o[2] += f.z() * l.z();
+      o[3] += 0.5 * (f.x() * l.y() + f.y() * l.x());
+      o[4] += 0.5 * (f.x() * l.z() + f.z() * l.x());
+      o[5] += 0.5 * (f.y() * l.z() + f.z() * l.y());
+      if (pc.touching[k] == 1) {
+        const double k_n = pc.stiffness_N_m.empty() ? 0.0 : pc.stiffness_N_m[k];
+        const double k_over_l2 = k_n / l.squaredNorm();
+        const double lx2 = l.x() * l.x(), ly2 = l.y() * l.y(), lz2 = l.z() * l.z();
+        o[6] += k_over_l2 * lx2 * lx2;
+        o[7] += k_over_l2 * ly2 * ly2;
+        o[8] += k_over_l2 * lz2 * lz2;
+        o[9] += f.norm();
+        o[10] += 1.0;
+      }
+    }
+    // Kinetic part.
+    const double m = p.mass_kg[i];
+    o[0] += m * p.vx[i] * p.vx[i], o[1] += m * p.vy[i] * p.vy[i], o[2] += m * p.vz[i] * p.vz[i];
+    o[3] += m * p.vx[i] * p.vy[i], o[4] += m * p.vx[i] * p.vz[i], o[5] += m * p.vy[i] * p.vz[i];
+  }
+  double t[kStride] = {};
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    for (int c = 0; c < kStride; ++c) t[c] += out[kStride * i + c];
+  StressReport r;
+  const double inv_v = 1.0 / volume_m3;
+  r.stress_Pa << t[0], t[3], t[4], t[3], t[1], t[5], t[4], t[5], t[2];
+  r.stress_Pa *= inv_v;
+  r.axial_stiffness_Pa = Vec3(t[6], t[7], t[8]) * inv_v;
+  r.mean_contact_force_N = t[10] > 0 ? t[9] / t[10] : 0.0;
+  return r;
+}
+
+double unbalanced_force_ratio(const SimModel& m, const SimState& s, double mean_contact_force_N) {
+  const ParticleArrays& p = s.particles;
+  double total = 0;
+  std::size_t mobile = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.fixed[i]) continue;
+    const Vec3 f = Vec3(p.fx[i], p.fy[i], p.fz[i]) + p.mass_kg[i] * m.gravity_m_s2;
+    total += f.norm();
+    ++mobile;
+  }
+  if (mobile == 0 || !(mean_contact_force_N > 0)) return 0.0;
+  return total / double(mobile) / mean_contact_force_N;
 }
 
 }  // namespace soilunit

@@ -27,5 +27,31 @@ std::size_t touching_pairs(const SimState& state);
 double coordination_number(const SimState& state);
 /// Touching contacts (pairs and walls) of each particle, indexed like the particle arrays.
 std::vector<int> contacts_per_particle(const SimState& state);
+/// Mechanical coordination number (Thornton 2000): contacts per particle,
+/// leaving out rattlers (particles with fewer than 2 contacts) and their contacts.
+double mechanical_coordination_number(const SimState& state);
+
+/// Average stress of a granular volume, compression positive (soil mechanics
+/// sign convention), from the contact forces (Love–Weber) plus the kinetic
+/// (momentum flux) part: sigma = 1/V [sum_c f_c (x) l_c + sum_p m_p v_p (x) v_p]
+/// with f_c the force on j and l_c = x_j - x_i. Velocities are those relative
+/// to the cell's affine flow. Walls are left out: a walled specimen's stress
+/// comes from its boundary forces.
+struct StressReport {
+  Mat3 stress_Pa = Mat3::Zero();  ///< symmetric part, compression positive
+  /// Estimate of d sigma_aa / d eps_aa of the contact network,
+  /// 1/V sum_c k_N l_a^4 / l^2 [Pa], for stress servos (0 with no contacts).
+  Vec3 axial_stiffness_Pa = Vec3::Zero();
+  /// Mean |contact force| over touching pairs [N] (0 with none).
+  double mean_contact_force_N = 0;
+};
+/// Needs state.record_pair_forces (throws std::logic_error without it).
+/// Deterministic: per-owner sums in pair order, then owners in index order.
+StressReport average_stress(const SimState& state, double volume_m3);
+
+/// Unbalanced-force ratio: mean |net force| over the mobile particles divided
+/// by the mean |contact force| (the usual quasi-static criterion; 0 when no
+/// contact carries force). Gravity counts in the net force.
+double unbalanced_force_ratio(const SimModel& model, const SimState& state, double mean_contact_force_N);
 
 }  // namespace soilunit

@@ -76,6 +76,10 @@ struct SimState {
   double time_s = 0.0;
   std::uint64_t step = 0;
   std::uint64_t rebuilds = 0;
+  /// Keep every pair's force in pairs.force_* after each force stage (on one
+  /// thread they are otherwise summed without being stored). Stress
+  /// measurements (measure.hpp) need it.
+  bool record_pair_forces = false;
 };
 
 class Simulation {
@@ -95,6 +99,10 @@ class Simulation {
   const SimModel& model() const { return model_; }
   const SimState& state() const { return state_; }
   SimState& mutable_state() { return state_; }
+  /// Moves the state out, e.g. to continue it under another model (the
+  /// packing stage hands its specimen to the test stage). The simulation is
+  /// unusable afterwards.
+  SimState take_state() && { return std::move(state_); }
   double dt_s() const { return dt_s_; }
 
   /// Recomputes the neighbor list now (after external changes to positions).

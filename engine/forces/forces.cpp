@@ -219,7 +219,7 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   // One thread adds the j-side contributions straight into these sums, in
   // ascending pair order; several threads store them per pair and each
   // particle gathers its own, in the same order.
-  const bool direct = omp_get_max_threads() == 1 || n < kMinParallelItems;
+  const bool direct = !s.record_pair_forces && (omp_get_max_threads() == 1 || n < kMinParallelItems);
   thread_local std::vector<double> j_sums;  // per particle: fx, fy, fz, tx, ty, tz, 2 unused (one cache line)
   if (direct) j_sums.assign(std::size_t(n) * 8, 0.0);
   double* __restrict js = j_sums.data();

@@ -1,0 +1,244 @@
+// Laboratory-test commands on a periodic cell:
+//   soilunit pack CONFIG [--out DIR] [--threads N]
+//   soilunit triaxial CONFIG [--confining 70e3,140e3] [--specimen FILE] [--out DIR] [--threads N]
+// Files appear in DIR all together or not at all (io/staged_dir.hpp).
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "io/json_reader.hpp"
+#include "io/output.hpp"
+#include "io/staged_dir.hpp"
+#include "lab/lab_program.hpp"
+
+namespace soilunit {
+namespace {
+
+using nlohmann::json;
+
+struct LabArgs {
+  std::string config;
+  std::string out_dir;
+  std::string specimen;
+  std::vector<double> confining_Pa;
+  int threads = 0;
+};
+
+std::string brief(double x, const char* format = "%.4g") {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, x);
+  return buffer;
+}
+
+bool is_lab_output(const std::string& name) {
+  return name == "specimen.json" || name == "pack_summary.json" || name == "summary.json" ||
+         (name.rfind("curve_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".csv");
+}
+
+json compression_json(const lab::CompressionResult& c) {
+  return {{"converged", c.converged},
+          {"steps", c.steps},
+          {"stress_Pa", {c.stress_Pa(0, 0), c.stress_Pa(1, 1), c.stress_Pa(2, 2)}},
+          {"unbalanced_force_ratio", c.unbalanced_force_ratio},
+          {"kinetic_energy_J", c.kinetic_energy_J},
+          {"wall_s", c.wall_s}};
+}
+
+json pack_json(const lab::LabConfig& config, const lab::PackResult& r) {
+  return {{"config", config.source},
+          {"particles", r.specimen.state.particles.size()},
+          {"per_class", lab::particles_per_class(config.specimen)},
+          {"seed", config.specimen.seed},
+          {"packing_pressure_Pa", config.packing_compression.pressure_Pa},
+          {"void_ratio", r.void_ratio},
+          {"D_rel", r.relative_density},
+          {"e_max", config.bounds.e_max},
+          {"e_min", config.bounds.e_min},
+          {"coordination", r.coordination},
+          {"mechanical_coordination", r.mechanical_coordination},
+          {"cell_height_m", r.cell_height_m},
+          {"time_step_s", r.time_step_s},
+          {"local_damping", config.packing.local_damping},
+          {"compression", compression_json(r.compression)},
+          {"wall_s", r.wall_s},
+          {"threads", omp_get_max_threads()}};
+}
+
+void print_pack(const lab::PackResult& r, const lab::LabConfig& config) {
+  std::cout << "  packed " << r.specimen.state.particles.size() << " spheres at "
+            << brief(config.packing_compression.pressure_Pa / 1e3) << " kPa: e = " << brief(r.void_ratio)
+            << ", D_rel = " << brief(100 * r.relative_density, "%.1f") << "%, coordination "
+            << brief(r.coordination) << " (mechanical " << brief(r.mechanical_coordination) << "), "
+            << r.compression.steps << " steps, " << brief(r.wall_s, "%.1f") << " s"
+            << (r.compression.converged ? "" : "  [NOT converged: raise packing.max_steps]") << '\n';
+  if (config.packing.local_damping > 0)
+    std::cout << "  packing used local (non-viscous) damping " << config.packing.local_damping << '\n';
+}
+
+void write_curve(const std::filesystem::path& path, const lab::TriaxialRun& run) {
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "axial_strain,q_Pa,p_Pa,volumetric_strain,void_ratio,coordination,mechanical_coordination,"
+         "kinetic_energy_ratio,inertial_number,sigma_axial_Pa,sigma_lateral_Pa,unbalanced_force_ratio\n";
+  out.precision(17);
+  for (const lab::TriaxialPoint& p : run.curve)
+    out << p.axial_strain << ',' << p.q_Pa << ',' << p.p_Pa << ',' << p.volumetric_strain << ',' << p.void_ratio
+        << ',' << p.coordination << ',' << p.mechanical_coordination << ',' << p.kinetic_energy_ratio << ','
+        << p.inertial_number << ',' << p.sigma_axial_Pa << ',' << p.sigma_lateral_Pa << ','
+        << p.unbalanced_force_ratio << '\n';
+  file.commit();
+}
+
+std::string kpa_label(double pa) { return brief(pa / 1e3, "%g") + "kPa"; }
+
+void run_pack(const LabArgs& args) {
+  if (args.threads > 0) omp_set_num_threads(args.threads);
+  const lab::LabConfig config = lab::load_lab_config(args.config);
+  StagedOutputDir out(args.out_dir, is_lab_output);
+  std::cout << "soilunit pack " << args.config << " (" << omp_get_max_threads() << " threads)\n";
+  const lab::PackResult r = lab::pack_specimen(config);
+  lab::save_specimen(out.file("specimen.json"), r.specimen);
+  {
+    AtomicFile file(out.file("pack_summary.json"));
+    file.stream() << pack_json(config, r).dump(2) << '\n';
+    file.commit();
+  }
+  out.commit();
+  print_pack(r, config);
+  std::cout << "  wrote " << args.out_dir << ": specimen.json, pack_summary.json\n";
+}
+
+void run_triaxial_command(const LabArgs& args) {
+  if (args.threads > 0) omp_set_num_threads(args.threads);
+  const auto start = std::chrono::steady_clock::now();
+  lab::LabConfig config = lab::load_lab_config(args.config);
+  if (!args.confining_Pa.empty()) config.confining_Pa = args.confining_Pa;
+  StagedOutputDir out(args.out_dir, is_lab_output);
+  std::cout << "soilunit triaxial " << args.config << " (periodic cell, " << omp_get_max_threads() << " threads)\n";
+
+  lab::Specimen specimen;
+  json pack = nullptr;
+  if (!args.specimen.empty()) {
+    specimen = lab::load_specimen(args.specimen);
+    if (specimen.species.size() != config.specimen.grains.size())
+      throw InputError(args.specimen, "/species",
+                       std::to_string(specimen.species.size()) + " species, but " + args.config + " defines " +
+                           std::to_string(config.specimen.grains.size()) + " grain classes");
+    std::cout << "  specimen " << args.specimen << ": " << specimen.state.particles.size() << " spheres\n";
+    pack = {{"specimen_file", args.specimen}, {"provenance", specimen.provenance}};
+  } else {
+    lab::PackResult r = lab::pack_specimen(config);
+    print_pack(r, config);
+    pack = pack_json(config, r);
+    specimen = std::move(r.specimen);
+    lab::save_specimen(out.file("specimen.json"), specimen);
+  }
+
+  std::vector<lab::TestProperties> properties;
+  json tests = json::array(), q_peak = json::object(), q_ult = json::object(), strain_peak = json::object(),
+       e0 = json::object(), d0 = json::object();
+  for (double sigma3 : config.confining_Pa) {
+    const lab::TriaxialTest t = lab::run_triaxial(config, specimen, sigma3);
+    const lab::TestProperties& p = t.properties;
+    properties.push_back(p);
+    const std::string label = kpa_label(sigma3);
+    write_curve(out.file("curve_" + label + ".csv"), t.run);
+    const std::string key = brief(sigma3, "%.0f");
+    q_peak[key] = p.q_peak_Pa, q_ult[key] = p.q_ultimate_Pa, strain_peak[key] = p.strain_at_peak;
+    e0[key] = t.void_ratio0, d0[key] = t.relative_density0;
+    tests.push_back({{"confining_Pa", sigma3},
+                     {"curve_file", "curve_" + label + ".csv"},
+                     {"e0", t.void_ratio0},
+                     {"D_rel0", t.relative_density0},
+                     {"q_peak_Pa", p.q_peak_Pa},
+                     {"q_ultimate_Pa", p.q_ultimate_Pa},
+                     {"strain_at_peak", p.strain_at_peak},
+                     {"phi_secant_deg", p.phi_secant_deg},
+                     {"phi_cv_deg", p.phi_cv_deg},
+                     {"psi_max_deg", p.psi_max_deg},
+                     {"max_inertial_number", p.max_inertial_number},
+                     {"max_kinetic_energy_ratio", p.max_kinetic_energy_ratio},
+                     {"axial_strain_rate_1_s", t.run.axial_strain_rate_1_s},
+                     {"time_step_s", t.time_step_s},
+                     {"consolidation", compression_json(t.consolidation)},
+                     {"shear_steps", t.run.steps},
+                     {"shear_wall_s", t.run.wall_s}});
+    std::cout << "  " << label << ": e0 " << brief(t.void_ratio0) << ", q_peak " << brief(p.q_peak_Pa / 1e3)
+              << " kPa at " << brief(100 * p.strain_at_peak, "%.1f") << "%, q_ult " << brief(p.q_ultimate_Pa / 1e3)
+              << " kPa, phi_secant " << brief(p.phi_secant_deg, "%.1f") << " deg, phi_cv "
+              << brief(p.phi_cv_deg, "%.1f") << " deg, psi_max " << brief(p.psi_max_deg, "%.1f")
+              << " deg; consolidation " << brief(t.consolidation.wall_s, "%.1f") << " s, shear "
+              << brief(t.run.wall_s, "%.1f") << " s, I_max " << brief(p.max_inertial_number, "%.2g") << '\n';
+  }
+  const lab::CombinedProperties c = lab::combine(properties);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const json summary = {{"config", args.config},
+                        {"soilunit_version", SOILUNIT_VERSION},
+                        {"git_commit", SOILUNIT_GIT_COMMIT},
+                        {"test", "triaxial_periodic"},
+                        {"threads", omp_get_max_threads()},
+                        {"q_peak_Pa", q_peak},
+                        {"q_ultimate_Pa", q_ult},
+                        {"strain_at_peak", strain_peak},
+                        {"e0", e0},
+                        {"D_rel0", d0},
+                        {"phi_peak_deg", c.phi_peak_deg},
+                        {"phi_peak_method", properties.size() > 1 ? "K_f line (Eqn 3.4.4.1)" : "secant at peak"},
+                        {"kf_intercept_Pa", c.kf_intercept_Pa},
+                        {"cohesion_Pa", c.cohesion_Pa},
+                        {"phi_secant_deg", c.phi_secant_deg},
+                        {"phi_cv_deg", c.phi_cv_deg},
+                        {"psi_max_deg", c.psi_max_deg},
+                        {"bolton_phi_peak_deg", c.bolton_phi_peak_deg},
+                        {"local_damping", config.test.local_damping},
+                        {"packing", pack},
+                        {"tests", tests},
+                        {"wall_s", wall_s}};
+  {
+    AtomicFile file(out.file("summary.json"));
+    file.stream() << summary.dump(2) << '\n';
+    file.commit();
+  }
+  out.commit();
+  std::cout << "  phi_peak " << brief(c.phi_peak_deg, "%.1f") << " deg ("
+            << (properties.size() > 1 ? "K_f line" : "secant") << "), phi_cv " << brief(c.phi_cv_deg, "%.1f")
+            << " deg, psi_max " << brief(c.psi_max_deg, "%.1f") << " deg; Bolton phi_cv + 0.8 psi = "
+            << brief(c.bolton_phi_peak_deg, "%.1f") << " deg\n"
+            << "  " << brief(wall_s, "%.1f") << " s; wrote " << args.out_dir << ": summary.json, curve_*.csv"
+            << (args.specimen.empty() ? ", specimen.json" : "") << '\n';
+}
+
+}  // namespace
+
+void register_lab_commands(CLI::App& app) {
+  auto pack_args = std::make_shared<LabArgs>();
+  pack_args->out_dir = "out/pack";
+  CLI::App* pack = app.add_subcommand("pack", "Pack a specimen in a periodic cell and save it");
+  pack->add_option("config", pack_args->config, "lab-test config (JSON; see configs/README.md)")->required();
+  pack->add_option("--out", pack_args->out_dir, "output folder")->capture_default_str();
+  pack->add_option("--threads", pack_args->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  pack->callback([pack_args]() { run_pack(*pack_args); });
+
+  auto tx_args = std::make_shared<LabArgs>();
+  tx_args->out_dir = "out/triaxial";
+  CLI::App* tx = app.add_subcommand("triaxial", "Triaxial compression tests in a periodic cell");
+  tx->add_option("config", tx_args->config, "lab-test config (JSON; see configs/README.md)")->required();
+  tx->add_option("--confining", tx_args->confining_Pa, "confining stresses [Pa], comma separated")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  tx->add_option("--specimen", tx_args->specimen, "a specimen.json from `soilunit pack` (default: pack one)");
+  tx->add_option("--out", tx_args->out_dir, "output folder")->capture_default_str();
+  tx->add_option("--threads", tx_args->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  tx->callback([tx_args]() { run_triaxial_command(*tx_args); });
+}
+
+}  // namespace soilunit

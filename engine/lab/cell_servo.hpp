@@ -1,0 +1,33 @@
+// Stress control of a periodic cell: the walls-free boundary of the periodic
+// triaxial test and of isotropic compression.
+//
+// Each axis of the (orthogonal) cell is either strain-rate controlled (the
+// axial loading) or stress controlled (confinement). A stress-controlled axis
+// strains at the rate that would close the stress error in 1/gain steps if the
+// contact network deformed affinely:
+//   L_aa = gain * (sigma_aa - target_a) / (C_a dt),  |L_aa| <= max rate,
+// with C_a the affine stiffness estimate of average_stress() (an upper bound:
+// real networks relax non-affinely, so the true correction is slower and the
+// loop stays stable). Compression is positive for stress, so a stress above
+// target makes the cell expand (L_aa > 0).
+#pragma once
+
+#include <array>
+
+#include "core/domain.hpp"
+#include "core/measure.hpp"
+
+namespace soilunit::lab {
+
+struct CellControl {
+  std::array<bool, 3> stress_controlled = {true, true, true};
+  Vec3 target_stress_Pa = Vec3::Zero();  ///< compression positive
+  Vec3 strain_rate_1_s = Vec3::Zero();   ///< L_aa of the strain-controlled axes (< 0 shortens)
+  double gain = 0.05;                    ///< fraction of the error closed per step, (0, 1]
+  double max_strain_rate_1_s = 1.0;      ///< cap on |L_aa| of a stress-controlled axis
+};
+
+/// Sets domain.velocity_gradient_1_s (diagonal) for the next step.
+void steer_cell(Domain& domain, const CellControl& control, const StressReport& stress, double dt_s);
+
+}  // namespace soilunit::lab

@@ -1,0 +1,150 @@
+#include "lab/lab_config.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "io/json_reader.hpp"
+
+namespace soilunit::lab {
+namespace {
+
+using namespace config;
+
+Keys stage_keys(std::initializer_list<std::string_view> extra) {
+  Keys keys = {"pair_defaults", "pairs", "local_damping"};
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  return keys;
+}
+
+StageModel read_stage(const Obj& o, const SpeciesTable& table) {
+  StageModel m;
+  m.pair_coefficients = read_pairs(o, table);
+  m.local_damping = o.number("local_damping", 0.0, {"local damping", 0.0, 1.0, true, false});
+  return m;
+}
+
+void read_compression(const Obj& o, CompressionSettings& c) {
+  c.stress_tolerance = o.number("stress_tolerance", c.stress_tolerance, {"the stress tolerance", 0.0, 0.5, false, true});
+  c.unbalanced_force_tolerance = o.number("unbalanced_force_tolerance", c.unbalanced_force_tolerance,
+                                          {"the unbalanced-force tolerance", 0.0, 1.0, false, true});
+  c.inertial_number = o.number("inertial_number", c.inertial_number, {"the inertial number", 0.0, 0.1, false, true});
+  c.max_steps = o.whole("max_steps", c.max_steps, 1, "max_steps");
+}
+
+}  // namespace
+
+std::vector<Species> LabConfig::species() const {
+  std::vector<Species> out;
+  for (const GrainClass& g : specimen.grains) out.push_back(g.material);
+  return out;
+}
+
+SimModel LabConfig::model_for(const StageModel& stage) const {
+  SimModel m;
+  m.source = source;
+  m.species = species();
+  m.pair_coefficients = stage.pair_coefficients;
+  m.law = law;
+  m.time_step_factor = time_step_factor;
+  m.local_damping = stage.local_damping;
+  return m;
+}
+
+LabConfig parse_lab_config(const std::string& text, const std::string& source) {
+  const json doc = parse_strict(text, source);
+  const Obj root(source, doc, "",
+                 {"description", "specimen", "contact_law", "time_step_factor", "void_ratio_bounds", "packing",
+                  "triaxial"},
+                 "a lab-test config");
+  LabConfig c;
+  c.source = source;
+
+  const Obj sp = root.object("specimen", {"particles", "seed", "initial_solid_fraction", "grains"}, "specimen");
+  c.specimen.particles = sp.whole("particles", 10, "the number of particles");
+  c.specimen.seed = sp.whole("seed", c.specimen.seed, 0, "the seed");
+  c.specimen.initial_solid_fraction = sp.number("initial_solid_fraction", c.specimen.initial_solid_fraction,
+                                                {"the initial solid fraction", 0.0, 0.35, false, true});
+  const json& grains = sp.array("grains");
+  if (grains.empty() || grains.size() > 8) sp.fail(sp.at("grains"), "give 1 to 8 grain classes");
+  SpeciesTable table;
+  double fractions = 0;
+  for (std::size_t k = 0; k < grains.size(); ++k) {
+    const Obj g(source, grains[k], sp.at("grains") + "/" + std::to_string(k),
+                {"name", "radius_m", "volume_fraction", "density_kg_m3", "youngs_modulus_Pa", "poisson_ratio"},
+                "a grain class");
+    GrainClass gc;
+    gc.material.name = g.string("name");
+    if (gc.material.name.empty() || table.index.count(gc.material.name))
+      g.fail(g.at("name"), "\"" + gc.material.name + "\" is not allowed; grain names must be non-empty and unique");
+    gc.radius_m = g.number("radius_m", positive("the radius"));
+    gc.volume_fraction = g.number("volume_fraction", grains.size() == 1 ? 1.0 : -1.0,
+                                  {"the volume fraction", 0.0, 1.0, false, true});
+    gc.material.density_kg_m3 = g.number("density_kg_m3", gc.material.density_kg_m3, positive("the density"));
+    gc.material.youngs_modulus_Pa =
+        g.number("youngs_modulus_Pa", gc.material.youngs_modulus_Pa, positive("Young's modulus"));
+    gc.material.poisson_ratio =
+        g.number("poisson_ratio", gc.material.poisson_ratio, {"Poisson's ratio", 0.0, 0.5, true, false});
+    fractions += gc.volume_fraction;
+    table.index[gc.material.name] = std::uint16_t(k);
+    table.species.push_back(gc.material);
+    c.specimen.grains.push_back(gc);
+  }
+  if (std::abs(fractions - 1) > 1e-9)
+    sp.fail(sp.at("grains"), "the volume fractions sum to " + format_number(fractions) + "; they must sum to 1");
+
+  c.law = read_contact_law(root);
+  c.time_step_factor = root.number("time_step_factor", c.time_step_factor, {"time_step_factor", 0.0, 1.0, false, true});
+  if (root.has("void_ratio_bounds")) {
+    const Obj b = root.object("void_ratio_bounds", {"e_max", "e_min"}, "void_ratio_bounds");
+    c.bounds.e_max = b.number("e_max", c.bounds.e_max, positive("e_max"));
+    c.bounds.e_min = b.number("e_min", c.bounds.e_min, positive("e_min"));
+    if (!(c.bounds.e_min < c.bounds.e_max))
+      b.fail(b.path(), "e_min = " + format_number(c.bounds.e_min) + " must be below e_max = " + format_number(c.bounds.e_max));
+  }
+
+  const Obj pk = root.object("packing",
+                             stage_keys({"pressure_Pa", "stress_tolerance", "unbalanced_force_tolerance",
+                                         "inertial_number", "max_steps"}),
+                             "packing");
+  c.packing = read_stage(pk, table);
+  c.packing_compression.pressure_Pa = pk.number("pressure_Pa", 10e3, positive("the packing pressure"));
+  read_compression(pk, c.packing_compression);
+
+  const Obj tx = root.object("triaxial",
+                             stage_keys({"confining_Pa", "max_axial_strain", "inertial_number", "axial_strain_rate_1_s",
+                                         "record_every_strain", "consolidation"}),
+                             "triaxial");
+  c.test = read_stage(tx, table);
+  if (tx.has("confining_Pa")) {
+    const json& list = tx.array("confining_Pa");
+    if (list.empty()) tx.fail(tx.at("confining_Pa"), "give at least one confining stress");
+    c.confining_Pa.clear();
+    for (std::size_t k = 0; k < list.size(); ++k)
+      c.confining_Pa.push_back(
+          tx.checked_number(list[k], tx.at("confining_Pa") + "/" + std::to_string(k), positive("a confining stress")));
+  }
+  c.triaxial.max_axial_strain = tx.number("max_axial_strain", c.triaxial.max_axial_strain,
+                                          {"the final axial strain", 0.0, 0.5, false, true});
+  c.triaxial.inertial_number =
+      tx.number("inertial_number", c.triaxial.inertial_number, {"the inertial number", 0.0, 0.1, false, true});
+  c.triaxial.axial_strain_rate_1_s =
+      tx.number("axial_strain_rate_1_s", 0.0, non_negative("the axial strain rate (0: from inertial_number)"));
+  c.triaxial.record_every_strain = tx.number("record_every_strain", c.triaxial.record_every_strain,
+                                             {"the recording interval", 0.0, 0.05, false, true});
+  if (tx.has("consolidation"))
+    read_compression(tx.object("consolidation",
+                               {"stress_tolerance", "unbalanced_force_tolerance", "inertial_number", "max_steps"},
+                               "consolidation"),
+                     c.consolidation);
+  return c;
+}
+
+LabConfig load_lab_config(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "", "cannot open the config file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_lab_config(text.str(), path.string());
+}
+
+}  // namespace soilunit::lab

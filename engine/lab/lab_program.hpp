@@ -1,0 +1,44 @@
+// The laboratory programme on a periodic cell: pack a specimen, then for each
+// confinement consolidate and shear it. The CLI commands (`soilunit pack`,
+// `soilunit triaxial`) and the calibrator both run tests through here, so a
+// calibrated parameter set is measured exactly as a user's test would be.
+#pragma once
+
+#include <vector>
+
+#include "lab/lab_config.hpp"
+#include "lab/macro_properties.hpp"
+
+namespace soilunit::lab {
+
+struct PackResult {
+  Specimen specimen;
+  CompressionResult compression;
+  double void_ratio = 0;
+  double relative_density = 0;  ///< fraction, Eqn 3.4.3.1
+  double coordination = 0;
+  double mechanical_coordination = 0;
+  double cell_height_m = 0;
+  double time_step_s = 0;
+  double wall_s = 0;  ///< gas generation + compression
+};
+
+/// Random gas from config.specimen, compressed isotropically to the packing
+/// pressure with the packing-stage contact parameters.
+PackResult pack_specimen(const LabConfig& config);
+
+struct TriaxialTest {
+  double confining_Pa = 0;
+  CompressionResult consolidation;
+  double void_ratio0 = 0;        ///< after consolidation, at the start of shearing
+  double relative_density0 = 0;  ///< fraction
+  TriaxialRun run;
+  TestProperties properties;
+  double time_step_s = 0;
+};
+
+/// Consolidates a copy of the specimen at `confining_Pa` with the test-stage
+/// parameters, then shears it (config.triaxial).
+TriaxialTest run_triaxial(const LabConfig& config, const Specimen& specimen, double confining_Pa);
+
+}  // namespace soilunit::lab
