@@ -119,8 +119,8 @@ StressReport average_stress(const SimState& s, double volume_m3) {
   const ParticleArrays& p = s.particles;
   const PairContacts& pc = s.pairs;
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
-  // Per owner: 6 stress sums, 3 stiffness sums, |f| sum, count.
-  constexpr int kStride = 11;
+  // Per owner: 6 stress sums, 3 stiffness sums, |f| sum, count, 3 viscosity sums.
+  constexpr int kStride = 14;
   thread_local std::vector<double> sums;
   sums.assign(std::size_t(n) * kStride, 0.0);
   std::array<Vec3, 27> shift;
@@ -141,12 +141,14 @@ StressReport average_stress(const SimState& s, double volume_m3) {
       o[4] += 0.5 * (f.x() * l.z() + f.z() * l.x());
       o[5] += 0.5 * (f.y() * l.z() + f.z() * l.y());
       if (pc.touching[k] == 1) {
-        const double k_n = pc.stiffness_N_m.empty() ? 0.0 : pc.stiffness_N_m[k];
-        const double k_over_l2 = k_n / l.squaredNorm();
-        const double lx2 = l.x() * l.x(), ly2 = l.y() * l.y(), lz2 = l.z() * l.z();
-        o[6] += k_over_l2 * lx2 * lx2;
-        o[7] += k_over_l2 * ly2 * ly2;
-        o[8] += k_over_l2 * lz2 * lz2;
+        const bool linear = !pc.stiffness_N_m.empty();
+        const double inv_l2 = 1.0 / l.squaredNorm();
+        const double k_over_l2 = (linear ? pc.stiffness_N_m[k] : 0.0) * inv_l2;
+        const double c_over_l2 = (linear ? pc.normal_damping_Ns_m[k] : 0.0) * inv_l2;
+        const double lx4 = l.x() * l.x() * l.x() * l.x(), ly4 = l.y() * l.y() * l.y() * l.y(),
+                     lz4 = l.z() * l.z() * l.z() * l.z();
+        o[6] += k_over_l2 * lx4, o[7] += k_over_l2 * ly4, o[8] += k_over_l2 * lz4;
+        o[11] += c_over_l2 * lx4, o[12] += c_over_l2 * ly4, o[13] += c_over_l2 * lz4;
         o[9] += f.norm();
         o[10] += 1.0;
       }
@@ -164,6 +166,7 @@ StressReport average_stress(const SimState& s, double volume_m3) {
   r.stress_Pa << t[0], t[3], t[4], t[3], t[1], t[5], t[4], t[5], t[2];
   r.stress_Pa *= inv_v;
   r.axial_stiffness_Pa = Vec3(t[6], t[7], t[8]) * inv_v;
+  r.axial_viscosity_Pa_s = Vec3(t[11], t[12], t[13]) * inv_v;
   r.mean_contact_force_N = t[10] > 0 ? t[9] / t[10] : 0.0;
   return r;
 }

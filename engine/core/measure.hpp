@@ -42,10 +42,14 @@ struct StressReport {
   /// Estimate of d sigma_aa / d eps_aa of the contact network,
   /// 1/V sum_c k_N l_a^4 / l^2 [Pa], for stress servos (0 with no contacts).
   Vec3 axial_stiffness_Pa = Vec3::Zero();
+  /// Same with the normal dashpots, 1/V sum_c c_N l_a^4 / l^2 [Pa s]: the
+  /// viscous stress a strain rate L_aa adds at once (a servo must allow for it).
+  Vec3 axial_viscosity_Pa_s = Vec3::Zero();
   /// Mean |contact force| over touching pairs [N] (0 with none).
   double mean_contact_force_N = 0;
 };
-/// Needs state.record_pair_forces (throws std::logic_error without it).
+/// Needs state.record_pair_forces (throws std::logic_error without it), and
+/// the linear law for the stiffness and viscosity estimates (0 under Hertz).
 /// Deterministic: per-owner sums in pair order, then owners in index order.
 StressReport average_stress(const SimState& state, double volume_m3);
 

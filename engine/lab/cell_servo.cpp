@@ -12,10 +12,10 @@ void steer_cell(Domain& domain, const CellControl& c, const StressReport& stress
       continue;
     }
     const double error_Pa = stress.stress_Pa(a, a) - c.target_stress_Pa[a];
-    const double stiffness_Pa = stress.axial_stiffness_Pa[a];
+    const double response_Pa_s = stress.axial_stiffness_Pa[a] * dt_s + stress.axial_viscosity_Pa_s[a];
     // No contacts: no estimate; move at the cap toward the target.
-    const double rate = stiffness_Pa > 0 ? c.gain * error_Pa / (stiffness_Pa * dt_s)
-                                         : (error_Pa > 0 ? c.max_strain_rate_1_s : -c.max_strain_rate_1_s);
+    const double rate = response_Pa_s > 0 ? c.gain * error_Pa / response_Pa_s
+                                          : (error_Pa > 0 ? c.max_strain_rate_1_s : -c.max_strain_rate_1_s);
     l(a, a) = std::clamp(rate, -c.max_strain_rate_1_s, c.max_strain_rate_1_s);
   }
   domain.velocity_gradient_1_s = l;

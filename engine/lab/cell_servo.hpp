@@ -3,13 +3,15 @@
 //
 // Each axis of the (orthogonal) cell is either strain-rate controlled (the
 // axial loading) or stress controlled (confinement). A stress-controlled axis
-// strains at the rate that would close the stress error in 1/gain steps if the
-// contact network deformed affinely:
-//   L_aa = gain * (sigma_aa - target_a) / (C_a dt),  |L_aa| <= max rate,
-// with C_a the affine stiffness estimate of average_stress() (an upper bound:
-// real networks relax non-affinely, so the true correction is slower and the
-// loop stays stable). Compression is positive for stress, so a stress above
-// target makes the cell expand (L_aa > 0).
+// strains at the rate that would close a fraction `gain` of the stress error
+// in one step if the contact network deformed affinely:
+//   L_aa = gain * (sigma_aa - target_a) / (C_a dt + eta_a),  |L_aa| <= max rate,
+// with C_a the affine stiffness and eta_a the affine dashpot viscosity of
+// average_stress(). eta matters: a change of strain rate changes the dashpot
+// forces at once, and at NDAMP 0.7 eta/dt is ~20 C, so a servo that ignored it
+// would overshoot twentyfold and chatter between +-max rate. Both are upper
+// bounds (networks relax non-affinely), so the loop stays stable. Compression
+// is positive for stress: a stress above target makes the cell expand.
 #pragma once
 
 #include <array>

@@ -1,0 +1,254 @@
+// Unit tests of the laboratory layer: specimen generation and files, the
+// stress measurement, the servo, macro properties and lab config checking.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "../test_helpers.hpp"
+#include "core/error.hpp"
+#include "core/measure.hpp"
+#include "lab/lab_config.hpp"
+#include "lab/macro_properties.hpp"
+#include "lab/periodic_tests.hpp"
+#include "lab/specimen.hpp"
+
+namespace soilunit {
+namespace {
+
+namespace fs = std::filesystem;
+
+lab::SpecimenSpec binary_spec(std::size_t n, std::uint64_t seed) {
+  lab::SpecimenSpec spec;
+  Species s;
+  s.name = "primary";
+  spec.grains.push_back({s, 0.0025, 0.8});
+  s.name = "secondary";
+  spec.grains.push_back({s, 0.0025 / 1.6, 0.2});
+  spec.particles = n;
+  spec.seed = seed;
+  return spec;
+}
+
+TEST(Specimen, BinaryCountsFollowVolumeFractions) {
+  const lab::SpecimenSpec spec = binary_spec(10000, 1);
+  const std::vector<std::size_t> n = lab::particles_per_class(spec);
+  ASSERT_EQ(n.size(), 2u);
+  EXPECT_EQ(n[0] + n[1], 10000u);
+  // N1/N2 = (phi1/R1^3)/(phi2/R2^3) = 4 * 1.6^-3 = 0.9766 (the report's
+  // "about equal numbers" for 80:20 by volume, ratio 1.6); rounding to whole
+  // spheres moves it by at most 1/N.
+  test::expect_rel(4.0 / std::pow(1.6, 3), double(n[0]) / double(n[1]), 2e-4, "N1/N2");
+}
+
+TEST(Specimen, RandomGasHasNoOverlapAndIsReproducible) {
+  const lab::SpecimenSpec spec = binary_spec(500, 7);
+  const SimState a = lab::make_random_gas(spec);
+  const SimState b = lab::make_random_gas(spec);
+  lab::SpecimenSpec other = spec;
+  other.seed = 8;
+  const SimState c = lab::make_random_gas(other);
+  ASSERT_EQ(a.particles.size(), 500u);
+  EXPECT_EQ(a.particles.x, b.particles.x);
+  EXPECT_NE(a.particles.x, c.particles.x);
+  const double side = a.domain.cell_m(0, 0);
+  for (std::size_t i = 0; i < a.particles.size(); ++i)
+    for (std::size_t j = i + 1; j < a.particles.size(); ++j) {
+      Vec3 d = a.particles.position(Index(j)) - a.particles.position(Index(i));
+      for (int k = 0; k < 3; ++k) d[k] -= side * std::round(d[k] / side);
+      ASSERT_GE(d.norm(), a.particles.radius_m[i] + a.particles.radius_m[j]) << "spheres " << i << ", " << j;
+    }
+  // The cell is sized for the requested solid fraction exactly.
+  test::expect_rel(spec.initial_solid_fraction, lab::solid_volume_m3(a) / a.domain.volume_m3(), 1e-12, "solid fraction");
+}
+
+TEST(Specimen, FileRoundTripIsExact) {
+  lab::Specimen sp;
+  const lab::SpecimenSpec spec = binary_spec(200, 3);
+  sp.state = lab::make_random_gas(spec);
+  for (const lab::GrainClass& g : spec.grains) sp.species.push_back(g.material);
+  sp.provenance = {{"note", "test"}};
+  const fs::path path = fs::temp_directory_path() / "soilunit_specimen_roundtrip.json";
+  lab::save_specimen(path, sp);
+  const lab::Specimen back = lab::load_specimen(path);
+  fs::remove(path);
+  ASSERT_EQ(back.state.particles.size(), sp.state.particles.size());
+  EXPECT_EQ(back.state.particles.x, sp.state.particles.x);
+  EXPECT_EQ(back.state.particles.z, sp.state.particles.z);
+  EXPECT_EQ(back.state.particles.radius_m, sp.state.particles.radius_m);
+  EXPECT_EQ(back.state.particles.species, sp.state.particles.species);
+  EXPECT_EQ(back.state.domain.cell_m, sp.state.domain.cell_m);
+  EXPECT_EQ(back.provenance, sp.provenance);
+}
+
+TEST(Specimen, MalformedFileNamesTheFile) {
+  const fs::path path = fs::temp_directory_path() / "soilunit_not_a_specimen.json";
+  std::ofstream(path) << R"({"format": "something-else"})";
+  try {
+    lab::load_specimen(path);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/format"), std::string::npos) << e.what();
+  }
+  fs::remove(path);
+}
+
+/// A simple cubic lattice squeezed by delta along every axis: each sphere has
+/// one contact per axis carrying k_N delta, so the Love–Weber stress is
+/// k_N delta (2R - delta) / (2R - delta)^3 on each axis and 0 off it.
+TEST(AverageStress, SimpleCubicLatticeMatchesClosedForm) {
+  test::use_one_thread();
+  Species s;
+  s.name = "s";
+  const double r = 0.001, delta = 2e-6, spacing = 2 * r - delta;
+  SimState state;
+  state.domain.cell_m = Mat3::Identity() * (3 * spacing);
+  state.domain.periodic = {true, true, true};
+  ParticleId id = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int c = 0; c < 3; ++c)
+        state.particles.add(id++, 0, Vec3(a, b, c) * spacing + Vec3::Constant(0.5 * spacing), r, s.density_kg_m3,
+                            s.bulk_modulus_Pa(), false);
+  state.record_pair_forces = true;
+  SimModel model;
+  model.species = {s};
+  model.pair_coefficients = {PairCoefficients{}};
+  Simulation sim(std::move(model), std::move(state));
+  const double k_n = sim.state().pairs.stiffness_N_m.at(0);
+  const StressReport rep = average_stress(sim.state(), sim.state().domain.volume_m3());
+  const double expected = k_n * delta / (spacing * spacing);
+  // Exact up to rounding: 27 spheres, 81 contacts, all at rest.
+  for (int a = 0; a < 3; ++a) test::expect_rel(expected, rep.stress_Pa(a, a), 1e-10, "sigma_aa");
+  EXPECT_LE(std::abs(rep.stress_Pa(0, 1)) + std::abs(rep.stress_Pa(0, 2)) + std::abs(rep.stress_Pa(1, 2)),
+            1e-10 * expected);
+  // The stiffness estimate of a contact along a: k_N l^2 per contact per axis / V.
+  test::expect_rel(27 * k_n * spacing * spacing / sim.state().domain.volume_m3(), rep.axial_stiffness_Pa.x(), 1e-10,
+                   "affine stiffness");
+  test::expect_rel(k_n * delta, rep.mean_contact_force_N, 1e-10, "mean contact force");
+}
+
+TEST(IsotropicCompression, ReachesTargetPressureAndStability) {
+  test::use_one_thread();
+  lab::SpecimenSpec spec = binary_spec(400, 11);
+  SimModel model;
+  for (const lab::GrainClass& g : spec.grains) model.species.push_back(g.material);
+  PairCoefficients c;
+  c.norm_k = 1, c.shear_k = 0.9, c.ndamp = 0.7, c.tdamp = 0.4, c.mu_sliding = 0.3;
+  model.pair_coefficients.assign(4, c);
+  Simulation sim(std::move(model), lab::make_random_gas(spec));
+  lab::CompressionSettings settings;
+  settings.pressure_Pa = 50e3;
+  const lab::CompressionResult r = lab::compress_isotropically(sim, settings);
+  ASSERT_TRUE(r.converged) << r.steps << " steps";
+  // The stop criterion itself, re-measured independently of the loop.
+  const StressReport rep = average_stress(sim.state(), sim.state().domain.volume_m3());
+  for (int a = 0; a < 3; ++a)
+    test::expect_rel(50e3, rep.stress_Pa(a, a), settings.stress_tolerance, "sigma_aa after compression");
+  EXPECT_LE(unbalanced_force_ratio(sim.model(), sim.state(), rep.mean_contact_force_N),
+            settings.unbalanced_force_tolerance);
+  EXPECT_GT(coordination_number(sim.state()), 3.5) << "a jammed frictional packing has CN > 3.5";
+  EXPECT_TRUE(sim.state().domain.velocity_gradient_1_s.isZero()) << "the cell is left at rest";
+}
+
+TEST(MechanicalCoordination, RattlersAreLeftOut) {
+  test::use_one_thread();
+  // A chain of three touching spheres plus a fourth touching only the end:
+  // every sphere with fewer than two contacts is a rattler, and removing
+  // them leaves none: mechanical coordination 0.
+  Species s;
+  s.name = "s";
+  SimState state;
+  state.domain.cell_m = Mat3::Identity();
+  for (int k = 0; k < 4; ++k) state.particles.add(ParticleId(k), 0, Vec3(0.1 + 0.0019 * k, 0.5, 0.5), 0.001, 2650, s.bulk_modulus_Pa(), false);
+  SimModel model;
+  model.species = {s};
+  model.pair_coefficients = {PairCoefficients{}};
+  Simulation sim(std::move(model), std::move(state));
+  EXPECT_EQ(touching_pairs(sim.state()), 3u);
+  EXPECT_DOUBLE_EQ(coordination_number(sim.state()), 1.5);
+  EXPECT_DOUBLE_EQ(mechanical_coordination_number(sim.state()), 0.0);
+}
+
+lab::TestProperties synthetic_test(double sigma3, double phi_deg) {
+  const double s = std::sin(phi_deg * kPi / 180);
+  lab::TestProperties t;
+  t.confining_Pa = sigma3;
+  t.sigma3_peak_Pa = t.sigma3_ultimate_Pa = sigma3;
+  t.sigma1_peak_Pa = sigma3 * (1 + s) / (1 - s);
+  t.sigma1_ultimate_Pa = sigma3 * 2;
+  t.q_peak_Pa = t.sigma1_peak_Pa - sigma3;
+  t.phi_secant_deg = phi_deg;
+  return t;
+}
+
+TEST(MacroProperties, KfLineRecoversTheFrictionAngle) {
+  const lab::CombinedProperties c = lab::combine({synthetic_test(70e3, 33), synthetic_test(140e3, 33)});
+  test::expect_abs(33.0, c.phi_peak_deg, 1e-9, "phi from the K_f line");
+  test::expect_abs(0.0, c.cohesion_Pa, 1e-6, "cohesion of a purely frictional envelope");
+  // sigma1 = 2 sigma3 at the ultimate state: sin(phi_cv) = 1/3.
+  test::expect_abs(std::asin(1.0 / 3) * 180 / kPi, c.phi_cv_deg, 1e-9, "phi_cv");
+}
+
+TEST(MacroProperties, DilationAngleFromVolumetricSlope) {
+  // eps_v = 0.01 - 0.5 eps_a after 2% strain: d = -0.5, sin(psi) = 0.5 / 2.5.
+  lab::TriaxialRun run;
+  for (int k = 0; k <= 100; ++k) {
+    lab::TriaxialPoint p;
+    p.axial_strain = 0.001 * k;
+    p.volumetric_strain = p.axial_strain < 0.02 ? 0.5 * p.axial_strain : 0.01 - 0.5 * (p.axial_strain - 0.02);
+    p.sigma_axial_Pa = 200e3, p.sigma_lateral_Pa = 100e3, p.q_Pa = 100e3;
+    run.curve.push_back(p);
+  }
+  const lab::TestProperties t = lab::test_properties(run, 100e3);
+  test::expect_abs(std::asin(0.2) * 180 / kPi, t.psi_max_deg, 1e-9, "psi_max");
+  test::expect_abs(std::asin(1.0 / 3) * 180 / kPi, t.phi_cv_deg, 1e-9, "phi at sigma1 = 2 sigma3");
+}
+
+constexpr const char* kMinimalConfig = R"({
+  "specimen": {"particles": 100, "grains": [{"name": "a", "radius_m": 0.001}]},
+  "packing": {"pair_defaults": {"mu_sliding": 0.3}},
+  "triaxial": {"pair_defaults": {"mu_sliding": 0.5}}
+})";
+
+TEST(LabConfig, MinimalConfigGetsDocumentedDefaults) {
+  const lab::LabConfig c = lab::parse_lab_config(kMinimalConfig, "mini.json");
+  EXPECT_EQ(c.specimen.particles, 100u);
+  EXPECT_EQ(c.confining_Pa, (std::vector<double>{70e3, 140e3}));
+  EXPECT_DOUBLE_EQ(c.packing_compression.pressure_Pa, 10e3);
+  EXPECT_DOUBLE_EQ(c.packing.pair_coefficients[0].mu_sliding, 0.3);
+  EXPECT_DOUBLE_EQ(c.test.pair_coefficients[0].mu_sliding, 0.5);
+  EXPECT_DOUBLE_EQ(c.triaxial.max_axial_strain, 0.2);
+}
+
+void expect_input_error(const std::string& text, const std::string& path, const std::string& fragment) {
+  try {
+    lab::parse_lab_config(text, "bad.json");
+    FAIL() << "expected an InputError for " << path;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.json"), std::string::npos) << what;
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(fragment), std::string::npos) << what;
+  }
+}
+
+TEST(LabConfig, BadValuesNameTheKey) {
+  std::string text = kMinimalConfig;
+  expect_input_error(std::string(text).replace(text.find("\"particles\""), 11, "\"particlez\""), "/specimen/particlez",
+                     "unknown key");
+  expect_input_error(std::string(text).replace(text.find("0.3"), 3, "-0.3"), "/packing/pair_defaults/mu_sliding",
+                     "-0.3");
+  const std::string two = R"({
+    "specimen": {"particles": 100, "grains": [{"name": "a", "radius_m": 0.001, "volume_fraction": 0.7},
+                                                 {"name": "b", "radius_m": 0.0006, "volume_fraction": 0.2}]},
+    "packing": {}, "triaxial": {}})";
+  expect_input_error(two, "/specimen/grains", "they must sum to 1");
+  expect_input_error(std::string(text).replace(text.find("\"triaxial\": {"), 13, "\"triaxial\": {\"confining_Pa\": [-5], "),
+                     "/triaxial/confining_Pa/0", "-5");
+}
+
+}  // namespace
+}  // namespace soilunit
