@@ -93,6 +93,9 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
     sp.fail(sp.at("grains"), "the volume fractions sum to " + format_number(fractions) + "; they must sum to 1");
 
   c.law = read_contact_law(root);
+  if (c.law.normal_law != NormalLaw::kLinear)
+    root.fail("/contact_law/normal", "\"hertz_mindlin\" is not supported by the lab tests yet; use \"linear\" (the "
+                                     "cell servo's stiffness estimate reads the linear law's per-pair constants)");
   c.time_step_factor = root.number("time_step_factor", c.time_step_factor, {"time_step_factor", 0.0, 1.0, false, true});
   if (root.has("void_ratio_bounds")) {
     const Obj b = root.object("void_ratio_bounds", {"e_max", "e_min"}, "void_ratio_bounds");

@@ -110,6 +110,20 @@ double void_ratio(const SimState& s) {
 
 double relative_density(double e, const VoidRatioBounds& b) { return (b.e_max - e) / (b.e_max - b.e_min); }
 
+void scale_specimen(Specimen& sp, double factor) {
+  SimState scaled;
+  scaled.domain = sp.state.domain;
+  scaled.domain.origin_m *= factor;
+  scaled.domain.cell_m *= factor;
+  const ParticleArrays& p = sp.state.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Species& m = sp.species.at(p.species[i]);
+    scaled.particles.add(p.id[i], p.species[i], p.position(Index(i)) * factor, p.radius_m[i] * factor,
+                         m.density_kg_m3, m.bulk_modulus_Pa(), p.fixed[i] != 0);
+  }
+  sp.state = std::move(scaled);
+}
+
 namespace {
 
 using json = nlohmann::json;

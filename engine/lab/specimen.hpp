@@ -64,6 +64,12 @@ struct Specimen {
   nlohmann::json provenance = nlohmann::json::object();
 };
 
+/// Scales a specimen geometrically by `factor` (positions, radii, cell):
+/// under the linear law every dimensionless group is unchanged (k_N ~ K R,
+/// m ~ R^3), so the scaled specimen is the same soil at another grain size
+/// (report Sec. 3.3.5). Contact history is dropped.
+void scale_specimen(Specimen& specimen, double factor);
+
 /// Writes the specimen as JSON (doubles written to round-trip exactly),
 /// atomically (a killed write never leaves a half file under the name).
 void save_specimen(const std::filesystem::path& path, const Specimen& specimen);

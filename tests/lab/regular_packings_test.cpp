@@ -47,8 +47,10 @@ double peak_stress_ratio(const Case& c) {
                                                                          : std::array<int, 3>{2, 2, 2}));
   lab::CompressionSettings consolidation;
   consolidation.pressure_Pa = 100e3;
-  // The ratio s1/s3 does not depend on the stress level; 1% is plenty.
-  consolidation.stress_tolerance = 0.01;
+  // The ratio s1/s3 does not depend on the stress level. The rhombic lattice
+  // stalls about 1% from isotropic under the servo (its layers lock by
+  // friction before the axes equalise), hence 2%.
+  consolidation.stress_tolerance = 0.02;
   consolidation.unbalanced_force_tolerance = 1e-3;
   consolidation.max_steps = 200000;
   const lab::CompressionResult r = lab::compress_isotropically(sim, consolidation);

@@ -1,0 +1,87 @@
+// `soilunit pack` and `soilunit triaxial`, end to end through the binary:
+// files, summary keys, reuse of a saved specimen, and input errors.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class LabCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("soilunit_lab_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  int run(const std::string& arguments) {
+    const std::string command = std::string("OMP_NUM_THREADS=1 \"") + SOILUNIT_BINARY + "\" " + arguments + " > \"" +
+                                (dir_ / "log.txt").string() + "\" 2>&1";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string log() const {
+    std::ifstream in(dir_ / "log.txt");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  fs::path dir_;
+};
+
+constexpr const char* kConfig = R"({
+  "specimen": {"particles": 200, "seed": 3, "grains": [{"name": "a", "radius_m": 0.0025}]},
+  "packing": {"pressure_Pa": 20000, "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3}},
+  "triaxial": {"confining_Pa": [50000], "max_axial_strain": 0.01,
+               "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.5}}
+})";
+
+TEST_F(LabCli, PackThenTriaxialOnTheSavedSpecimen) {
+  const std::string config = write("lab.json", kConfig);
+  ASSERT_EQ(run("pack \"" + config + "\" --out \"" + (dir_ / "pack").string() + "\""), 0) << log();
+  ASSERT_TRUE(fs::exists(dir_ / "pack" / "specimen.json"));
+  const json pack = json::parse(std::ifstream(dir_ / "pack" / "pack_summary.json"));
+  EXPECT_TRUE(pack["compression"]["converged"].get<bool>());
+  EXPECT_GT(pack["void_ratio"].get<double>(), 0.4);
+
+  ASSERT_EQ(run("triaxial \"" + config + "\" --confining 30e3,60e3 --specimen \"" +
+                (dir_ / "pack" / "specimen.json").string() + "\" --out \"" + (dir_ / "tx").string() + "\""),
+            0)
+      << log();
+  const json summary = json::parse(std::ifstream(dir_ / "tx" / "summary.json"));
+  for (const char* key : {"q_peak_Pa", "q_ultimate_Pa", "phi_peak_deg", "phi_secant_deg", "phi_cv_deg", "psi_max_deg",
+                          "strain_at_peak", "e0", "D_rel0", "wall_s"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  EXPECT_EQ(summary["tests"].size(), 2u) << "--confining overrides the config's list";
+  EXPECT_TRUE(fs::exists(dir_ / "tx" / "curve_30kPa.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "tx" / "curve_60kPa.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "tx" / "specimen.json")) << "a reused specimen is not copied";
+  // q rises with confinement (a frictional material).
+  EXPECT_GT(summary["q_peak_Pa"]["60000"].get<double>(), summary["q_peak_Pa"]["30000"].get<double>());
+}
+
+TEST_F(LabCli, BadConfigExitsWithInputErrorAndWritesNothing) {
+  std::string text = kConfig;
+  text.replace(text.find("0.0025"), 6, "-0.0025");
+  const std::string config = write("bad.json", text);
+  EXPECT_EQ(run("triaxial \"" + config + "\" --out \"" + (dir_ / "tx").string() + "\""), 2);
+  EXPECT_NE(log().find(config + ": /specimen/grains/0/radius_m: -0.0025 is not allowed"), std::string::npos) << log();
+  EXPECT_FALSE(fs::exists(dir_ / "tx"));
+}
+
+}  // namespace
