@@ -67,6 +67,7 @@ json pack_json(const lab::LabConfig& config, const lab::PackResult& r) {
           {"mechanical_coordination", r.mechanical_coordination},
           {"cell_height_m", r.cell_height_m},
           {"time_step_s", r.time_step_s},
+          {"time_step_limited_by_damping", r.time_step_limited_by_damping},
           {"local_damping", config.packing.local_damping},
           {"compression", compression_json(r.compression)},
           {"wall_s", r.wall_s},
@@ -80,6 +81,9 @@ void print_pack(const lab::PackResult& r, const lab::LabConfig& config) {
             << brief(r.coordination) << " (mechanical " << brief(r.mechanical_coordination) << "), "
             << r.compression.steps << " steps, " << brief(r.wall_s, "%.1f") << " s"
             << (r.compression.converged ? "" : "  [NOT converged: raise packing.max_steps]") << '\n';
+  if (r.time_step_limited_by_damping)
+    std::cout << "  dt " << brief(r.time_step_s) << " s: lowered below time_step_factor * dt_c by the tangential "
+                 "dashpot's stability limit (strong TDAMP)\n";
   if (config.packing.local_damping > 0)
     std::cout << "  packing used local (non-viscous) damping " << config.packing.local_damping << '\n';
 }

@@ -1,6 +1,7 @@
 #include "contact/relations.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/types.hpp"
@@ -45,6 +46,14 @@ double tangential_restitution(double shear_k) { return -std::cos(kPi * std::sqrt
 double cundall_critical_step_s(double density_kg_m3, double radius_m, double bulk_modulus_Pa, double norm_k) {
   const double k_norm = norm_k > 0 ? bulk_modulus_Pa * norm_k : -norm_k * 2.0 / radius_m;
   return 0.2 * kPi * std::sqrt(4.0 / 3.0 * density_kg_m3 * kPi * radius_m * radius_m / k_norm);
+}
+
+double tangential_dashpot_stable_step_s(double tdamp, double shear_k, double k_n, double m_i, double m_j) {
+  if (!(tdamp > 0)) return std::numeric_limits<double>::infinity();
+  const double m_eff = m_i * m_j / (m_i + m_j);
+  const double c_t = 2.0 * tdamp * std::sqrt(m_eff * shear_k * k_n);
+  const double w = 3.5 * (1.0 / m_i + 1.0 / m_j);
+  return kTangentialDashpotStability / (c_t * w);
 }
 
 double tdamp_over_ndamp(double poisson_ratio) {

@@ -21,6 +21,19 @@ double tangential_restitution(double shear_k);
 /// Cundall critical step for one species: 0.2 pi sqrt((4/3) rho pi R^2 / (K NormK)) (Eqn 2.4.1.4).
 /// For NormK < 0 (absolute k_N), the equivalent K NormK is |NormK| * 2 / R.
 double cundall_critical_step_s(double density_kg_m3, double radius_m, double bulk_modulus_Pa, double norm_k);
+/// Largest step at which the explicit tangential dashpot of a contact stays
+/// stable with a margin: c_T w dt <= kTangentialDashpotStability, where w =
+/// 1/m_i + 1/m_j + R_i^2/I_i + R_j^2/I_j = 3.5 (1/m_i + 1/m_j) is the inverse
+/// mass the contact point sees (rotation makes it 3.5 times lighter than the
+/// spheres), c_T = 2 TDAMP sqrt(m_eff ShearK k_N). The bound per contact is 2;
+/// a sphere's several contacts share its rotation, so the usable bound is
+/// smaller. Measured (periodic packing, ShearK 0.9, 5 contacts per sphere):
+/// c_T w dt = 0.83 never settles (unbalanced-force ratio stuck at 0.7),
+/// 0.42 settles; 0.4 is the limit taken. Infinite for TDAMP = 0.
+inline constexpr double kTangentialDashpotStability = 0.4;
+double tangential_dashpot_stable_step_s(double tdamp, double shear_k, double k_n_N_m, double mass_i_kg,
+                                        double mass_j_kg);
+
 /// TDAMP/NDAMP that matches damped frequencies: 1 / sqrt(3.5 kappa) (Eqn 2.4.4.8), with the
 /// Mindlin/Hertz stiffness ratio kappa of two like spheres = 2(1 - nu)/(2 - nu).
 double tdamp_over_ndamp(double poisson_ratio);

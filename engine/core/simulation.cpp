@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "contact/kernels.hpp"
@@ -114,17 +115,46 @@ Simulation::Simulation(SimModel model, SimState state) : model_(std::move(model)
                                                            model_.pair_coefficients[k * n + k].norm_k));
   }
   model_.critical_time_step_s = dt_c;
+  // Strong tangential damping has its own explicit stability limit (the
+  // Cundall step knows only the springs): at TDAMP 1 and f = 0.2 a packing
+  // never settles.
+  double dt_damp = std::numeric_limits<double>::infinity();
+  if (!model_.features.hertz) {
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = 0; b < n; ++b) {
+        if (smallest[a] == 1e300 || smallest[b] == 1e300) continue;
+        const PairConstants& c = model_.pair_table[a * n + b];
+        const Species& sa = model_.species[a];
+        const Species& sb = model_.species[b];
+        const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m,
+                                                            sa.bulk_modulus_Pa() * smallest[a],
+                                                            sb.bulk_modulus_Pa() * smallest[b]);
+        auto mass = [](const Species& s, double r) { return s.density_kg_m3 * 4.0 / 3.0 * kPi * r * r * r; };
+        dt_damp = std::min(dt_damp, contact::tangential_dashpot_stable_step_s(
+                                        0.5 * c.two_tdamp, c.shear_k, k_n, mass(sa, smallest[a]), mass(sb, smallest[b])));
+      }
+  }
+  model_.damping_time_step_s = dt_damp;
   if (model_.time_step_s > 0) {
     if (model_.time_step_s > dt_c * (1 + 1e-12))
       throw InputError(model_.source, "/time_step_s",
                        number(model_.time_step_s) + " s is above the critical step dt_c = " + number(dt_c) +
                            " s (Cundall, Eqn 2.4.1.4); allowed: (0, " + number(dt_c) + "] s");
+    if (model_.time_step_s > dt_damp * (1 + 1e-12))
+      throw InputError(model_.source, "/time_step_s",
+                       number(model_.time_step_s) + " s is above the stability limit of the tangential dashpots, " +
+                           number(dt_damp) + " s (TDAMP too strong for this step); allowed: (0, " + number(dt_damp) +
+                           "] s, or lower TDAMP");
     dt_s_ = model_.time_step_s;
   } else {
     if (!(model_.time_step_factor > 0 && model_.time_step_factor <= 1))
       throw InputError(model_.source, "/time_step_factor",
                        number(model_.time_step_factor) + " is not allowed; must be in (0, 1]");
     dt_s_ = model_.time_step_factor * dt_c;
+    if (dt_s_ > dt_damp) {
+      dt_s_ = dt_damp;
+      model_.time_step_limited_by_damping = true;
+    }
   }
   if (p.size() == 0) dt_s_ = model_.time_step_s > 0 ? model_.time_step_s : 1e-6;
   if (model_.skin_m == 0) model_.skin_m = p.size() ? 0.5 * r_min : 1e-3;

@@ -56,6 +56,12 @@ struct SimModel {
   std::vector<PairConstants> pair_table;
   Features features;
   double critical_time_step_s = 0.0;
+  /// Stability limit of the explicit tangential dashpots (relations.hpp,
+  /// tangential_dashpot_stable_step_s), minimum over species pairs at their
+  /// smallest radii; infinite without tangential damping or under Hertz.
+  double damping_time_step_s = 0.0;
+  /// dt came out of time_step_factor but was lowered to damping_time_step_s.
+  bool time_step_limited_by_damping = false;
   double capillary_margin_m = 0.0;  ///< largest rupture distance of any bridge
 };
 

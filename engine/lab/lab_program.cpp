@@ -28,6 +28,7 @@ PackResult pack_specimen(const LabConfig& config) {
   PackResult r;
   r.compression = compress_isotropically(sim, config.packing_compression);
   r.time_step_s = sim.dt_s();
+  r.time_step_limited_by_damping = sim.model().time_step_limited_by_damping;
   const SimState& s = sim.state();
   r.void_ratio = void_ratio(s);
   r.relative_density = relative_density(r.void_ratio, config.bounds);

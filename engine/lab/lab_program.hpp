@@ -20,6 +20,7 @@ struct PackResult {
   double mechanical_coordination = 0;
   double cell_height_m = 0;
   double time_step_s = 0;
+  bool time_step_limited_by_damping = false;
   double wall_s = 0;  ///< gas generation + compression
 };
 
