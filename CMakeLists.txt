@@ -39,6 +39,8 @@ if(NOT SOILUNIT_GIT_COMMIT)
   set(SOILUNIT_GIT_COMMIT "unknown")
 endif()
 
+add_subdirectory(library_db)
+add_subdirectory(calibrator)
 add_subdirectory(engine)
 
 if(SOILUNIT_BUILD_TESTS)

@@ -33,5 +33,8 @@ add_executable(soilunit
   app/cmd_run.cpp
   app/cmd_bench.cpp
   app/cmd_lab.cpp
+  app/cmd_library.cpp
+  app/library_export.cpp
 )
-target_link_libraries(soilunit PRIVATE soilunit_engine CLI11::CLI11)
+target_compile_definitions(soilunit PRIVATE SOILUNIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(soilunit PRIVATE soilunit_engine soilunit_calibrator soilunit_library CLI11::CLI11)

@@ -16,6 +16,7 @@ inline constexpr int kExitOtherError = 1;       ///< anything not listed below
 inline constexpr int kExitInputError = 2;       ///< bad scene file or option value (InputError)
 inline constexpr int kExitSimulationError = 3;  ///< the run became unstable (SimulationError)
 inline constexpr int kExitOutputError = 4;      ///< a result file could not be written (OutputError)
+inline constexpr int kExitLibraryError = 5;     ///< the library database failed (LibraryError)
 
 /// `soilunit run CONFIG.json [--out DIR] [--threads N]` (cmd_run.cpp).
 void register_run_command(CLI::App& app);
@@ -23,5 +24,7 @@ void register_run_command(CLI::App& app);
 void register_bench_command(CLI::App& app);
 /// `soilunit pack ...` and `soilunit triaxial ...` (cmd_lab.cpp).
 void register_lab_commands(CLI::App& app);
+/// `soilunit calibrate|query|show|export|import-reference ...` (cmd_library.cpp).
+void register_library_commands(CLI::App& app);
 
 }  // namespace soilunit

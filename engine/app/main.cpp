@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "io/output.hpp"
+#include "sqlite_handle.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"soilunit: discrete-element engine for granular soil"};
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   soilunit::register_run_command(app);
   soilunit::register_bench_command(app);
   soilunit::register_lab_commands(app);
+  soilunit::register_library_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -29,6 +31,9 @@ int main(int argc, char** argv) {
   } catch (const soilunit::OutputError& e) {
     std::cerr << "soilunit: output error: " << e.what() << '\n';
     return soilunit::kExitOutputError;
+  } catch (const soilunit::library::LibraryError& e) {
+    std::cerr << "soilunit: library error: " << e.what() << '\n';
+    return soilunit::kExitLibraryError;
   } catch (const std::exception& e) {
     std::cerr << "soilunit: error: " << e.what() << '\n';
     return soilunit::kExitOtherError;

@@ -18,10 +18,12 @@ class InputError : public std::runtime_error {
   InputError(std::string file, std::string path, const std::string& message)
       : std::runtime_error(format(file, path, message)),
         file_(std::move(file)),
-        path_(std::move(path)) {}
+        path_(std::move(path)),
+        message_(message) {}
 
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
+  const std::string& message() const { return message_; }
 
  private:
   static std::string format(const std::string& file, const std::string& path,
@@ -32,6 +34,7 @@ class InputError : public std::runtime_error {
   }
   std::string file_;
   std::string path_;
+  std::string message_;
 };
 
 /// A run that became numerically unstable (NaN/Inf, runaway particle).

@@ -1,0 +1,479 @@
+#include "campaign.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <limits>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <nlopt.hpp>
+#include <optional>
+#include <ostream>
+
+#include "core/error.hpp"
+#include "lab/lab_program.hpp"
+
+namespace soilunit::calibrator {
+namespace {
+
+using nlohmann::json;
+using clock = std::chrono::steady_clock;
+
+double seconds_since(clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); }
+
+std::string fmt(const char* format, double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, format, x);
+  return b;
+}
+
+std::string duration_text(double s) {
+  const int total = int(std::lround(std::max(0.0, s)));
+  char b[32];
+  std::snprintf(b, sizeof b, "%d:%02d", total / 60, total % 60);
+  return b;
+}
+
+/// Measured properties of one evaluation, by goal property name.
+using Properties = std::map<std::string, double>;
+
+double objective_of(const std::vector<const Goal*>& goals, const Properties& measured) {
+  double sum = 0;
+  for (const Goal* g : goals) {
+    const auto it = measured.find(g->property);
+    if (it == measured.end() || !std::isfinite(it->second)) return kUnstablePenalty;
+    const double z = (it->second - g->value) / g->tolerance;
+    sum += z * z;
+  }
+  return sum;
+}
+
+json pack_results(const lab::PackResult& r) {
+  return {{"void_ratio", r.void_ratio},
+          {"D_rel_pct", 100 * r.relative_density},
+          {"coordination", r.coordination},
+          {"mechanical_coordination", r.mechanical_coordination},
+          {"converged", r.compression.converged},
+          {"steps", r.compression.steps},
+          {"time_step_s", r.time_step_s}};
+}
+
+struct StrengthOutcome {
+  json results;
+  std::vector<lab::TriaxialTest> tests;
+  std::uint64_t steps = 0;
+};
+
+StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen& specimen) {
+  StrengthOutcome out;
+  std::vector<lab::TestProperties> props;
+  json per = json::object();
+  for (double sigma3 : lab.confining_Pa) {
+    lab::TriaxialTest t = lab::run_triaxial(lab, specimen, sigma3);
+    props.push_back(t.properties);
+    out.steps += t.run.steps + t.consolidation.steps;
+    per[fmt("%.0f", sigma3)] = {{"q_peak_Pa", t.properties.q_peak_Pa},
+                                {"q_ultimate_Pa", t.properties.q_ultimate_Pa},
+                                {"strain_at_peak", t.properties.strain_at_peak},
+                                {"phi_secant_deg", t.properties.phi_secant_deg},
+                                {"e0", t.void_ratio0},
+                                {"D_rel0_pct", 100 * t.relative_density0},
+                                {"max_inertial_number", t.properties.max_inertial_number}};
+    out.tests.push_back(std::move(t));
+  }
+  const lab::CombinedProperties c = lab::combine(props);
+  out.results = {{"phi_peak_deg", c.phi_peak_deg}, {"phi_secant_deg", c.phi_secant_deg},
+                 {"phi_cv_deg", c.phi_cv_deg},     {"psi_max_deg", c.psi_max_deg},
+                 {"cohesion_Pa", c.cohesion_Pa},   {"bolton_phi_peak_deg", c.bolton_phi_peak_deg},
+                 {"tests", per}};
+  return out;
+}
+
+Properties properties_of(const json& results) {
+  Properties p;
+  for (const auto& [k, v] : results.items())
+    if (v.is_number()) p[k] = v.get<double>();
+  return p;
+}
+
+class Campaign {
+ public:
+  Campaign(const Target& t, library::Library& lib, std::ostream& log)
+      : t_(t), lib_(lib), log_(log), start_(clock::now()) {
+    record_ = lib_.open_campaign(t_.name, library::hash_text(t_.canonical_text), json::parse(t_.canonical_text));
+  }
+
+  CampaignResult run() {
+    log_ << "campaign " << record_.id << " \"" << t_.name << "\" in " << lib_.path() << " (target " << t_.source
+         << ", optimizer " << t_.optimizer << ", " << omp_get_max_threads() << " threads)\n";
+    if (record_.status == "done") {
+      if (std::optional<library::SoilUnitRecord> unit = lib_.soil_unit_of_campaign(record_.id)) {
+        // Finished before: report it instead of storing the same row again.
+        log_ << "  already finished: soil unit " << unit->id << " (run a changed target for a new campaign)\n";
+        CampaignResult r;
+        r.campaign_id = record_.id, r.soil_unit_id = unit->id, r.row = unit->row;
+        r.served_from_library = lib_.evaluations(record_.id).size();
+        r.wall_s = seconds_since(start_);
+        return r;
+      }
+    }
+    density_values_ = start_values(Stage::kPacking);
+    if (!t_.free_in(Stage::kPacking).empty()) density_values_ = optimise(Stage::kPacking);
+    strength_values_ = start_values(Stage::kTest);
+    if (!t_.free_in(Stage::kTest).empty()) strength_values_ = optimise(Stage::kTest);
+    CampaignResult r = verify();
+    lib_.set_campaign_status(record_.id, "done");
+    r.campaign_id = record_.id;
+    r.computed = computed_, r.served_from_library = served_;
+    r.wall_s = seconds_since(start_);
+    return r;
+  }
+
+ private:
+  using Values = std::map<std::string, double>;
+
+  Values start_values(Stage stage) const {
+    Values v;
+    for (const FreeParameter* p : t_.free_in(stage)) v[p->name] = p->start;
+    return v;
+  }
+
+  /// The stored evaluation for this point, or a new one computed and stored.
+  library::EvaluationRecord evaluate(const std::string& stage, const json& point,
+                                     const std::function<json(std::int64_t&, std::int64_t&)>& compute) {
+    const std::string key = library::canonical(point);
+    if (auto hit = lib_.find_evaluation(record_.id, stage, key)) {
+      ++served_;
+      return *hit;
+    }
+    library::EvaluationRecord e;
+    e.campaign_id = record_.id, e.stage = stage, e.params_key = key, e.params = point;
+    e.threads = omp_get_max_threads();
+    const auto t0 = clock::now();
+    try {
+      e.results = compute(e.particles, e.steps);
+      e.status = "ok";
+    } catch (const SimulationError& err) {
+      e.results = {{"error", err.what()}};
+      e.status = "unstable";
+    }
+    e.wall_s = seconds_since(t0);
+    e.id = lib_.store_evaluation(e);
+    ++computed_;
+    compute_wall_ += e.wall_s;
+    return e;
+  }
+
+  library::EvaluationRecord density_evaluation(const Values& values, std::uint64_t seed,
+                                               const std::string& stage = "density") {
+    const json point = {{"seed", seed}, {"packing", values}};
+    return evaluate(stage, point, [&](std::int64_t& particles, std::int64_t& steps) {
+      lab::LabConfig lab = apply_parameters(t_, values);
+      lab.specimen.seed = seed;
+      const lab::PackResult r = lab::pack_specimen(lab);
+      particles = std::int64_t(r.specimen.state.particles.size());
+      steps = std::int64_t(r.compression.steps);
+      return pack_results(r);
+    });
+  }
+
+  const lab::Specimen& specimen_for(std::uint64_t seed) {
+    auto it = specimens_.find(seed);
+    if (it == specimens_.end()) {
+      lab::LabConfig lab = apply_parameters(t_, density_values_);
+      lab.specimen.seed = seed;
+      it = specimens_.emplace(seed, lab::pack_specimen(lab).specimen).first;
+    }
+    return it->second;
+  }
+
+  library::EvaluationRecord strength_evaluation(const Values& values, std::uint64_t seed, const std::string& stage,
+                                                std::vector<lab::TriaxialTest>* tests = nullptr) {
+    const json point = {{"seed", seed}, {"packing", density_values_}, {"test", values}};
+    auto compute = [&](std::int64_t& particles, std::int64_t& steps) {
+      Values all = density_values_;
+      all.insert(values.begin(), values.end());
+      const lab::LabConfig lab = apply_parameters(t_, all);
+      const lab::Specimen& specimen = specimen_for(seed);
+      StrengthOutcome out = strength_results(lab, specimen);
+      particles = std::int64_t(specimen.state.particles.size());
+      steps = std::int64_t(out.steps);
+      if (tests) *tests = std::move(out.tests);
+      return out.results;
+    };
+    if (tests) {
+      // The caller needs the curves, which are not kept per evaluation:
+      // recompute them even when the numbers are stored (they come out the
+      // same, the objective being deterministic).
+      if (auto hit = lib_.find_evaluation(record_.id, stage, library::canonical(point))) {
+        std::int64_t particles = 0, steps = 0;
+        compute(particles, steps);
+        ++served_;
+        return *hit;
+      }
+    }
+    return evaluate(stage, point, compute);
+  }
+
+  Values optimise(Stage stage) {
+    const std::vector<const FreeParameter*> free = t_.free_in(stage);
+    const std::vector<const Goal*> goals = t_.goals_in(stage);
+    const bool density = stage == Stage::kPacking;
+    const std::size_t budget = density ? t_.density_evaluations : t_.strength_evaluations;
+    const char* name = density ? "density" : "strength";
+    const std::size_t n = free.size();
+
+    nlopt::opt opt(t_.optimizer.c_str(), unsigned(n));
+    opt.set_lower_bounds(std::vector<double>(n, 0.0));
+    opt.set_upper_bounds(std::vector<double>(n, 1.0));
+    opt.set_maxeval(int(budget));
+    opt.set_stopval(0.25);  // every goal within half its tolerance: good enough
+    opt.set_xtol_abs(1e-3);
+    opt.set_initial_step(0.2);
+    std::vector<double> x(n);
+    for (std::size_t k = 0; k < n; ++k) x[k] = (free[k]->start - free[k]->lower) / (free[k]->upper - free[k]->lower);
+
+    std::size_t k_eval = 0;
+    double best = std::numeric_limits<double>::infinity();
+    Values best_values = start_values(stage);
+    std::function<double(const std::vector<double>&)> f = [&](const std::vector<double>& u) {
+      Values values;
+      for (std::size_t k = 0; k < n; ++k) {
+        // Rounded to 12 digits so a resumed optimizer hits the same cache key.
+        const double v = free[k]->lower + std::clamp(u[k], 0.0, 1.0) * (free[k]->upper - free[k]->lower);
+        values[free[k]->name] = std::stod(fmt("%.12g", v));
+      }
+      // Mean of every measured property over the calibration seeds.
+      library::EvaluationRecord e;
+      Properties mean;
+      double wall = 0;
+      bool stable = true;
+      for (std::uint64_t seed : t_.calibration_seeds) {
+        e = density ? density_evaluation(values, seed) : strength_evaluation(values, seed, "strength");
+        wall += e.wall_s;
+        stable = stable && e.status == "ok";
+        for (const auto& [k, v] : properties_of(e.results)) mean[k] += v / double(t_.calibration_seeds.size());
+      }
+      for (const auto& [k, v] : mean) e.results[k] = v;
+      e.wall_s = wall;
+      e.status = stable ? "ok" : "unstable";
+      const double obj = stable ? objective_of(goals, mean) : kUnstablePenalty;
+      ++k_eval;
+      if (obj < best) best = obj, best_values = values;
+      progress(name, k_eval, budget, goals, e, obj, best);
+      if (seconds_since(start_) > t_.wall_s) throw nlopt::forced_stop();
+      return obj;
+    };
+    opt.set_min_objective(
+        [](const std::vector<double>& u, std::vector<double>&, void* data) {
+          return (*static_cast<std::function<double(const std::vector<double>&)>*>(data))(u);
+        },
+        &f);
+    double value = 0;
+    try {
+      opt.optimize(x, value);
+    } catch (const nlopt::forced_stop&) {
+      log_ << "  " << name << ": wall-time budget of " << t_.wall_s << " s reached\n";
+    } catch (const nlopt::roundoff_limited&) {
+      // The optimizer could not improve further in floating point: keep the best.
+    }
+    log_ << "  " << name << " stage: best objective " << fmt("%.3g", best) << " after " << k_eval
+         << " evaluations\n";
+    return best_values;
+  }
+
+  void progress(const char* stage, std::size_t k, std::size_t n, const std::vector<const Goal*>& goals,
+                const library::EvaluationRecord& e, double obj, double best) {
+    std::string measured;
+    for (const Goal* g : goals) {
+      const auto it = e.results.find(g->property);
+      measured += "  " + g->property + " " + (it != e.results.end() && it->is_number() ? fmt("%.2f", it->get<double>()) : "-") +
+                  " (goal " + fmt("%g", g->value) + " +- " + fmt("%g", g->tolerance) + ")";
+    }
+    const double per_eval = computed_ ? compute_wall_ / double(computed_) : 0;
+    log_ << "  " << stage << " " << k << "/" << n << measured << "  objective " << fmt("%.3g", obj) << "  best "
+         << fmt("%.3g", best) << (e.status == "unstable" ? "  [unstable: penalty]" : "")
+         << "  " << fmt("%.1f", e.wall_s) << " s  ETA " << duration_text(per_eval * double(n - std::min(n, k))) << "\n";
+    log_.flush();
+  }
+
+  CampaignResult verify() {
+    std::vector<json> runs;
+    std::vector<lab::TriaxialTest> first_tests;
+    for (std::size_t k = 0; k < t_.verification_seeds.size(); ++k) {
+      const std::uint64_t seed = t_.verification_seeds[k];
+      const library::EvaluationRecord d = density_evaluation(density_values_, seed, "verify");
+      library::EvaluationRecord s =
+          strength_evaluation(strength_values_, seed, "verify", k == 0 ? &first_tests : nullptr);
+      json merged = d.results;
+      for (const auto& [key, v] : s.results.items()) merged[key] = v;
+      runs.push_back(merged);
+      log_ << "  verify seed " << seed << ": D_rel " << fmt("%.1f", merged.value("D_rel_pct", 0.0)) << "%, phi_peak "
+           << fmt("%.2f", merged.value("phi_peak_deg", 0.0)) << " deg, phi_cv " << fmt("%.2f", merged.value("phi_cv_deg", 0.0))
+           << " deg\n";
+    }
+    CampaignResult r;
+    r.row = soil_unit_row(runs);
+    std::vector<library::CurveRecord> curves;
+    for (const lab::TriaxialTest& t : first_tests) {
+      json series = {{"axial_strain", json::array()}, {"q_Pa", json::array()}, {"p_Pa", json::array()},
+                     {"volumetric_strain", json::array()}, {"void_ratio", json::array()}};
+      for (const lab::TriaxialPoint& p : t.run.curve) {
+        series["axial_strain"].push_back(p.axial_strain);
+        series["q_Pa"].push_back(p.q_Pa);
+        series["p_Pa"].push_back(p.p_Pa);
+        series["volumetric_strain"].push_back(p.volumetric_strain);
+        series["void_ratio"].push_back(p.void_ratio);
+      }
+      curves.push_back({t.confining_Pa, series});
+    }
+    library::SoilUnitRecord unit;
+    unit.campaign_id = record_.id;
+    unit.source = "soilunit";
+    unit.row = r.row;
+    r.soil_unit_id = lib_.store_soil_unit(unit, curves);
+    return r;
+  }
+
+  /// Mean and sample standard deviation of a numeric field over the runs.
+  static std::pair<double, double> stats(const std::vector<json>& runs, const std::function<double(const json&)>& get) {
+    double sum = 0, sq = 0;
+    for (const json& r : runs) sum += get(r);
+    const double mean = sum / double(runs.size());
+    for (const json& r : runs) sq += (get(r) - mean) * (get(r) - mean);
+    return {mean, runs.size() > 1 ? std::sqrt(sq / double(runs.size() - 1)) : 0.0};
+  }
+
+  json soil_unit_row(const std::vector<json>& runs) const {
+    Values all = density_values_;
+    all.insert(strength_values_.begin(), strength_values_.end());
+    const lab::LabConfig lab = apply_parameters(t_, all);
+    const std::size_t ns = lab.specimen.grains.size();
+    const std::vector<std::size_t> counts = lab::particles_per_class(lab.specimen);
+    const PairCoefficients& c0 = lab.test.pair_coefficients[0];
+    json row;
+    row["density_state"] = t_.density_state;
+    row["psd"] = t_.psd;
+    row["radius_1_m"] = lab.specimen.grains[0].radius_m;
+    row["radius_2_m"] = ns > 1 ? json(lab.specimen.grains[1].radius_m) : json(nullptr);
+    row["n_spheres"] = lab.specimen.particles;
+    row["n_1"] = ns > 1 ? json(counts[0]) : json(nullptr);
+    row["n_2"] = ns > 1 ? json(counts[1]) : json(nullptr);
+    json uncertainty = json::object();
+    auto put = [&](const char* name, const std::function<double(const json&)>& get) {
+      const auto [mean, sd] = stats(runs, get);
+      row[name] = mean;
+      uncertainty[name] = sd;
+      return mean;
+    };
+    const double e = put("void_ratio", [](const json& r) { return r.at("void_ratio").get<double>(); });
+    put("relative_density_pct", [](const json& r) { return r.at("D_rel_pct").get<double>(); });
+    double solid_density = 0, fraction_sum = 0;
+    for (const lab::GrainClass& g : lab.specimen.grains)
+      solid_density += g.volume_fraction * g.material.density_kg_m3, fraction_sum += g.volume_fraction;
+    solid_density /= fraction_sum;
+    row["numerical_mass_density_kg_m3"] = solid_density / (1 + e);
+    row["particle_density_kg_m3"] = lab.specimen.grains[0].material.density_kg_m3;
+    row["young_1_Pa"] = lab.specimen.grains[0].material.youngs_modulus_Pa;
+    row["young_2_Pa"] = ns > 1 ? json(lab.specimen.grains[1].material.youngs_modulus_Pa) : json(nullptr);
+    row["poisson_1"] = lab.specimen.grains[0].material.poisson_ratio;
+    row["poisson_2"] = ns > 1 ? json(lab.specimen.grains[1].material.poisson_ratio) : json(nullptr);
+    row["ndamp"] = c0.ndamp;
+    row["tdamp"] = c0.tdamp;
+    json sliding = json::array(), rolling = json::array(), jamming = json::array();
+    for (std::size_t s = 0; s < ns; ++s) {
+      const PairCoefficients& c = lab.test.pair_coefficients[s * ns + s];
+      sliding.push_back(c.mu_sliding), rolling.push_back(c.mu_rolling), jamming.push_back(c.mu_jamming);
+    }
+    row["sliding_friction"] = sliding;
+    row["rolling_friction"] = rolling;
+    row["shear_jamming"] = jamming;
+    row["normk"] = c0.norm_k;
+    row["sheark"] = c0.shear_k;
+    json q_peak = json::object(), q_ult = json::object();
+    for (double sigma3 : lab.confining_Pa) {
+      const std::string key = fmt("%.0f", sigma3);
+      const auto [qp, qp_sd] = stats(runs, [&](const json& r) { return r.at("tests").at(key).at("q_peak_Pa").get<double>(); });
+      const auto [qu, qu_sd] = stats(runs, [&](const json& r) { return r.at("tests").at(key).at("q_ultimate_Pa").get<double>(); });
+      q_peak[key] = qp, q_ult[key] = qu;
+      uncertainty["q_peak_Pa_" + key] = qp_sd, uncertainty["q_ultimate_Pa_" + key] = qu_sd;
+    }
+    row["q_peak_Pa"] = q_peak;
+    row["q_ultimate_Pa"] = q_ult;
+    put("phi_peak_deg", [](const json& r) { return r.at("phi_peak_deg").get<double>(); });
+    put("phi_secant_deg", [](const json& r) { return r.at("phi_secant_deg").get<double>(); });
+    put("phi_cv_deg", [](const json& r) { return r.at("phi_cv_deg").get<double>(); });
+    put("psi_max_deg", [](const json& r) { return r.at("psi_max_deg").get<double>(); });
+    row["uncertainty_std"] = uncertainty;
+    json packing = json::object();
+    for (const auto& [k, v] : density_values_) packing[k] = v;
+    json goals = json::object();
+    for (const Goal& g : t_.goals) {
+      const double measured = g.property == "D_rel_pct" ? row["relative_density_pct"].get<double>()
+                                                        : row.value(g.property, std::nan(""));
+      goals[g.property] = {{"value", g.value}, {"tolerance", g.tolerance}, {"measured", measured},
+                           {"error", measured - g.value}, {"met", std::abs(measured - g.value) <= g.tolerance}};
+    }
+    row["goals"] = goals;
+    row["packing_parameters"] = packing;
+    row["confining_Pa"] = lab.confining_Pa;
+    row["provenance"] = {{"soilunit_version", SOILUNIT_VERSION},
+                         {"git_commit", SOILUNIT_GIT_COMMIT},
+                         {"target", t_.source},
+                         {"target_hash", record_.target_hash},
+                         {"campaign_id", record_.id},
+                         {"calibration_seeds", t_.calibration_seeds},
+                         {"verification_seeds", t_.verification_seeds},
+                         {"test", "triaxial_periodic"},
+                         {"optimizer", t_.optimizer},
+                         {"local_damping", lab.test.local_damping}};
+    return row;
+  }
+
+  const Target& t_;
+  library::Library& lib_;
+  std::ostream& log_;
+  clock::time_point start_;
+  library::CampaignRecord record_;
+  Values density_values_, strength_values_;
+  std::map<std::uint64_t, lab::Specimen> specimens_;
+  std::size_t computed_ = 0, served_ = 0;
+  double compute_wall_ = 0;
+};
+
+}  // namespace
+
+CampaignResult run_campaign(const Target& target, library::Library& library, std::ostream& log) {
+  return Campaign(target, library, log).run();
+}
+
+void print_evaluation_table(const Target& target, const std::vector<library::EvaluationRecord>& evaluations,
+                            std::ostream& out) {
+  double phi_goal = std::nan(""), d_goal = std::nan("");
+  for (const Goal& g : target.goals) {
+    if (g.property == "phi_peak_deg") phi_goal = g.value;
+    if (g.property == "D_rel_pct") d_goal = g.value;
+  }
+  out << "  #   stage      wall_s   objective   |dphi_peak|  |dD_rel|\n";
+  double total = 0;
+  std::size_t k = 0;
+  for (const library::EvaluationRecord& e : evaluations) {
+    total += e.wall_s;
+    const double phi = e.results.value("phi_peak_deg", std::nan(""));
+    const double d = e.results.value("D_rel_pct", std::nan(""));
+    const bool density = e.results.contains("D_rel_pct");
+    std::vector<const Goal*> goals = target.goals_in(density ? Stage::kPacking : Stage::kTest);
+    const double obj = e.status == "ok" ? objective_of(goals, properties_of(e.results)) : kUnstablePenalty;
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-3zu %-9s %7.1f  %10.3g   %10s  %8s\n", ++k, e.stage.c_str(), e.wall_s, obj,
+                  std::isfinite(phi - phi_goal) ? fmt("%.2f", std::abs(phi - phi_goal)).c_str() : "-",
+                  std::isfinite(d - d_goal) ? fmt("%.1f", std::abs(d - d_goal)).c_str() : "-");
+    out << line;
+  }
+  out << "  " << evaluations.size() << " evaluations, " << fmt("%.1f", total) << " s of computing\n";
+}
+
+}  // namespace soilunit::calibrator

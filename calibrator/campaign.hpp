@@ -1,0 +1,49 @@
+// A calibration campaign: NLopt drives the lab tests until the goals of a
+// target are met, every evaluation is stored in the library, and the final
+// parameter set is re-measured on fresh seeds and stored as a soil unit.
+//
+// Stages (each its own NLopt run, issue 4): density first (packing.*
+// parameters against D_rel / e, one packing per evaluation), then strength
+// (test.* parameters against the angles, on the specimen packed with the best
+// density parameters), then verification on K seeds (mean and standard
+// deviation of every property).
+//
+// Determinism and resumption: the objective is deterministic (fixed seeds,
+// results independent of the thread count), and every evaluation is stored
+// under its canonical parameter point before the optimizer sees it. Run the
+// same target again after a crash or kill and NLopt retraces the same points,
+// each served from the library, until it reaches the first point never
+// stored: no evaluation is lost or repeated.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <vector>
+
+#include "library.hpp"
+#include "target.hpp"
+
+namespace soilunit::calibrator {
+
+/// Objective of an evaluation whose run became unstable: finite, so the
+/// optimizer backs away instead of crashing.
+inline constexpr double kUnstablePenalty = 1e6;
+
+struct CampaignResult {
+  std::int64_t campaign_id = 0;
+  std::int64_t soil_unit_id = 0;
+  nlohmann::json row;  ///< the stored soil unit
+  std::size_t computed = 0;           ///< evaluations run now
+  std::size_t served_from_library = 0;  ///< evaluations found already stored
+  double wall_s = 0;
+};
+
+/// Runs (or resumes) the campaign of `target` in `library`; progress lines go
+/// to `log` (one per evaluation: stage, k of n, objective, best, ETA).
+CampaignResult run_campaign(const Target& target, library::Library& library, std::ostream& log);
+
+/// The per-evaluation table and one-line summary printed at the end.
+void print_evaluation_table(const Target& target, const std::vector<library::EvaluationRecord>& evaluations,
+                            std::ostream& out);
+
+}  // namespace soilunit::calibrator

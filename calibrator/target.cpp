@@ -1,0 +1,207 @@
+#include "target.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "io/json_reader.hpp"
+
+namespace soilunit::calibrator {
+namespace {
+
+using namespace config;
+
+const std::vector<std::string> kParameterKeys = {"mu_sliding", "mu_rolling", "mu_jamming", "NDAMP", "TDAMP", "ShearK"};
+const std::vector<std::string> kGoalProperties = {"D_rel_pct", "void_ratio", "phi_peak_deg", "phi_cv_deg", "psi_max_deg"};
+
+double& coefficient(PairCoefficients& c, const std::string& key) {
+  if (key == "mu_sliding") return c.mu_sliding;
+  if (key == "mu_rolling") return c.mu_rolling;
+  if (key == "mu_jamming") return c.mu_jamming;
+  if (key == "NDAMP") return c.ndamp;
+  if (key == "TDAMP") return c.tdamp;
+  return c.shear_k;
+}
+
+/// Value of a free parameter in the lab config (its self pair, or pair 0).
+double current_value(const lab::LabConfig& lab, const FreeParameter& p) {
+  const lab::StageModel& stage = p.stage == Stage::kPacking ? lab.packing : lab.test;
+  const std::size_t n = lab.specimen.grains.size();
+  const std::size_t s = p.species.value_or(0);
+  PairCoefficients c = stage.pair_coefficients[s * n + s];
+  return coefficient(c, p.key);
+}
+
+}  // namespace
+
+bool is_density_property(const std::string& property) { return property == "D_rel_pct" || property == "void_ratio"; }
+
+std::vector<const FreeParameter*> Target::free_in(Stage stage) const {
+  std::vector<const FreeParameter*> out;
+  for (const FreeParameter& p : free)
+    if (p.stage == stage) out.push_back(&p);
+  return out;
+}
+
+std::vector<const Goal*> Target::goals_in(Stage stage) const {
+  std::vector<const Goal*> out;
+  for (const Goal& g : goals)
+    if (is_density_property(g.property) == (stage == Stage::kPacking)) out.push_back(&g);
+  return out;
+}
+
+lab::LabConfig apply_parameters(const Target& target, const std::map<std::string, double>& values) {
+  lab::LabConfig lab = target.lab;
+  const std::size_t n = lab.specimen.grains.size();
+  for (const FreeParameter& p : target.free) {
+    const auto it = values.find(p.name);
+    if (it == values.end()) continue;
+    std::vector<PairCoefficients>& pairs =
+        (p.stage == Stage::kPacking ? lab.packing : lab.test).pair_coefficients;
+    if (!p.species) {
+      for (PairCoefficients& c : pairs) coefficient(c, p.key) = it->second;
+      continue;
+    }
+    const std::size_t s = *p.species;
+    coefficient(pairs[s * n + s], p.key) = it->second;
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = 0; b < n; ++b)
+        if (a != b && (a == s || b == s)) pairs[a * n + b] = mix_pair_coefficients(pairs[a * n + a], pairs[b * n + b]);
+  }
+  return lab;
+}
+
+Target parse_target(const std::string& text, const std::string& source) {
+  const json doc = parse_strict(text, source);
+  const Obj root(source, doc, "",
+                 {"description", "name", "density_state", "psd", "lab", "free", "goals", "budget", "optimizer", "seeds"},
+                 "a calibration target");
+  Target t;
+  t.source = source;
+  t.name = root.string("name");
+  t.density_state = root.string("density_state", t.name);
+  t.psd = root.string("psd", "mono");
+  if (t.psd != "mono" && t.psd != "binary")
+    root.fail(root.at("psd"), "\"" + t.psd + "\" is not allowed; psd must be \"mono\" or \"binary\"");
+  root.require("lab");
+  t.lab_json = root.get("lab");
+  // The lab config is checked by its own reader; its messages name the
+  // target file and the key under /lab.
+  try {
+    t.lab = lab::parse_lab_config(t.lab_json.dump(), source);
+  } catch (const InputError& e) {
+    throw InputError(source, "/lab" + e.path(), e.message());
+  }
+  if (t.psd == "binary" && t.lab.specimen.grains.size() < 2)
+    root.fail(root.at("psd"), "\"binary\" needs two grain classes in /lab/specimen/grains");
+
+  std::map<std::string, std::size_t> species_index;
+  for (std::size_t k = 0; k < t.lab.specimen.grains.size(); ++k) species_index[t.lab.specimen.grains[k].material.name] = k;
+
+  const json& free = root.array("free");
+  if (free.empty()) root.fail(root.at("free"), "give at least one free parameter");
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    const Obj o(source, free[k], root.at("free") + "/" + std::to_string(k), {"name", "bounds", "start"},
+                "a free parameter");
+    FreeParameter p;
+    p.name = o.string("name");
+    std::string rest = p.name;
+    if (rest.rfind("packing.", 0) == 0) p.stage = Stage::kPacking, rest = rest.substr(8);
+    else if (rest.rfind("test.", 0) == 0) p.stage = Stage::kTest, rest = rest.substr(5);
+    else
+      o.fail(o.at("name"), "\"" + p.name + "\" is not allowed; a free parameter is \"packing.KEY\" or \"test.KEY\" "
+                                            "(optionally \"@species\"), KEY one of " + join(kParameterKeys));
+    if (const auto at = rest.find('@'); at != std::string::npos) {
+      const std::string species = rest.substr(at + 1);
+      rest = rest.substr(0, at);
+      const auto it = species_index.find(species);
+      if (it == species_index.end()) o.fail(o.at("name"), "unknown species \"" + species + "\" in \"" + p.name + "\"");
+      p.species = it->second;
+    }
+    if (std::find(kParameterKeys.begin(), kParameterKeys.end(), rest) == kParameterKeys.end())
+      o.fail(o.at("name"), "\"" + rest + "\" is not a calibratable key; allowed: " + join(kParameterKeys));
+    p.key = rest;
+    for (const FreeParameter& q : t.free)
+      if (q.name == p.name) o.fail(o.at("name"), "\"" + p.name + "\" is listed twice");
+    const json& bounds = o.array("bounds");
+    if (bounds.size() != 2) o.fail(o.at("bounds"), "expected [lower, upper], got " + bounds.dump());
+    const bool unit = p.key == "NDAMP" || p.key == "TDAMP";
+    const Range range = unit ? unit_interval(p.key.c_str())
+                             : (p.key == "ShearK" ? positive("ShearK") : non_negative(p.key.c_str()));
+    p.lower = o.checked_number(bounds[0], o.at("bounds") + "/0", range);
+    p.upper = o.checked_number(bounds[1], o.at("bounds") + "/1", range);
+    if (!(p.lower < p.upper)) o.fail(o.at("bounds"), bounds.dump() + " is not allowed; need lower < upper");
+    p.start = std::clamp(current_value(t.lab, p), p.lower, p.upper);
+    p.start = o.number("start", p.start, {"the start value", p.lower, p.upper});
+    t.free.push_back(p);
+  }
+
+  const Obj goals = root.object("goals", Keys(kGoalProperties.begin(), kGoalProperties.end()), "goals");
+  for (const std::string& property : kGoalProperties) {
+    if (!goals.has(property.c_str())) continue;
+    const Obj g = goals.object(property.c_str(), {"value", "tolerance"}, "a goal");
+    Goal goal;
+    goal.property = property;
+    goal.value = g.number("value", any_finite("the goal"));
+    goal.tolerance = g.number("tolerance", positive("the tolerance"));
+    t.goals.push_back(goal);
+  }
+  if (t.goals.empty()) goals.fail(goals.path(), "give at least one goal; allowed: " + join(kGoalProperties));
+  for (Stage stage : {Stage::kPacking, Stage::kTest}) {
+    const bool has_free = !t.free_in(stage).empty(), has_goal = !t.goals_in(stage).empty();
+    const char* what = stage == Stage::kPacking ? "density (packing.*; goals D_rel_pct, void_ratio)"
+                                                : "strength (test.*; goals phi_*, psi_max_deg)";
+    if (has_free && !has_goal)
+      root.fail("/goals", std::string("the ") + what + " stage has free parameters but no goal");
+    if (has_goal && !has_free)
+      root.fail("/free", std::string("the ") + what + " stage has goals but no free parameter");
+  }
+
+  if (root.has("budget")) {
+    const Obj b = root.object("budget", {"density_evaluations", "strength_evaluations", "wall_s"}, "budget");
+    t.density_evaluations = b.whole("density_evaluations", t.density_evaluations, 1, "density_evaluations");
+    t.strength_evaluations = b.whole("strength_evaluations", t.strength_evaluations, 1, "strength_evaluations");
+    t.wall_s = b.number("wall_s", t.wall_s, positive("the wall-time budget"));
+  }
+  t.optimizer = root.string("optimizer", t.optimizer);
+  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(t.optimizer.c_str());
+  const bool derivative_free = t.optimizer.rfind("LN_", 0) == 0 || t.optimizer.rfind("GN_", 0) == 0;
+  if (int(algorithm) < 0 || !derivative_free)
+    root.fail(root.at("optimizer"), "\"" + t.optimizer + "\" is not allowed; use an NLopt derivative-free algorithm "
+                                                          "by name (LN_SBPLX, LN_BOBYQA, LN_COBYLA, LN_NELDERMEAD, ...)");
+  if (root.has("seeds")) {
+    const Obj s = root.object("seeds", {"calibration", "verification"}, "seeds");
+    auto seed_list = [&](const char* key, std::vector<std::uint64_t>& out) {
+      if (!s.has(key)) return;
+      const json& list = s.array(key);
+      if (list.empty()) s.fail(s.at(key), std::string("give at least one ") + key + " seed");
+      out.clear();
+      for (std::size_t k = 0; k < list.size(); ++k)
+        out.push_back(s.checked_whole(list[k], s.at(key) + "/" + std::to_string(k), 0, "a seed"));
+    };
+    seed_list("calibration", t.calibration_seeds);
+    seed_list("verification", t.verification_seeds);
+    for (std::uint64_t v : t.verification_seeds)
+      for (std::uint64_t c : t.calibration_seeds)
+        if (v == c)
+          s.fail(s.at("verification"), "seed " + std::to_string(v) +
+                                           " is also a calibration seed; verification needs fresh seeds");
+  }
+  t.lab.specimen.seed = t.calibration_seeds.front();
+  json canonical = doc;
+  canonical.erase("description");
+  t.canonical_text = canonical.dump();
+  return t;
+}
+
+Target load_target(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "", "cannot open the target file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_target(text.str(), path.string());
+}
+
+}  // namespace soilunit::calibrator

@@ -1,0 +1,79 @@
+// Calibration targets: what a campaign must reach and what it may change
+// (schema in targets/README.md). A target holds a complete lab-test config
+// (the specimen and both stages at their starting values), the free
+// parameters with bounds, the goals with tolerances, the budget, the NLopt
+// algorithm and the seeds. Checked at load like every input file.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "lab/lab_config.hpp"
+
+namespace soilunit::calibrator {
+
+/// Which stage of the lab config a free parameter belongs to.
+enum class Stage { kPacking, kTest };
+
+/// A free parameter: "packing.mu_sliding", "test.mu_rolling@primary", ...
+/// Without "@species" it sets every species pair; with it, the species' self
+/// pair, and the unlike pairs are re-mixed from the self pairs
+/// (mix_pair_coefficients).
+struct FreeParameter {
+  std::string name;      ///< as written in the target
+  Stage stage = Stage::kTest;
+  std::string key;       ///< mu_sliding, mu_rolling, mu_jamming, NDAMP, TDAMP, ShearK
+  std::optional<std::size_t> species;  ///< "@name"
+  double lower = 0, upper = 1;
+  double start = 0;      ///< default: the value in the lab config (clamped into bounds)
+};
+
+/// A goal: measured property within value +- tolerance. Objective terms are
+/// ((measured - value) / tolerance)^2.
+struct Goal {
+  std::string property;  ///< D_rel_pct, void_ratio, phi_peak_deg, phi_cv_deg, psi_max_deg
+  double value = 0;
+  double tolerance = 1;
+};
+
+struct Target {
+  std::string source;  ///< file name
+  std::string name;
+  std::string density_state;  ///< Table 3.4.3.1 category, stored with the soil unit
+  std::string psd;            ///< "mono" or "binary"
+  lab::LabConfig lab;
+  nlohmann::json lab_json;  ///< the lab config as given (stored with the campaign)
+  std::vector<FreeParameter> free;
+  std::vector<Goal> goals;
+  std::size_t density_evaluations = 12;
+  std::size_t strength_evaluations = 24;
+  double wall_s = 3600;
+  std::string optimizer = "LN_SBPLX";
+  /// Seeds of the specimens every evaluation measures (common random
+  /// numbers: the same seeds for every parameter point); the objective takes
+  /// the mean property over them.
+  std::vector<std::uint64_t> calibration_seeds = {1};
+  std::vector<std::uint64_t> verification_seeds = {2, 3, 4};
+  /// Canonical text of the whole target: its hash names the campaign.
+  std::string canonical_text;
+
+  std::vector<const FreeParameter*> free_in(Stage stage) const;
+  std::vector<const Goal*> goals_in(Stage stage) const;  ///< density goals: D_rel_pct, void_ratio
+};
+
+Target load_target(const std::filesystem::path& path);
+Target parse_target(const std::string& text, const std::string& source);
+
+/// Applies parameter values (by FreeParameter::name) to a copy of the lab config.
+lab::LabConfig apply_parameters(const Target& target, const std::map<std::string, double>& values);
+
+/// Whether a goal property is measured by the density stage.
+bool is_density_property(const std::string& property);
+
+}  // namespace soilunit::calibrator

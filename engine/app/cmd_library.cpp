@@ -1,0 +1,259 @@
+// Calibration and library commands:
+//   soilunit calibrate TARGET.json [--db FILE] [--threads N]
+//   soilunit query [--db FILE] [--state S] [--psd mono|binary] [--source soilunit|report]
+//                  [--phi-min D] [--phi-max D] [--drel-min P] [--drel-max P] [--json]
+//   soilunit show ID [--db FILE]
+//   soilunit export --format csv|json|markdown|lsdyna|liggghts|lammps [--db FILE] [--out FILE] [filters]
+//   soilunit import-reference [--db FILE] [--file TABLE.json]
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "app/library_export.hpp"
+#include "campaign.hpp"
+#include "core/error.hpp"
+#include "io/output.hpp"
+#include "library.hpp"
+
+namespace soilunit {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kDefaultDb = "soilunit.db";
+
+std::string fmt(const char* format, double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, format, x);
+  return b;
+}
+
+std::string cell(const json& row, const char* key, const char* format) {
+  if (!row.contains(key) || !row[key].is_number()) return "-";
+  return fmt(format, row[key].get<double>());
+}
+
+std::string first(const json& row, const char* key) {
+  if (!row.contains(key) || !row[key].is_array() || row[key].empty()) return "-";
+  std::string out;
+  for (const json& v : row[key]) out += (out.empty() ? "" : "/") + fmt("%g", v.get<double>());
+  return out;
+}
+
+struct FilterArgs {
+  std::string state, psd, source;
+  std::optional<double> phi_min, phi_max, drel_min, drel_max;
+
+  void add_to(CLI::App* app) {
+    app->add_option("--state", state, "density state (loose, loose-medium, medium-mono, ...)");
+    app->add_option("--psd", psd, "mono or binary")->check(CLI::IsMember({"mono", "binary"}));
+    app->add_option("--source", source, "soilunit or report")->check(CLI::IsMember({"soilunit", "report"}));
+    app->add_option("--phi-min", phi_min, "lowest phi_peak [deg]");
+    app->add_option("--phi-max", phi_max, "highest phi_peak [deg]");
+    app->add_option("--drel-min", drel_min, "lowest relative density [%]");
+    app->add_option("--drel-max", drel_max, "highest relative density [%]");
+  }
+  library::SoilUnitFilter filter() const {
+    library::SoilUnitFilter f;
+    if (!state.empty()) f.density_state = state;
+    if (!psd.empty()) f.psd = psd;
+    if (!source.empty()) f.source = source;
+    f.phi_min_deg = phi_min, f.phi_max_deg = phi_max, f.d_rel_min_pct = drel_min, f.d_rel_max_pct = drel_max;
+    return f;
+  }
+};
+
+void print_table(const std::vector<library::SoilUnitRecord>& units, std::ostream& out) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%-4s %-8s %-14s %-6s %7s %6s %8s %6s %10s %10s %10s\n", "id", "source", "state",
+                "psd", "D_rel%", "e", "phi_pk", "phi_cv", "mu", "mu_roll", "jamming");
+  out << line;
+  for (const library::SoilUnitRecord& u : units) {
+    const json& r = u.row;
+    std::snprintf(line, sizeof line, "%-4lld %-8s %-14s %-6s %7s %6s %8s %6s %10s %10s %10s\n",
+                  static_cast<long long>(u.id), u.source.c_str(), r.value("density_state", "").c_str(),
+                  r.value("psd", "").c_str(), cell(r, "relative_density_pct", "%.1f").c_str(),
+                  cell(r, "void_ratio", "%.3f").c_str(), cell(r, "phi_peak_deg", "%.1f").c_str(),
+                  cell(r, "phi_cv_deg", "%.1f").c_str(), first(r, "sliding_friction").c_str(),
+                  first(r, "rolling_friction").c_str(), first(r, "shear_jamming").c_str());
+    out << line;
+  }
+  out << units.size() << " soil unit" << (units.size() == 1 ? "" : "s") << '\n';
+}
+
+void calibrate(const std::string& target_path, const std::string& db, int threads) {
+  if (threads > 0) omp_set_num_threads(threads);
+  const calibrator::Target target = calibrator::load_target(target_path);
+  library::Library lib(db);
+  const calibrator::CampaignResult r = calibrator::run_campaign(target, lib, std::cout);
+  std::cout << "\nevaluations of campaign " << r.campaign_id << ":\n";
+  calibrator::print_evaluation_table(target, lib.evaluations(r.campaign_id), std::cout);
+  std::string goals;
+  bool all_met = true;
+  for (const auto& [name, g] : r.row["goals"].items()) {
+    goals += "  " + name + " " + fmt("%.2f", g["measured"].get<double>()) + " (goal " + fmt("%g", g["value"].get<double>()) +
+             " +- " + fmt("%g", g["tolerance"].get<double>()) + (g["met"].get<bool>() ? ", met)" : ", MISSED)");
+    all_met = all_met && g["met"].get<bool>();
+  }
+  std::cout << "summary: " << r.computed << " evaluations computed, " << r.served_from_library
+            << " served from the library, " << fmt("%.1f", r.wall_s) << " s;" << goals << '\n'
+            << (all_met ? "all goals met" : "some goals missed: widen the bounds or raise the budget") << "\n\n"
+            << "stored soil unit " << r.soil_unit_id << " in " << db << ":\n";
+  print_table({*lib.soil_unit(r.soil_unit_id)}, std::cout);
+  std::cout << "\nnext:\n"
+            << "  ./build/engine/soilunit show " << r.soil_unit_id << " --db " << db << '\n'
+            << "  ./build/engine/soilunit query --db " << db << '\n'
+            << "  ./build/engine/soilunit import-reference --db " << db << "   # the report's Table 3.4.4.1 beside yours\n"
+            << "  ./build/engine/soilunit export --format markdown --db " << db << '\n';
+}
+
+void show(std::int64_t id, const std::string& db) {
+  library::Library lib(db);
+  const std::optional<library::SoilUnitRecord> u = lib.soil_unit(id);
+  if (!u) throw InputError(db, "", "no soil unit with id " + std::to_string(id) + " (see `soilunit query`)");
+  std::cout << "soil unit " << u->id << " (" << u->source << ", created " << u->created_at << ")\n";
+  for (const auto& [k, v] : u->row.items()) {
+    if (k == "provenance" || k == "uncertainty_std" || k == "goals") continue;
+    std::cout << "  " << k << ": " << v.dump() << '\n';
+  }
+  if (u->row.contains("uncertainty_std")) std::cout << "  uncertainty (std over seeds): " << u->row["uncertainty_std"].dump() << '\n';
+  if (u->row.contains("goals")) std::cout << "  goals: " << u->row["goals"].dump() << '\n';
+  if (u->row.contains("provenance")) std::cout << "  provenance: " << u->row["provenance"].dump() << '\n';
+  for (const library::CurveRecord& c : lib.curves(id)) {
+    const json& s = c.series;
+    const std::vector<double> q = s["q_Pa"].get<std::vector<double>>();
+    const std::vector<double> ea = s["axial_strain"].get<std::vector<double>>();
+    const std::vector<double> ev = s["volumetric_strain"].get<std::vector<double>>();
+    std::size_t peak = 0;
+    for (std::size_t k = 0; k < q.size(); ++k)
+      if (q[k] > q[peak]) peak = k;
+    std::cout << "  curve at " << fmt("%g", c.confining_Pa / 1e3) << " kPa: " << q.size() << " points to "
+              << fmt("%.1f", 100 * ea.back()) << "% axial strain, q_peak " << fmt("%.1f", q[peak] / 1e3) << " kPa at "
+              << fmt("%.1f", 100 * ea[peak]) << "%, final q " << fmt("%.1f", q.back() / 1e3)
+              << " kPa, final volumetric strain " << fmt("%.2f", 100 * ev.back()) << "%\n";
+  }
+}
+
+void import_reference(const std::string& db, const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, "", "cannot open the reference table");
+  json table;
+  try {
+    table = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(file, "", std::string("malformed JSON: ") + e.what());
+  }
+  if (!table.contains("rows") || !table["rows"].is_array())
+    throw InputError(file, "/rows", "expected the rows of Table 3.4.4.1");
+  library::Library lib(db);
+  if (lib.count_source("report") > 0) {
+    std::cout << "the report's Table 3.4.4.1 is already in " << db << " (" << lib.count_source("report")
+              << " rows); nothing to do\n";
+    return;
+  }
+  std::size_t n = 0;
+  for (json row : table["rows"]) {
+    row["provenance"] = {{"source", table.value("source", "report")}, {"file", file}};
+    library::SoilUnitRecord u;
+    u.source = "report";
+    u.row = row;
+    lib.store_soil_unit(u, {});
+    ++n;
+  }
+  std::cout << "stored " << n << " rows of the report's Table 3.4.4.1 in " << db << " (source = report)\n";
+}
+
+}  // namespace
+
+void register_library_commands(CLI::App& app) {
+  {
+    struct Args {
+      std::string target, db = kDefaultDb;
+      int threads = 0;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* c = app.add_subcommand("calibrate", "Run (or resume) a calibration campaign into the library");
+    c->add_option("target", a->target, "target file (JSON; see targets/README.md)")->required();
+    c->add_option("--db", a->db, "library database (SQLite)")->capture_default_str();
+    c->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+    c->callback([a]() { calibrate(a->target, a->db, a->threads); });
+  }
+  {
+    struct Args {
+      std::string db = kDefaultDb;
+      FilterArgs filter;
+      bool json_out = false;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* c = app.add_subcommand("query", "List soil units of the library");
+    c->add_option("--db", a->db, "library database")->capture_default_str();
+    a->filter.add_to(c);
+    c->add_flag("--json", a->json_out, "print JSON instead of a table");
+    c->callback([a]() {
+      library::Library lib(a->db);
+      const auto units = lib.soil_units(a->filter.filter());
+      if (a->json_out) std::cout << export_json(units).dump(2) << '\n';
+      else print_table(units, std::cout);
+    });
+  }
+  {
+    struct Args {
+      std::int64_t id = 0;
+      std::string db = kDefaultDb;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* c = app.add_subcommand("show", "Show one soil unit: parameters, properties, curves");
+    c->add_option("id", a->id, "soil unit id (see `soilunit query`)")->required();
+    c->add_option("--db", a->db, "library database")->capture_default_str();
+    c->callback([a]() { show(a->id, a->db); });
+  }
+  {
+    struct Args {
+      std::string db = kDefaultDb, format, out;
+      FilterArgs filter;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* c = app.add_subcommand("export", "Export soil units as a table or as input for other DEM codes");
+    c->add_option("--format", a->format, "csv, json, markdown, lsdyna, liggghts or lammps")
+        ->required()
+        ->check(CLI::IsMember({"csv", "json", "markdown", "lsdyna", "liggghts", "lammps"}));
+    c->add_option("--db", a->db, "library database")->capture_default_str();
+    c->add_option("--out", a->out, "output file (default: standard output)");
+    a->filter.add_to(c);
+    c->callback([a]() {
+      library::Library lib(a->db);
+      const std::string text = export_units(lib.soil_units(a->filter.filter()), a->format);
+      if (a->out.empty()) {
+        std::cout << text;
+      } else {
+        AtomicFile file(a->out);
+        file.stream() << text;
+        file.commit();
+      }
+    });
+  }
+  {
+    struct Args {
+      std::string db = kDefaultDb;
+      std::string file = SOILUNIT_SOURCE_DIR "/library_db/reference/library_table_3_4_4_1.json";
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* c = app.add_subcommand("import-reference", "Store the report's Table 3.4.4.1 as rows with source = report");
+    c->add_option("--db", a->db, "library database")->capture_default_str();
+    c->add_option("--file", a->file, "the table as JSON")->capture_default_str();
+    c->callback([a]() { import_reference(a->db, a->file); });
+  }
+}
+
+}  // namespace soilunit

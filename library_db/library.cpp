@@ -1,0 +1,265 @@
+#include "library.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+namespace soilunit::library {
+namespace {
+
+/// Migration k brings a file from user_version k to k + 1.
+const char* const kMigrations[] = {
+    R"sql(
+CREATE TABLE campaigns (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  target_hash TEXT NOT NULL UNIQUE,
+  target_json TEXT NOT NULL,
+  status TEXT NOT NULL,
+  soilunit_version TEXT NOT NULL,
+  git_commit TEXT NOT NULL,
+  created_at TEXT NOT NULL
+);
+CREATE TABLE evaluations (
+  id INTEGER PRIMARY KEY,
+  campaign_id INTEGER NOT NULL REFERENCES campaigns(id) ON DELETE CASCADE,
+  stage TEXT NOT NULL,
+  params_key TEXT NOT NULL,
+  params_json TEXT NOT NULL,
+  results_json TEXT NOT NULL,
+  objective REAL NOT NULL,
+  status TEXT NOT NULL,
+  particles INTEGER NOT NULL,
+  steps INTEGER NOT NULL,
+  wall_s REAL NOT NULL,
+  threads INTEGER NOT NULL,
+  created_at TEXT NOT NULL,
+  UNIQUE (campaign_id, stage, params_key)
+);
+CREATE TABLE soil_units (
+  id INTEGER PRIMARY KEY,
+  campaign_id INTEGER REFERENCES campaigns(id) ON DELETE SET NULL,
+  source TEXT NOT NULL,
+  density_state TEXT,
+  psd TEXT,
+  relative_density_pct REAL,
+  void_ratio REAL,
+  phi_peak_deg REAL,
+  phi_cv_deg REAL,
+  row_json TEXT NOT NULL,
+  created_at TEXT NOT NULL
+);
+CREATE INDEX soil_units_state ON soil_units (density_state, psd);
+CREATE TABLE curves (
+  id INTEGER PRIMARY KEY,
+  soil_unit_id INTEGER NOT NULL REFERENCES soil_units(id) ON DELETE CASCADE,
+  confining_Pa REAL NOT NULL,
+  series_json TEXT NOT NULL
+);
+)sql",
+};
+
+std::string now_utc() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+std::optional<double> number_field(const json& row, const char* key) {
+  if (row.contains(key) && row[key].is_number()) return row[key].get<double>();
+  return std::nullopt;
+}
+
+EvaluationRecord read_evaluation(const Statement& s) {
+  EvaluationRecord e;
+  e.id = s.integer(0), e.campaign_id = s.integer(1), e.stage = s.text(2), e.params_key = s.text(3);
+  e.params = json::parse(s.text(4)), e.results = json::parse(s.text(5)), e.objective = s.real(6);
+  e.status = s.text(7), e.particles = s.integer(8), e.steps = s.integer(9), e.wall_s = s.real(10);
+  e.threads = s.integer(11), e.created_at = s.text(12);
+  return e;
+}
+
+constexpr const char* kEvaluationColumns =
+    "id, campaign_id, stage, params_key, params_json, results_json, objective, status, particles, steps, wall_s, "
+    "threads, created_at";
+
+SoilUnitRecord read_unit(const Statement& s) {
+  SoilUnitRecord u;
+  u.id = s.integer(0);
+  if (!s.is_null(1)) u.campaign_id = s.integer(1);
+  u.source = s.text(2), u.row = json::parse(s.text(3)), u.created_at = s.text(4);
+  return u;
+}
+
+}  // namespace
+
+int current_schema_version() { return int(sizeof kMigrations / sizeof kMigrations[0]); }
+
+std::string canonical(const json& value) { return value.dump(); }  // nlohmann objects are key-sorted
+
+std::string hash_text(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+  return buffer;
+}
+
+Library::Library(const std::string& path) : db_(path) {
+  db_.execute("PRAGMA journal_mode = WAL");
+  db_.execute("PRAGMA foreign_keys = ON");
+  const int have = schema_version();
+  if (have > current_schema_version())
+    throw LibraryError(path + ": library schema version " + std::to_string(have) + " is newer than this soilunit (" +
+                       std::to_string(current_schema_version()) + "); upgrade soilunit");
+  for (int v = have; v < current_schema_version(); ++v) {
+    Transaction t(db_);
+    db_.execute(kMigrations[v]);
+    db_.execute("PRAGMA user_version = " + std::to_string(v + 1));
+    t.commit();
+  }
+}
+
+int Library::schema_version() {
+  Statement s = db_.prepare("PRAGMA user_version");
+  s.step();
+  return int(s.integer(0));
+}
+
+CampaignRecord Library::open_campaign(const std::string& name, const std::string& target_hash, const json& target) {
+  Transaction t(db_);
+  {
+    Statement s = db_.prepare(
+        "INSERT OR IGNORE INTO campaigns (name, target_hash, target_json, status, soilunit_version, git_commit, "
+        "created_at) VALUES (?, ?, ?, 'running', ?, ?, ?)");
+    s.bind(1, name).bind(2, target_hash).bind(3, canonical(target)).bind(4, std::string(SOILUNIT_VERSION));
+    s.bind(5, std::string(SOILUNIT_GIT_COMMIT)).bind(6, now_utc()).run();
+  }
+  Statement s = db_.prepare("SELECT id, name, target_hash, target_json, status, created_at FROM campaigns WHERE target_hash = ?");
+  s.bind(1, target_hash);
+  if (!s.step()) db_.fail("campaign vanished");
+  CampaignRecord c{s.integer(0), s.text(1), s.text(2), json::parse(s.text(3)), s.text(4), s.text(5)};
+  t.commit();
+  return c;
+}
+
+void Library::set_campaign_status(std::int64_t id, const std::string& status) {
+  Statement s = db_.prepare("UPDATE campaigns SET status = ? WHERE id = ?");
+  s.bind(1, status).bind(2, id).run();
+}
+
+std::vector<CampaignRecord> Library::campaigns() {
+  std::vector<CampaignRecord> out;
+  Statement s = db_.prepare("SELECT id, name, target_hash, target_json, status, created_at FROM campaigns ORDER BY id");
+  while (s.step()) out.push_back({s.integer(0), s.text(1), s.text(2), json::parse(s.text(3)), s.text(4), s.text(5)});
+  return out;
+}
+
+std::optional<EvaluationRecord> Library::find_evaluation(std::int64_t campaign_id, const std::string& stage,
+                                                         const std::string& params_key) {
+  Statement s = db_.prepare(std::string("SELECT ") + kEvaluationColumns +
+                            " FROM evaluations WHERE campaign_id = ? AND stage = ? AND params_key = ?");
+  s.bind(1, campaign_id).bind(2, stage).bind(3, params_key);
+  if (!s.step()) return std::nullopt;
+  return read_evaluation(s);
+}
+
+std::int64_t Library::store_evaluation(const EvaluationRecord& e) {
+  Transaction t(db_);
+  Statement s = db_.prepare(
+      "INSERT INTO evaluations (campaign_id, stage, params_key, params_json, results_json, objective, status, "
+      "particles, steps, wall_s, threads, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  s.bind(1, e.campaign_id).bind(2, e.stage).bind(3, e.params_key).bind(4, canonical(e.params));
+  s.bind(5, canonical(e.results)).bind(6, e.objective).bind(7, e.status).bind(8, e.particles).bind(9, e.steps);
+  s.bind(10, e.wall_s).bind(11, e.threads).bind(12, now_utc()).run();
+  const std::int64_t id = db_.last_insert_id();
+  t.commit();
+  return id;
+}
+
+std::vector<EvaluationRecord> Library::evaluations(std::int64_t campaign_id) {
+  std::vector<EvaluationRecord> out;
+  Statement s = db_.prepare(std::string("SELECT ") + kEvaluationColumns + " FROM evaluations WHERE campaign_id = ? ORDER BY id");
+  s.bind(1, campaign_id);
+  while (s.step()) out.push_back(read_evaluation(s));
+  return out;
+}
+
+std::int64_t Library::store_soil_unit(const SoilUnitRecord& u, const std::vector<CurveRecord>& curves) {
+  Transaction t(db_);
+  Statement s = db_.prepare(
+      "INSERT INTO soil_units (campaign_id, source, density_state, psd, relative_density_pct, void_ratio, "
+      "phi_peak_deg, phi_cv_deg, row_json, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  if (u.campaign_id) s.bind(1, *u.campaign_id);
+  else s.bind_null(1);
+  s.bind(2, u.source).bind(3, u.row.value("density_state", std::string())).bind(4, u.row.value("psd", std::string()));
+  s.bind(5, number_field(u.row, "relative_density_pct")).bind(6, number_field(u.row, "void_ratio"));
+  s.bind(7, number_field(u.row, "phi_peak_deg")).bind(8, number_field(u.row, "phi_cv_deg"));
+  s.bind(9, canonical(u.row)).bind(10, now_utc()).run();
+  const std::int64_t id = db_.last_insert_id();
+  for (const CurveRecord& c : curves) {
+    Statement cs = db_.prepare("INSERT INTO curves (soil_unit_id, confining_Pa, series_json) VALUES (?, ?, ?)");
+    cs.bind(1, id).bind(2, c.confining_Pa).bind(3, canonical(c.series)).run();
+  }
+  t.commit();
+  return id;
+}
+
+std::vector<SoilUnitRecord> Library::soil_units(const SoilUnitFilter& f) {
+  std::string sql = "SELECT id, campaign_id, source, row_json, created_at FROM soil_units WHERE 1 = 1";
+  if (f.density_state) sql += " AND density_state = :state";
+  if (f.psd) sql += " AND psd = :psd";
+  if (f.source) sql += " AND source = :source";
+  if (f.phi_min_deg) sql += " AND phi_peak_deg >= :phi_min";
+  if (f.phi_max_deg) sql += " AND phi_peak_deg <= :phi_max";
+  if (f.d_rel_min_pct) sql += " AND relative_density_pct >= :drel_min";
+  if (f.d_rel_max_pct) sql += " AND relative_density_pct <= :drel_max";
+  sql += " ORDER BY id";
+  Statement s = db_.prepare(sql);
+  int k = 1;
+  if (f.density_state) s.bind(k++, *f.density_state);
+  if (f.psd) s.bind(k++, *f.psd);
+  if (f.source) s.bind(k++, *f.source);
+  if (f.phi_min_deg) s.bind(k++, *f.phi_min_deg);
+  if (f.phi_max_deg) s.bind(k++, *f.phi_max_deg);
+  if (f.d_rel_min_pct) s.bind(k++, *f.d_rel_min_pct);
+  if (f.d_rel_max_pct) s.bind(k++, *f.d_rel_max_pct);
+  std::vector<SoilUnitRecord> out;
+  while (s.step()) out.push_back(read_unit(s));
+  return out;
+}
+
+std::optional<SoilUnitRecord> Library::soil_unit(std::int64_t id) {
+  Statement s = db_.prepare("SELECT id, campaign_id, source, row_json, created_at FROM soil_units WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return read_unit(s);
+}
+
+std::vector<CurveRecord> Library::curves(std::int64_t soil_unit_id) {
+  Statement s = db_.prepare("SELECT confining_Pa, series_json FROM curves WHERE soil_unit_id = ? ORDER BY confining_Pa");
+  s.bind(1, soil_unit_id);
+  std::vector<CurveRecord> out;
+  while (s.step()) out.push_back({s.real(0), json::parse(s.text(1))});
+  return out;
+}
+
+std::optional<SoilUnitRecord> Library::soil_unit_of_campaign(std::int64_t campaign_id) {
+  Statement s = db_.prepare(
+      "SELECT id, campaign_id, source, row_json, created_at FROM soil_units WHERE campaign_id = ? ORDER BY id DESC LIMIT 1");
+  s.bind(1, campaign_id);
+  if (!s.step()) return std::nullopt;
+  return read_unit(s);
+}
+
+std::size_t Library::count_source(const std::string& source) {
+  Statement s = db_.prepare("SELECT COUNT(*) FROM soil_units WHERE source = ?");
+  s.bind(1, source);
+  s.step();
+  return std::size_t(s.integer(0));
+}
+
+}  // namespace soilunit::library

@@ -1,0 +1,114 @@
+// The soil-unit library: one SQLite file holding calibration campaigns, every
+// evaluation they ran, the calibrated soil units and their stress–strain
+// curves (MODEL.md §6, issue 4).
+//
+// Integrity: WAL journal (readers never block the campaign writing), foreign
+// keys on, and every evaluation and every soil unit (with its curves) written
+// in one transaction: a killed process leaves each row whole or absent.
+// Schema: versioned by PRAGMA user_version; migrations run in order on open
+// (schema.cpp), so an old library file opens in a newer soilunit.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sqlite_handle.hpp"
+
+namespace soilunit::library {
+
+using nlohmann::json;
+
+/// Schema version this build writes (and migrates older files to).
+int current_schema_version();
+
+struct CampaignRecord {
+  std::int64_t id = 0;
+  std::string name;
+  std::string target_hash;  ///< of the canonical target JSON: the same target resumes the same campaign
+  json target;
+  std::string status;  ///< "running", "done"
+  std::string created_at;
+};
+
+struct EvaluationRecord {
+  std::int64_t id = 0;
+  std::int64_t campaign_id = 0;
+  std::string stage;       ///< "density", "strength", "verify"
+  std::string params_key;  ///< canonical JSON of the parameter point (the cache key)
+  json params;
+  json results;
+  double objective = 0;
+  std::string status = "ok";  ///< "ok" or "unstable" (a finite penalty was scored)
+  std::int64_t particles = 0;
+  std::int64_t steps = 0;
+  double wall_s = 0;
+  std::int64_t threads = 1;
+  std::string created_at;
+};
+
+struct CurveRecord {
+  double confining_Pa = 0;
+  json series;  ///< {"axial_strain": [...], "q_Pa": [...], "volumetric_strain": [...], ...}
+};
+
+/// A library row: the fields of report Table 3.4.4.1 (reference/library_table_3_4_4_1.json
+/// names them) plus uncertainty and provenance, all in `row`; the columns
+/// queries filter on are copied out of it.
+struct SoilUnitRecord {
+  std::int64_t id = 0;
+  std::optional<std::int64_t> campaign_id;
+  std::string source;  ///< "soilunit" or "report"
+  json row;
+  std::string created_at;
+};
+
+struct SoilUnitFilter {
+  std::optional<std::string> density_state, psd, source;
+  std::optional<double> phi_min_deg, phi_max_deg;        ///< on phi_peak_deg
+  std::optional<double> d_rel_min_pct, d_rel_max_pct;    ///< on relative_density_pct
+};
+
+class Library {
+ public:
+  /// Opens (creating if needed) and migrates the library at `path`.
+  explicit Library(const std::string& path);
+
+  int schema_version();
+  const std::string& path() const { return db_.path(); }
+
+  /// The campaign with this target hash, or a new one.
+  CampaignRecord open_campaign(const std::string& name, const std::string& target_hash, const json& target);
+  void set_campaign_status(std::int64_t campaign_id, const std::string& status);
+  std::vector<CampaignRecord> campaigns();
+
+  std::optional<EvaluationRecord> find_evaluation(std::int64_t campaign_id, const std::string& stage,
+                                                  const std::string& params_key);
+  /// Stores one evaluation (one transaction); returns its id.
+  std::int64_t store_evaluation(const EvaluationRecord& e);
+  std::vector<EvaluationRecord> evaluations(std::int64_t campaign_id);
+
+  /// Stores a soil unit and its curves in one transaction; returns its id.
+  std::int64_t store_soil_unit(const SoilUnitRecord& unit, const std::vector<CurveRecord>& curves);
+  std::vector<SoilUnitRecord> soil_units(const SoilUnitFilter& filter = {});
+  std::optional<SoilUnitRecord> soil_unit(std::int64_t id);
+  std::vector<CurveRecord> curves(std::int64_t soil_unit_id);
+  /// The soil unit a finished campaign stored (the latest, if several).
+  std::optional<SoilUnitRecord> soil_unit_of_campaign(std::int64_t campaign_id);
+  /// Soil units already stored from the report (import-reference is idempotent).
+  std::size_t count_source(const std::string& source);
+
+ private:
+  Connection db_;
+};
+
+/// Canonical text of a JSON value (sorted keys, shortest round-trip numbers):
+/// equal parameter points give equal keys.
+std::string canonical(const json& value);
+/// FNV-1a 64-bit hash of a text, as 16 hex digits (config hashes, cache keys).
+std::string hash_text(const std::string& text);
+
+}  // namespace soilunit::library

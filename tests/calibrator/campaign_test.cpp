@@ -1,0 +1,182 @@
+// Calibration campaigns: target checking, parameter mapping, and the proof of
+// resumption: a campaign killed with SIGKILL and run again ends with exactly
+// the evaluations of an uninterrupted run, none lost, none repeated.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "core/error.hpp"
+#include "library.hpp"
+#include "target.hpp"
+
+namespace soilunit {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json tiny_target() {
+  return json::parse(R"({
+    "name": "tiny",
+    "density_state": "loose",
+    "lab": {
+      "specimen": {"particles": 150, "grains": [{"name": "a", "radius_m": 0.0025},
+                                                 {"name": "b", "radius_m": 0.0015625, "volume_fraction": 0.2}]},
+      "packing": {"pressure_Pa": 20000, "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3}},
+      "triaxial": {"confining_Pa": [60000], "max_axial_strain": 0.03, "record_every_strain": 0.002,
+                   "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.5}}
+    },
+    "free": [{"name": "packing.mu_sliding", "bounds": [0.0, 1.0]}, {"name": "test.mu_sliding", "bounds": [0.1, 1.0]}],
+    "goals": {"D_rel_pct": {"value": 20, "tolerance": 0.5}, "phi_peak_deg": {"value": 30, "tolerance": 0.2}},
+    "budget": {"density_evaluations": 5, "strength_evaluations": 4},
+    "seeds": {"calibration": [1], "verification": [7]}
+  })");
+}
+// (The primary class gets volume_fraction 0.8 from the config below.)
+
+std::string with_fractions(json t) {
+  t["lab"]["specimen"]["grains"][0]["volume_fraction"] = 0.8;
+  return t.dump();
+}
+
+TEST(Target, ErrorsNameTheFileAndKey) {
+  json t = tiny_target();
+  t["free"][0]["name"] = "packing.friction";
+  try {
+    calibrator::parse_target(with_fractions(t), "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: /free/0/name"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mu_sliding"), std::string::npos) << "lists the allowed keys: " << e.what();
+  }
+  t = tiny_target();
+  t["lab"]["triaxial"]["max_axial_strain"] = 2;
+  try {
+    calibrator::parse_target(with_fractions(t), "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: /lab/triaxial/max_axial_strain: 2 is not allowed"), std::string::npos)
+        << e.what();
+  }
+  t = tiny_target();
+  t["optimizer"] = "LD_LBFGS";
+  EXPECT_THROW(calibrator::parse_target(with_fractions(t), "bad.json"), InputError) << "gradient-based is refused";
+  t = tiny_target();
+  t["seeds"]["verification"] = {1};
+  EXPECT_THROW(calibrator::parse_target(with_fractions(t), "bad.json"), InputError) << "verification needs fresh seeds";
+}
+
+TEST(Target, PerSpeciesParameterSetsItsSelfPairAndRemixesUnlikePairs) {
+  json t = tiny_target();
+  t["free"].push_back({{"name", "test.mu_rolling@b"}, {"bounds", {0.0, 0.4}}});
+  const calibrator::Target target = calibrator::parse_target(with_fractions(t), "t.json");
+  const lab::LabConfig lab = calibrator::apply_parameters(target, {{"test.mu_rolling@b", 0.36}, {"test.mu_sliding", 0.64}});
+  const auto& pairs = lab.test.pair_coefficients;  // 2 x 2: aa, ab, ba, bb
+  EXPECT_DOUBLE_EQ(pairs[3].mu_rolling, 0.36);
+  EXPECT_DOUBLE_EQ(pairs[0].mu_rolling, 0.0);
+  EXPECT_DOUBLE_EQ(pairs[1].mu_rolling, 0.0) << "geometric mean with a rolling-free species";
+  for (const PairCoefficients& c : pairs) EXPECT_DOUBLE_EQ(c.mu_sliding, 0.64) << "no @: every pair";
+  EXPECT_DOUBLE_EQ(lab.packing.pair_coefficients[0].mu_sliding, 0.3) << "the packing stage is untouched";
+}
+
+class Resume : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("soilunit_resume_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "tiny.json") << with_fractions(tiny_target());
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string command(const std::string& db) const {
+    return std::string("OMP_NUM_THREADS=1 \"") + SOILUNIT_BINARY + "\" calibrate \"" + (dir_ / "tiny.json").string() +
+           "\" --db \"" + (dir_ / db).string() + "\"";
+  }
+  int run(const std::string& db, const std::string& log) const {
+    const int status = std::system((command(db) + " > \"" + (dir_ / log).string() + "\" 2>&1").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string read(const std::string& name) const {
+    std::ifstream in(dir_ / name);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  fs::path dir_;
+};
+
+TEST_F(Resume, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
+  // The reference: one uninterrupted campaign.
+  ASSERT_EQ(run("whole.db", "whole.log"), 0) << read("whole.log");
+  std::vector<library::EvaluationRecord> whole;
+  {
+    library::Library lib((dir_ / "whole.db").string());
+    ASSERT_EQ(lib.campaigns().size(), 1u);
+    whole = lib.evaluations(lib.campaigns()[0].id);
+  }
+  ASSERT_GE(whole.size(), 6u);
+
+  // The same campaign, killed with SIGKILL after its third stored evaluation.
+  const fs::path pid_file = dir_ / "pid";
+  std::system(("sh -c '" + command("killed.db") + " > \"" + (dir_ / "first.log").string() + "\" 2>&1 & echo $! > \"" +
+               pid_file.string() + "\"'")
+                  .c_str());
+  pid_t pid = 0;
+  std::ifstream(pid_file) >> pid;
+  ASSERT_GT(pid, 0);
+  std::size_t stored_at_kill = 0;
+  for (int k = 0; k < 6000; ++k) {  // up to 60 s
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!fs::exists(dir_ / "killed.db")) continue;
+    try {
+      library::Library lib((dir_ / "killed.db").string());
+      const auto campaigns = lib.campaigns();
+      stored_at_kill = campaigns.empty() ? 0 : lib.evaluations(campaigns[0].id).size();
+    } catch (const library::LibraryError&) {
+      continue;  // the writer holds a lock for a moment
+    }
+    if (stored_at_kill >= 3) break;
+  }
+  ASSERT_GE(stored_at_kill, 3u) << read("first.log");
+  ::kill(pid, SIGKILL);
+  for (int k = 0; k < 500 && ::kill(pid, 0) == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  library::Library probe((dir_ / "killed.db").string());
+  const std::size_t survived = probe.evaluations(probe.campaigns()[0].id).size();
+  EXPECT_GE(survived, stored_at_kill) << "stored evaluations survive SIGKILL";
+  EXPECT_LT(survived, whole.size()) << "the kill must interrupt the campaign for this test to mean anything";
+
+  // Run again: it must finish the campaign.
+  ASSERT_EQ(run("killed.db", "second.log"), 0) << read("second.log");
+  library::Library lib((dir_ / "killed.db").string());
+  ASSERT_EQ(lib.campaigns().size(), 1u) << "the same target resumes the same campaign";
+  EXPECT_EQ(lib.campaigns()[0].status, "done");
+  const std::vector<library::EvaluationRecord> resumed = lib.evaluations(lib.campaigns()[0].id);
+  ASSERT_EQ(resumed.size(), whole.size()) << "no evaluation lost, none repeated";
+  for (std::size_t k = 0; k < whole.size(); ++k) {
+    EXPECT_EQ(resumed[k].stage, whole[k].stage) << k;
+    EXPECT_EQ(resumed[k].params_key, whole[k].params_key) << k;
+    EXPECT_EQ(resumed[k].results, whole[k].results) << "deterministic: the same numbers, evaluation " << k;
+  }
+  // The second run served exactly the stored evaluations from the library.
+  EXPECT_NE(read("second.log").find(std::to_string(whole.size() - survived) + " evaluations computed, " +
+                                    std::to_string(survived) + " served from the library"),
+            std::string::npos)
+      << read("second.log");
+  // And the soil unit is the one the uninterrupted run stored.
+  library::Library ref((dir_ / "whole.db").string());
+  ASSERT_EQ(lib.soil_units().size(), 1u);
+  json a = lib.soil_units()[0].row, b = ref.soil_units()[0].row;
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace soilunit
