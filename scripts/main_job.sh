@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
-# The README's first command: set everything up, then run the main job.
-# Until the calibrator lands (issue "Calibration campaigns"), the main job is
-# the engine's reference scene: a 2,000-sphere settling bed, written to
-# out/settling_bed (CSV time series, VTK snapshots, summary.json).
+# The README's first command: set everything up, then run the main job, a
+# small calibration campaign (targets/quickstart.json: 400 spheres, packing
+# friction against D_rel, sliding friction against phi_peak, verified on
+# three fresh seeds) into the embedded SQLite library ./soilunit.db. It prints
+# the stored soil unit and the commands to try next. Running it again finds
+# the finished campaign in the library and only reports it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-./build/engine/soilunit run configs/settling_bed_small.json --out out/settling_bed
-echo
-echo "Next: open out/settling_bed/*.vtk in ParaView, or try"
-echo "  ./build/engine/soilunit bench bed --particles 20000 --threads 2"
+./build/engine/soilunit calibrate targets/quickstart.json --db soilunit.db --threads "${SOILUNIT_THREADS:-$(nproc)}"

@@ -87,6 +87,32 @@ TEST(Target, PerSpeciesParameterSetsItsSelfPairAndRemixesUnlikePairs) {
   EXPECT_DOUBLE_EQ(lab.packing.pair_coefficients[0].mu_sliding, 0.3) << "the packing stage is untouched";
 }
 
+TEST(Target, ShippedTargetsParseAndMatchTable3431) {
+  const fs::path dir = fs::path(SOILUNIT_SOURCE_DIR) / "targets";
+  const json table = json::parse(std::ifstream(fs::path(SOILUNIT_SOURCE_DIR) / "../shared/reference/targets_table_3_4_3_1.json"));
+  std::size_t checked = 0;
+  for (const json& row : table["rows"]) {
+    const std::string name = row["category"].get<std::string>();
+    const calibrator::Target t = calibrator::load_target(dir / (name + ".json"));
+    EXPECT_EQ(t.density_state, name);
+    EXPECT_EQ(t.psd, row["psd"].get<std::string>()) << name;
+    for (const calibrator::Goal& g : t.goals) {
+      if (g.property == "D_rel_pct") {
+        EXPECT_DOUBLE_EQ(g.value, row["relative_density_pct"].get<double>()) << name;
+        EXPECT_DOUBLE_EQ(g.tolerance, 3.0) << "issue 4: D_rel within 3 points";
+      }
+      if (g.property == "phi_peak_deg") {
+        // The goal band is the table's range (at least +-1 deg).
+        EXPECT_LE(g.value - g.tolerance, row["phi_deg"][0].get<double>() + 1e-9) << name;
+        EXPECT_GE(g.value + g.tolerance, row["phi_deg"][1].get<double>() - 1e-9) << name;
+      }
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 6u);
+  EXPECT_NO_THROW(calibrator::load_target(dir / "quickstart.json"));
+}
+
 class Resume : public ::testing::Test {
  protected:
   void SetUp() override {
