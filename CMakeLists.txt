@@ -39,6 +39,14 @@ if(NOT SOILUNIT_GIT_COMMIT)
   set(SOILUNIT_GIT_COMMIT "unknown")
 endif()
 
+# Version and commit in one object file (soilunit_version), so a commit does
+# not recompile the project.
+add_library(soilunit_version STATIC engine/core/version.cpp)
+target_include_directories(soilunit_version PUBLIC ${CMAKE_SOURCE_DIR}/engine)
+target_compile_definitions(soilunit_version PRIVATE
+  SOILUNIT_VERSION="${PROJECT_VERSION}" SOILUNIT_GIT_COMMIT="${SOILUNIT_GIT_COMMIT}")
+set_target_properties(soilunit_version PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_subdirectory(library_db)
 add_subdirectory(calibrator)
 add_subdirectory(engine)

@@ -3,5 +3,3 @@ find_package(NLopt REQUIRED CONFIG)
 add_library(soilunit_calibrator target.cpp campaign.cpp)
 target_include_directories(soilunit_calibrator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(soilunit_calibrator PUBLIC soilunit_engine soilunit_library NLopt::nlopt)
-target_compile_definitions(soilunit_calibrator PRIVATE
-  SOILUNIT_VERSION="${PROJECT_VERSION}" SOILUNIT_GIT_COMMIT="${SOILUNIT_GIT_COMMIT}")

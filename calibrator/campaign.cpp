@@ -1,4 +1,5 @@
 #include "campaign.hpp"
+#include "core/version.hpp"
 
 #include <omp.h>
 
@@ -420,8 +421,8 @@ class Campaign {
     row["goals"] = goals;
     row["packing_parameters"] = packing;
     row["confining_Pa"] = lab.confining_Pa;
-    row["provenance"] = {{"soilunit_version", SOILUNIT_VERSION},
-                         {"git_commit", SOILUNIT_GIT_COMMIT},
+    row["provenance"] = {{"soilunit_version", soilunit::version()},
+                         {"git_commit", soilunit::git_commit()},
                          {"target", t_.source},
                          {"target_hash", record_.target_hash},
                          {"campaign_id", record_.id},

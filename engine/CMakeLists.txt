@@ -23,9 +23,7 @@ add_library(soilunit_engine
   lab/regular_packings.cpp
 )
 target_include_directories(soilunit_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(soilunit_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
-target_compile_definitions(soilunit_engine PUBLIC
-  SOILUNIT_VERSION="${PROJECT_VERSION}" SOILUNIT_GIT_COMMIT="${SOILUNIT_GIT_COMMIT}")
+target_link_libraries(soilunit_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json soilunit_version)
 
 # The one command-line binary.
 add_executable(soilunit

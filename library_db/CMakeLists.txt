@@ -3,6 +3,4 @@
 find_package(SQLite3 REQUIRED)
 add_library(soilunit_library sqlite_handle.cpp library.cpp)
 target_include_directories(soilunit_library PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(soilunit_library PUBLIC SQLite::SQLite3 nlohmann_json::nlohmann_json)
-target_compile_definitions(soilunit_library PRIVATE
-  SOILUNIT_VERSION="${PROJECT_VERSION}" SOILUNIT_GIT_COMMIT="${SOILUNIT_GIT_COMMIT}")
+target_link_libraries(soilunit_library PUBLIC SQLite::SQLite3 nlohmann_json::nlohmann_json soilunit_version)

@@ -1,4 +1,5 @@
 #include "library.hpp"
+#include "core/version.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -135,8 +136,8 @@ CampaignRecord Library::open_campaign(const std::string& name, const std::string
     Statement s = db_.prepare(
         "INSERT OR IGNORE INTO campaigns (name, target_hash, target_json, status, soilunit_version, git_commit, "
         "created_at) VALUES (?, ?, ?, 'running', ?, ?, ?)");
-    s.bind(1, name).bind(2, target_hash).bind(3, canonical(target)).bind(4, std::string(SOILUNIT_VERSION));
-    s.bind(5, std::string(SOILUNIT_GIT_COMMIT)).bind(6, now_utc()).run();
+    s.bind(1, name).bind(2, target_hash).bind(3, canonical(target)).bind(4, std::string(version()));
+    s.bind(5, std::string(git_commit())).bind(6, now_utc()).run();
   }
   Statement s = db_.prepare("SELECT id, name, target_hash, target_json, status, created_at FROM campaigns WHERE target_hash = ?");
   s.bind(1, target_hash);

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "core/version.hpp"
 #include "io/json_reader.hpp"
 #include "io/output.hpp"
 #include "io/staged_dir.hpp"
@@ -186,8 +187,8 @@ void run_triaxial_command(const LabArgs& args) {
   const lab::CombinedProperties c = lab::combine(properties);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const json summary = {{"config", args.config},
-                        {"soilunit_version", SOILUNIT_VERSION},
-                        {"git_commit", SOILUNIT_GIT_COMMIT},
+                        {"soilunit_version", soilunit::version()},
+                        {"git_commit", soilunit::git_commit()},
                         {"test", "triaxial_periodic"},
                         {"threads", omp_get_max_threads()},
                         {"q_peak_Pa", q_peak},

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "core/version.hpp"
 #include "core/measure.hpp"
 #include "io/output.hpp"
 #include "io/scene_config.hpp"
@@ -111,8 +112,8 @@ void run_scene(const RunArgs& args) {
   const double rate = wall_s > 0 ? n * static_cast<double>(steps) / wall_s : 0.0;
   nlohmann::json summary = {
       {"config", args.config},
-      {"soilunit_version", SOILUNIT_VERSION},
-      {"git_commit", SOILUNIT_GIT_COMMIT},
+      {"soilunit_version", soilunit::version()},
+      {"git_commit", soilunit::git_commit()},
       {"particles", state.particles.size()},
       {"species", model.species.size()},
       {"walls", model.walls.size()},

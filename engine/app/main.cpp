@@ -6,13 +6,14 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.hpp"
+#include "core/version.hpp"
 #include "core/error.hpp"
 #include "io/output.hpp"
 #include "sqlite_handle.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"soilunit: discrete-element engine for granular soil"};
-  app.set_version_flag("--version", std::string("soilunit ") + SOILUNIT_VERSION + " (" + SOILUNIT_GIT_COMMIT + ")");
+  app.set_version_flag("--version", std::string("soilunit ") + soilunit::version() + " (" + soilunit::git_commit() + ")");
   app.require_subcommand(1);
   soilunit::register_run_command(app);
   soilunit::register_bench_command(app);

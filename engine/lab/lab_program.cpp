@@ -1,4 +1,5 @@
 #include "lab/lab_program.hpp"
+#include "core/version.hpp"
 
 #include <chrono>
 
@@ -40,8 +41,8 @@ PackResult pack_specimen(const LabConfig& config) {
   r.wall_s = seconds_since(start);
   r.specimen.provenance = {
       {"config", config.source},
-      {"soilunit_version", SOILUNIT_VERSION},
-      {"git_commit", SOILUNIT_GIT_COMMIT},
+      {"soilunit_version", soilunit::version()},
+      {"git_commit", soilunit::git_commit()},
       {"seed", config.specimen.seed},
       {"particles", config.specimen.particles},
       {"packing_pressure_Pa", config.packing_compression.pressure_Pa},
