@@ -89,7 +89,7 @@ TEST(Target, PerSpeciesParameterSetsItsSelfPairAndRemixesUnlikePairs) {
 
 TEST(Target, ShippedTargetsParseAndMatchTable3431) {
   const fs::path dir = fs::path(SOILUNIT_SOURCE_DIR) / "targets";
-  const json table = json::parse(std::ifstream(fs::path(SOILUNIT_SOURCE_DIR) / "../shared/reference/targets_table_3_4_3_1.json"));
+  const json table = json::parse(std::ifstream(fs::path(SOILUNIT_SOURCE_DIR) / "tests/data/reference/targets_table_3_4_3_1.json"));
   std::size_t checked = 0;
   for (const json& row : table["rows"]) {
     const std::string name = row["category"].get<std::string>();

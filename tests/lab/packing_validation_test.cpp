@@ -15,7 +15,7 @@ namespace {
 TEST(PackingValidation, Table3411VoidRatiosInTheReportsOrder) {
   test::use_one_thread();
   const nlohmann::json table =
-      nlohmann::json::parse(std::ifstream(std::string(SOILUNIT_SOURCE_DIR) + "/../shared/reference/packing_table_3_4_1_1.json"));
+      nlohmann::json::parse(std::ifstream(std::string(SOILUNIT_SOURCE_DIR) + "/tests/data/reference/packing_table_3_4_1_1.json"));
   const nlohmann::json& common = table["common"];
   std::vector<double> ours, report;
   for (const nlohmann::json& row : table["rows"]) {
