@@ -109,7 +109,7 @@ class Campaign {
 
   CampaignResult run() {
     log_ << "campaign " << record_.id << " \"" << t_.name << "\" in " << lib_.path() << " (target " << t_.source
-         << ", optimizer " << t_.optimizer << ", " << omp_get_max_threads() << " threads)\n";
+         << ", optimizer " << t_.optimizer << ", " << omp_get_max_threads() << " threads)" << std::endl;
     if (record_.status == "done") {
       if (std::optional<library::SoilUnitRecord> unit = lib_.soil_unit_of_campaign(record_.id)) {
         // Finished before: report it instead of storing the same row again.
