@@ -218,7 +218,8 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
   // One thread adds the j-side contributions straight into these sums, in
   // ascending pair order; several threads store them per pair and each
-  // particle gathers its own, in the same order.
+  // particle gathers its own, in the same order. Small scenes that record
+  // pair forces take the stored path on one thread (same sums, no barriers).
   const bool direct = !s.record_pair_forces && (omp_get_max_threads() == 1 || n < kMinParallelItems);
   thread_local std::vector<double> j_sums;  // per particle: fx, fy, fz, tx, ty, tz, 2 unused (one cache line)
   if (direct) j_sums.assign(std::size_t(n) * 8, 0.0);
@@ -226,7 +227,7 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   const std::uint32_t* __restrict owner_offsets = pc.owner_offsets.data();
   double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
   double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
-#pragma omp parallel if (!direct)
+#pragma omp parallel if (!direct && n >= kMinParallelItems)
   {
 #pragma omp for schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) {

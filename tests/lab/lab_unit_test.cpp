@@ -153,6 +153,34 @@ TEST(IsotropicCompression, ReachesTargetPressureAndStability) {
   EXPECT_TRUE(sim.state().domain.velocity_gradient_1_s.isZero()) << "the cell is left at rest";
 }
 
+TEST(IsotropicCompression, StrongTangentialDampingSettlesUnderTheDashpotStepCap) {
+  test::use_one_thread();
+  // Report Table 3.4.1.1 row 1 (NDAMP = TDAMP = 1, mu 1, mu_r 0.1) at the
+  // default f = 0.2: without the cap of tangential_dashpot_stable_step_s the
+  // tangential dashpots overshoot every step and this packing never settles
+  // (measured with 500 spheres: unbalanced-force ratio stuck near 0.7 after
+  // 200,000 steps); with it (dt ~ 0.1 dt_c here) it settles in ~1e5 steps.
+  lab::SpecimenSpec spec;
+  Species s;
+  s.name = "sand";
+  spec.grains.push_back({s, 0.0025, 1.0});
+  spec.particles = 500;
+  SimModel model;
+  model.species = {s};
+  PairCoefficients c;
+  c.norm_k = 1, c.shear_k = 0.9, c.ndamp = 1.0, c.tdamp = 1.0, c.mu_sliding = 1.0, c.mu_rolling = 0.1;
+  model.pair_coefficients = {c};
+  Simulation sim(std::move(model), lab::make_random_gas(spec));
+  EXPECT_TRUE(sim.model().time_step_limited_by_damping);
+  EXPECT_LT(sim.dt_s(), 0.2 * sim.model().critical_time_step_s);
+  lab::CompressionSettings settings;
+  settings.pressure_Pa = 2000;
+  settings.max_steps = 150000;
+  const lab::CompressionResult r = lab::compress_isotropically(sim, settings);
+  EXPECT_TRUE(r.converged) << "unbalanced-force ratio " << r.unbalanced_force_ratio << " after " << r.steps
+                           << " steps";
+}
+
 TEST(MechanicalCoordination, RattlersAreLeftOut) {
   test::use_one_thread();
   // A chain of three touching spheres plus a fourth touching only the end:
