@@ -16,6 +16,6 @@ inline constexpr double kPi = 3.14159265358979323846;
 /// Loops over fewer items than this run on one thread: below it the cost of
 /// waking a thread team exceeds the work (a two-sphere impact would be 10x
 /// slower on two threads). Results do not depend on it (see forces.hpp).
-inline constexpr std::ptrdiff_t kMinParallelItems = 2048;
+inline constexpr std::ptrdiff_t kMinParallelItems = 256;
 
 }  // namespace soilunit
