@@ -121,6 +121,7 @@ TriaxialRun shear_triaxial(Simulation& sim, const TriaxialSettings& t) {
   control.stress_controlled = {true, true, false};
   control.target_stress_Pa = Vec3::Constant(t.confining_Pa);
   control.gain = t.gain;
+  control.integral_gain = t.integral_gain;
   // Lateral strain rates stay of the order of the axial one: dilation is at
   // most a few times the axial rate in any granular test.
   control.max_strain_rate_1_s = 5 * rate;

@@ -72,6 +72,7 @@ struct TriaxialSettings {
   double max_axial_strain = 0.20;
   double record_every_strain = 0.001;  ///< a curve point every this much axial strain
   double gain = 0.05;                  ///< lateral servo gain
+  double integral_gain = 0.02;         ///< lateral servo integral gain (cell_servo.hpp), 0: off
 };
 
 /// One point of the stress–strain curve.
