@@ -21,6 +21,7 @@ add_library(soilunit_engine
   lab/lab_config.cpp
   lab/lab_program.cpp
   lab/regular_packings.cpp
+  lab/study.cpp
 )
 target_include_directories(soilunit_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(soilunit_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json soilunit_version)
@@ -31,6 +32,7 @@ add_executable(soilunit
   app/cmd_run.cpp
   app/cmd_bench.cpp
   app/cmd_lab.cpp
+  app/cmd_study.cpp
   app/cmd_library.cpp
   app/library_export.cpp
 )
