@@ -41,3 +41,6 @@ soilunit_test(test_library calibrator/library_test.cpp ${CMAKE_SOURCE_DIR}/engin
 target_link_libraries(test_library PRIVATE soilunit_library)
 soilunit_test(test_campaign calibrator/campaign_test.cpp)
 target_link_libraries(test_campaign PRIVATE soilunit_calibrator)
+soilunit_test(test_study lab/study_test.cpp)
+soilunit_test(test_hard_cases verification/hard_cases_test.cpp)
+soilunit_validation_test(test_hard_cases_lab lab/hard_cases_validation_test.cpp)
