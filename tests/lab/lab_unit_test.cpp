@@ -181,6 +181,49 @@ TEST(IsotropicCompression, StrongTangentialDampingSettlesUnderTheDashpotStepCap)
                            << " steps";
 }
 
+// The lateral servo must hold sigma_3 while the specimen is sheared fast:
+// with the proportional law alone it sat 20% above the confinement at
+// I = 4e-3 (cell_servo.hpp); the integral term brings the mean back to the
+// target. 1% on the mean over 1-5% strain: well outside the measured
+// +-0.3% scatter, well inside the lag it replaces.
+TEST(TriaxialServo, LateralStressHeldAtFastShearing) {
+  test::use_one_thread();
+  lab::SpecimenSpec spec;
+  Species s;
+  s.name = "sand";
+  spec.grains.push_back({s, 0.0025, 1.0});
+  spec.particles = 300;
+  SimModel model;
+  model.species = {s};
+  PairCoefficients c;
+  c.norm_k = 1, c.shear_k = 0.9, c.ndamp = 0.7, c.tdamp = 0.4, c.mu_sliding = 0.5, c.mu_rolling = 0.1;
+  model.pair_coefficients = {c};
+  Simulation sim(std::move(model), lab::make_random_gas(spec));
+  lab::CompressionSettings consolidation;
+  consolidation.pressure_Pa = 70e3;
+  ASSERT_TRUE(lab::compress_isotropically(sim, consolidation).converged);
+  for (double integral_gain : {0.0, 0.02}) {
+    Simulation run(sim.model(), sim.state());
+    lab::TriaxialSettings shear;
+    shear.confining_Pa = 70e3;
+    shear.inertial_number = 4e-3;
+    shear.max_axial_strain = 0.05;
+    shear.integral_gain = integral_gain;
+    const lab::TriaxialRun r = lab::shear_triaxial(run, shear);
+    double sum = 0;
+    int n = 0;
+    for (const lab::TriaxialPoint& p : r.curve)
+      if (p.axial_strain >= 0.01) sum += p.sigma_lateral_Pa, ++n;
+    ASSERT_GT(n, 10);
+    const double mean_Pa = sum / n;
+    test::note("integral gain " + test::num(integral_gain) + ": mean sigma_3 " + test::num(mean_Pa) + " Pa");
+    if (integral_gain > 0)
+      test::expect_rel(70e3, mean_Pa, 0.01, "mean lateral stress with the integral term");
+    else
+      EXPECT_GT(mean_Pa, 1.05 * 70e3) << "the proportional servo alone should lag (else this test proves nothing)";
+  }
+}
+
 TEST(MechanicalCoordination, RattlersAreLeftOut) {
   test::use_one_thread();
   // A chain of three touching spheres plus a fourth touching only the end:
