@@ -150,13 +150,13 @@ Target parse_target(const std::string& text, const std::string& source) {
   }
   if (t.goals.empty()) goals.fail(goals.path(), "give at least one goal; allowed: " + join(kGoalProperties));
   for (Stage stage : {Stage::kPacking, Stage::kTest}) {
-    const bool has_free = !t.free_in(stage).empty(), has_goal = !t.goals_in(stage).empty();
+    // Goals without free parameters are allowed: the stage is skipped and
+    // the goals are checked on the verification seeds only (a target that
+    // reuses a packing calibrated elsewhere).
     const char* what = stage == Stage::kPacking ? "density (packing.*; goals D_rel_pct, void_ratio)"
                                                 : "strength (test.*; goals phi_*, psi_max_deg)";
-    if (has_free && !has_goal)
+    if (!t.free_in(stage).empty() && t.goals_in(stage).empty())
       root.fail("/goals", std::string("the ") + what + " stage has free parameters but no goal");
-    if (has_goal && !has_free)
-      root.fail("/free", std::string("the ") + what + " stage has goals but no free parameter");
   }
 
   if (root.has("budget")) {
