@@ -32,19 +32,20 @@ if(SOILUNIT_SANITIZE)
   add_link_options(-fsanitize=${SOILUNIT_SANITIZE})
 endif()
 
-execute_process(COMMAND git rev-parse --short HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE SOILUNIT_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SOILUNIT_GIT_COMMIT)
-  set(SOILUNIT_GIT_COMMIT "unknown")
-endif()
-
 # Version and commit in one object file (soilunit_version), so a commit does
-# not recompile the project.
+# not recompile the project; the commit header is refreshed at every build
+# (scripts/git_commit.cmake), not only at configure time.
+set(SOILUNIT_COMMIT_HEADER ${CMAKE_BINARY_DIR}/generated/git_commit.inc)
+add_custom_target(soilunit_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${SOILUNIT_COMMIT_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/scripts/git_commit.cmake
+  BYPRODUCTS ${SOILUNIT_COMMIT_HEADER}
+  COMMENT "Recording the git commit")
 add_library(soilunit_version STATIC engine/core/version.cpp)
-target_include_directories(soilunit_version PUBLIC ${CMAKE_SOURCE_DIR}/engine)
-target_compile_definitions(soilunit_version PRIVATE
-  SOILUNIT_VERSION="${PROJECT_VERSION}" SOILUNIT_GIT_COMMIT="${SOILUNIT_GIT_COMMIT}")
+add_dependencies(soilunit_version soilunit_git_commit)
+target_include_directories(soilunit_version PUBLIC ${CMAKE_SOURCE_DIR}/engine
+                           PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(soilunit_version PRIVATE SOILUNIT_VERSION="${PROJECT_VERSION}")
 set_target_properties(soilunit_version PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(library_db)

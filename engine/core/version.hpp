@@ -6,6 +6,6 @@
 namespace soilunit {
 
 const char* version();     ///< e.g. "0.1.0"
-const char* git_commit();  ///< short hash at configure time, or "unknown"
+const char* git_commit();  ///< short hash at build time, "-dirty" if uncommitted changes, or "unknown"
 
 }  // namespace soilunit
