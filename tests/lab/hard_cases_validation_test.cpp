@@ -43,9 +43,9 @@ double max_kinetic_ratio(const lab::TriaxialRun& run) {
 // dropping below sigma_3 during shear), and the kinetic energy stays a small
 // fraction of the elastic energy in the contacts. That fraction is ~3e-5 at
 // the default rate in steady shear, but a dense, very frictional specimen
-// releases stored energy in bursts at its peak (4.4e-3 measured for mu 5 +
-// jamming 4, 1.1e-3 at 50% strain): the limits below catch a run going
-// dynamic or blowing up (ratios of order 1 and above), not those bursts.
+// releases stored energy in bursts at its peak (4.6e-3 measured for mu 5 +
+// jamming 4, 5e-5 for mu 0.5): the limits below catch a run going dynamic or
+// blowing up (ratios of order 1 and above), not those bursts.
 void expect_quasi_static(const lab::TriaxialTest& t, double inertial_number, double kinetic_ratio_limit,
                          const std::string& what) {
   EXPECT_TRUE(t.consolidation.converged) << what;
@@ -114,11 +114,10 @@ TEST(HardCasesLab, PeriodicCellCompressedToFiftyPercent) {
       config(600, R"("TDAMP": 0.4, "mu_sliding": 0.3)", R"("mu_sliding": 0.5, "mu_rolling": 0.1)", 0.5);
   const lab::TriaxialTest t = lab::run_triaxial(c, lab::pack_specimen(c).specimen, 100e3);
   const lab::TriaxialPoint& last = t.run.curve.back();
-  // The servo holds the confinement on average over the last 5% of strain
-  // within 5%. It is proportional (cell_servo.hpp), so it lags by
-  // (needed lateral rate) x (response / gain), and at a constant engineering
-  // rate the true axial rate has doubled by 50% strain: measured +4.1% here
-  // (a servo with integral action would remove it; not built yet).
+  // The servo holds the confinement on average over the last 5% of strain,
+  // where the true axial rate has doubled (constant engineering rate): 1%.
+  // Measured 100.001 kPa; the proportional servo alone gave +4.1% here
+  // (cell_servo.hpp).
   double sum = 0;
   int count = 0;
   for (const lab::TriaxialPoint& p : t.run.curve)
@@ -129,7 +128,7 @@ TEST(HardCasesLab, PeriodicCellCompressedToFiftyPercent) {
   expect_quasi_static(t, 5e-4, 1e-2, "50% strain");
   test::expect_abs(0.5, last.axial_strain, 2e-3, "final axial strain");  // within the recording interval
   ASSERT_GT(count, 10);
-  test::expect_rel(100e3, sum / count, 0.05, "mean lateral stress over 45-50% strain");
+  test::expect_rel(100e3, sum / count, 0.01, "mean lateral stress over 45-50% strain");
   EXPECT_GT(last.q_Pa, 0.0);
 }
 
