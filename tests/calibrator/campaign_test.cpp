@@ -74,6 +74,25 @@ TEST(Target, ErrorsNameTheFileAndKey) {
   EXPECT_THROW(calibrator::parse_target(with_fractions(t), "bad.json"), InputError) << "verification needs fresh seeds";
 }
 
+TEST(Target, StageGoalsNeedFreeParametersOnlyOneWay) {
+  // Free parameters without a goal of their stage cannot be calibrated: refused.
+  json t = tiny_target();
+  t["goals"].erase("D_rel_pct");
+  try {
+    calibrator::parse_target(with_fractions(t), "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("has free parameters but no goal"), std::string::npos) << e.what();
+  }
+  // Goals without free parameters are fine (a packing calibrated elsewhere,
+  // only verified): the density stage has nothing to optimise.
+  t = tiny_target();
+  t["free"].erase(0);
+  const calibrator::Target target = calibrator::parse_target(with_fractions(t), "t.json");
+  EXPECT_TRUE(target.free_in(calibrator::Stage::kPacking).empty());
+  EXPECT_FALSE(target.goals_in(calibrator::Stage::kPacking).empty());
+}
+
 TEST(Target, PerSpeciesParameterSetsItsSelfPairAndRemixesUnlikePairs) {
   json t = tiny_target();
   t["free"].push_back({{"name", "test.mu_rolling@b"}, {"bounds", {0.0, 0.4}}});
