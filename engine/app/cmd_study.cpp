@@ -185,7 +185,7 @@ void register_study_command(CLI::App& app) {
   cmd->add_option("config", args->config, "lab-test config (JSON; see configs/README.md)")->required();
   cmd->add_option("--sweep", args->sweep,
                   "knob values: particles=N,...,rate=I,...,dt_factor=f,...,damping=d,... (rate: shearing inertial "
-                  "number; unlisted knobs keep the config's value)");
+                  "number; damping: test-stage local damping; unlisted knobs keep the config's value)");
   cmd->add_option("--design", args->design, "oat: each knob varied alone from the finest setting; full: all combinations")
       ->capture_default_str();
   cmd->add_option("--seeds", args->seeds, "seeds run at every setting (the finest one's spread is the noise floor)")

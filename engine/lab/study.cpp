@@ -32,6 +32,7 @@ double sample_std(const std::vector<double>& v) {
 
 StudySetting packing_key(StudySetting s) {
   s.inertial_number = 0;  // the rate acts on the shearing stage only
+  s.local_damping = 0;    // so does the damping knob (consolidation + shearing)
   return s;
 }
 
@@ -141,8 +142,7 @@ LabConfig config_at(const LabConfig& config, const StudySetting& setting, std::u
   c.triaxial.inertial_number = setting.inertial_number;
   c.triaxial.axial_strain_rate_1_s = 0;  // the rate is the inertial number's
   c.time_step_factor = setting.time_step_factor;
-  c.packing.local_damping = setting.local_damping;
-  c.test.local_damping = setting.local_damping;
+  c.test.local_damping = setting.local_damping;  // the packing keeps the config's own
   return c;
 }
 

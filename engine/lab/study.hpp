@@ -22,7 +22,7 @@ struct StudySetting {
   std::uint64_t particles = 0;
   double inertial_number = 0;   ///< shearing rate, as the inertial number at the confinement
   double time_step_factor = 0;  ///< dt = factor * dt_c (both stages)
-  double local_damping = 0;     ///< Cundall local damping (both stages)
+  double local_damping = 0;     ///< Cundall local damping of the test stage (the packing keeps the config's)
   bool operator==(const StudySetting&) const = default;
 };
 
@@ -95,15 +95,15 @@ struct StudySummary {
 StudySummary summarise_study(const std::vector<StudySetting>& settings, const std::vector<StudyRun>& runs);
 
 /// Runs one setting on one seed; a SimulationError becomes stable = false.
-/// A packed specimen depends on (particles, time-step factor, damping, seed)
-/// only, so callers may pass a cache to reuse it across rates.
+/// A packed specimen depends on (particles, time-step factor, seed) only, so
+/// callers may pass a cache to reuse it across rates and damping values.
 struct PackCache;
 StudyRun run_study_point(const LabConfig& config, const StudySetting& setting, std::uint64_t seed,
                          PackCache* cache = nullptr);
 
 struct PackCache {
   struct Entry {
-    StudySetting key;  ///< inertial_number zeroed
+    StudySetting key;  ///< inertial_number and local_damping zeroed
     std::uint64_t seed = 0;
     Specimen specimen;
     double void_ratio = 0, wall_s = 0;

@@ -84,4 +84,25 @@ TEST_F(LabCli, BadConfigExitsWithInputErrorAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "tx"));
 }
 
+TEST_F(LabCli, StudyWritesOneRowPerSettingAndRefusesBadSweeps) {
+  const std::string config = write("lab.json", kConfig);
+  const std::string out = (dir_ / "study").string();
+  ASSERT_EQ(run("study \"" + config + "\" --sweep rate=2e-3,4e-3 --seeds 1,2 --out \"" + out + "\""), 0) << log();
+  for (const char* name : {"runs.csv", "study.csv", "study.json"}) EXPECT_TRUE(fs::exists(dir_ / "study" / name)) << name;
+  const json study = json::parse(std::ifstream(dir_ / "study" / "study.json"));
+  ASSERT_EQ(study["rows"].size(), 2u);
+  EXPECT_DOUBLE_EQ(study["rows"][0]["inertial_number"].get<double>(), 2e-3) << "the finest (slowest) setting first";
+  EXPECT_DOUBLE_EQ(study["rows"][0]["error_phi_peak_deg"].get<double>(), 0.0);
+  EXPECT_EQ(study["rows"][1]["seeds"].get<int>(), 2);
+  EXPECT_EQ(study["noise_floor"]["seeds"].get<int>(), 2);
+  std::ifstream runs(dir_ / "study" / "runs.csv");
+  int lines = 0;
+  for (std::string line; std::getline(runs, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 2 * 2) << "header + settings x seeds";
+
+  EXPECT_EQ(run("study \"" + config + "\" --sweep speed=2 --out \"" + (dir_ / "bad").string() + "\""), 2);
+  EXPECT_NE(log().find("allowed: particles, rate, dt_factor, damping"), std::string::npos) << log();
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
 }  // namespace

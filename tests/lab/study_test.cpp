@@ -99,6 +99,7 @@ TEST(StudyConfig, SettingReplacesOnlyTheNumericalKnobs) {
   base.specimen.particles = 3000;
   base.triaxial.axial_strain_rate_1_s = 5.0;
   base.test.local_damping = 0.0;
+  base.packing.local_damping = 0.3;
   base.packing_compression.pressure_Pa = 2000;
   const LabConfig c = config_at(base, {800, 2e-3, 0.35, 0.1}, 7);
   EXPECT_EQ(c.specimen.particles, 800u);
@@ -106,8 +107,8 @@ TEST(StudyConfig, SettingReplacesOnlyTheNumericalKnobs) {
   EXPECT_DOUBLE_EQ(c.triaxial.inertial_number, 2e-3);
   EXPECT_DOUBLE_EQ(c.triaxial.axial_strain_rate_1_s, 0);  // the rate now comes from the inertial number
   EXPECT_DOUBLE_EQ(c.time_step_factor, 0.35);
-  EXPECT_DOUBLE_EQ(c.packing.local_damping, 0.1);
   EXPECT_DOUBLE_EQ(c.test.local_damping, 0.1);
+  EXPECT_DOUBLE_EQ(c.packing.local_damping, 0.3);  // damping is a test-stage knob
   EXPECT_DOUBLE_EQ(c.packing_compression.pressure_Pa, 2000);
 }
 
