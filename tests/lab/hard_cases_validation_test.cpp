@@ -101,9 +101,9 @@ TEST(HardCasesLab, TenTimesTheDefaultRateStaysBounded) {
   const lab::TriaxialTest t = lab::run_triaxial(fast, lab::pack_specimen(fast).specimen, 100e3);
   test::note("I 5e-3: phi_secant " + test::num(t.properties.phi_secant_deg) + " deg, I_max " +
              test::num(t.properties.max_inertial_number) + ", KE ratio " + test::num(max_kinetic_ratio(t.run)));
-  // Kinetic energy grows as I^2: 100 x the default-rate 3e-5 is 3e-3; the
-  // limit is 1e-1 (still far below a run gone dynamic, ratio ~1).
-  expect_quasi_static(t, 5e-3, 1e-1, "10x rate");
+  // Kinetic energy grows as I^2: 100 x the default-rate 3e-5 is 3e-3
+  // (measured 5.9e-3); 1e-2 allowed, far below a run gone dynamic (~1).
+  expect_quasi_static(t, 5e-3, 1e-2, "10x rate");
 }
 
 // Axial strain 50%: the cell ends at half its height, the lateral servo
