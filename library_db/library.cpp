@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <thread>
 
 namespace soilunit::library {
 namespace {
@@ -110,14 +111,30 @@ std::string hash_text(const std::string& text) {
 }
 
 Library::Library(const std::string& path) : db_(path) {
-  db_.execute("PRAGMA journal_mode = WAL");
+  // Switching a new file to WAL needs an exclusive lock, and SQLite does not
+  // call the busy handler for it: while another opener holds the file the
+  // pragma fails at once with "database is locked". Retry for up to 10 s.
+  for (int attempt = 0;; ++attempt) {
+    try {
+      db_.execute("PRAGMA journal_mode = WAL");
+      break;
+    } catch (const LibraryError& e) {
+      if (attempt >= 1000 || std::string(e.what()).find("database is locked") == std::string::npos) throw;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
   db_.execute("PRAGMA foreign_keys = ON");
   const int have = schema_version();
   if (have > current_schema_version())
     throw LibraryError(path + ": library schema version " + std::to_string(have) + " is newer than this soilunit (" +
                        std::to_string(current_schema_version()) + "); upgrade soilunit");
-  for (int v = have; v < current_schema_version(); ++v) {
-    Transaction t(db_);
+  while (schema_version() < current_schema_version()) {
+    Transaction t(db_);  // BEGIN IMMEDIATE: one migrating process at a time
+    // Read again under the write lock: another process opening the same new
+    // file may have migrated it meanwhile (seen as "table campaigns already
+    // exists" when a reader opened a library its campaign was creating).
+    const int v = schema_version();
+    if (v >= current_schema_version()) break;
     db_.execute(kMigrations[v]);
     db_.execute("PRAGMA user_version = " + std::to_string(v + 1));
     t.commit();

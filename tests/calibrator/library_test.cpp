@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <mutex>
 #include <filesystem>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 #include "app/library_export.hpp"
 #include "library.hpp"
@@ -48,6 +52,35 @@ TEST_F(LibraryTest, NewFileIsMigratedToTheCurrentSchemaInWalMode) {
   // Reopening runs no migration twice.
   library::Library again(path_);
   EXPECT_EQ(again.schema_version(), library::current_schema_version());
+}
+
+TEST_F(LibraryTest, ConcurrentOpenersOfANewFileMigrateItOnce) {
+  // A campaign creating a library while another process (a query, a second
+  // campaign, the resume test's probe) opens it: every opener must end up on
+  // the current schema, none may fail with "table ... already exists".
+  // Eight connections race on a fresh file, twenty times over.
+  for (int round = 0; round < 20; ++round) {
+    clean();
+    std::atomic<int> ready{0}, failures{0};
+    std::mutex first_error_mutex;
+    std::string first_error;
+    std::vector<std::thread> openers;
+    for (int k = 0; k < 8; ++k)
+      openers.emplace_back([&] {
+        ++ready;
+        while (ready < 8) std::this_thread::yield();
+        try {
+          library::Library lib(path_);
+          if (lib.schema_version() != library::current_schema_version()) ++failures;
+        } catch (const library::LibraryError& e) {
+          ++failures;
+          const std::lock_guard<std::mutex> lock(first_error_mutex);
+          if (first_error.empty()) first_error = e.what();
+        }
+      });
+    for (std::thread& t : openers) t.join();
+    ASSERT_EQ(failures.load(), 0) << "round " << round << ": " << first_error;
+  }
 }
 
 TEST_F(LibraryTest, EvaluationsAreACacheKeyedByCampaignStageAndPoint) {
