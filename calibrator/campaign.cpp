@@ -90,6 +90,10 @@ StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen&
                  {"phi_cv_deg", c.phi_cv_deg},     {"psi_max_deg", c.psi_max_deg},
                  {"cohesion_Pa", c.cohesion_Pa},   {"bolton_phi_peak_deg", c.bolton_phi_peak_deg},
                  {"tests", per}};
+  // Per-confinement peaks also as top-level numbers, so q_peak goals are
+  // averaged over seeds and scored like the angles.
+  for (std::size_t k = 0; k < props.size(); ++k)
+    out.results[q_peak_goal_name(lab.confining_Pa[k])] = props[k].q_peak_Pa;
   return out;
 }
 
@@ -413,8 +417,14 @@ class Campaign {
     for (const auto& [k, v] : density_values_) packing[k] = v;
     json goals = json::object();
     for (const Goal& g : t_.goals) {
-      const double measured = g.property == "D_rel_pct" ? row["relative_density_pct"].get<double>()
-                                                        : row.value(g.property, std::nan(""));
+      double measured = std::nan("");
+      if (g.property == "D_rel_pct") {
+        measured = row["relative_density_pct"].get<double>();
+      } else if (g.property.rfind("q_peak_Pa@", 0) == 0) {
+        measured = row["q_peak_Pa"].value(g.property.substr(10), std::nan(""));
+      } else {
+        measured = row.value(g.property, std::nan(""));
+      }
       goals[g.property] = {{"value", g.value}, {"tolerance", g.tolerance}, {"measured", measured},
                            {"error", measured - g.value}, {"met", std::abs(measured - g.value) <= g.tolerance}};
     }

@@ -3,6 +3,7 @@
 #include <nlopt.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -37,6 +38,12 @@ double current_value(const lab::LabConfig& lab, const FreeParameter& p) {
 }  // namespace
 
 bool is_density_property(const std::string& property) { return property == "D_rel_pct" || property == "void_ratio"; }
+
+std::string q_peak_goal_name(double confining_Pa) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "q_peak_Pa@%.0f", confining_Pa);
+  return buffer;
+}
 
 std::vector<const FreeParameter*> Target::free_in(Stage stage) const {
   std::vector<const FreeParameter*> out;
@@ -138,8 +145,11 @@ Target parse_target(const std::string& text, const std::string& source) {
     t.free.push_back(p);
   }
 
-  const Obj goals = root.object("goals", Keys(kGoalProperties.begin(), kGoalProperties.end()), "goals");
-  for (const std::string& property : kGoalProperties) {
+  // q_peak goals name their confinement: "q_peak_Pa@70000" (Pa, as in lab.triaxial.confining_Pa).
+  std::vector<std::string> goal_names = kGoalProperties;
+  for (double sigma3 : t.lab.confining_Pa) goal_names.push_back(q_peak_goal_name(sigma3));
+  const Obj goals = root.object("goals", Keys(goal_names.begin(), goal_names.end()), "goals");
+  for (const std::string& property : goal_names) {
     if (!goals.has(property.c_str())) continue;
     const Obj g = goals.object(property.c_str(), {"value", "tolerance"}, "a goal");
     Goal goal;
@@ -148,7 +158,7 @@ Target parse_target(const std::string& text, const std::string& source) {
     goal.tolerance = g.number("tolerance", positive("the tolerance"));
     t.goals.push_back(goal);
   }
-  if (t.goals.empty()) goals.fail(goals.path(), "give at least one goal; allowed: " + join(kGoalProperties));
+  if (t.goals.empty()) goals.fail(goals.path(), "give at least one goal; allowed: " + join(goal_names));
   for (Stage stage : {Stage::kPacking, Stage::kTest}) {
     // Goals without free parameters are allowed: the stage is skipped and
     // the goals are checked on the verification seeds only (a target that

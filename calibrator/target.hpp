@@ -37,7 +37,7 @@ struct FreeParameter {
 /// A goal: measured property within value +- tolerance. Objective terms are
 /// ((measured - value) / tolerance)^2.
 struct Goal {
-  std::string property;  ///< D_rel_pct, void_ratio, phi_peak_deg, phi_cv_deg, psi_max_deg
+  std::string property;  ///< D_rel_pct, void_ratio, phi_peak_deg, phi_cv_deg, psi_max_deg, q_peak_Pa@<confining Pa>
   double value = 0;
   double tolerance = 1;
 };
@@ -75,5 +75,7 @@ lab::LabConfig apply_parameters(const Target& target, const std::map<std::string
 
 /// Whether a goal property is measured by the density stage.
 bool is_density_property(const std::string& property);
+/// The goal name of the peak deviatoric stress at one confinement: "q_peak_Pa@70000".
+std::string q_peak_goal_name(double confining_Pa);
 
 }  // namespace soilunit::calibrator

@@ -93,6 +93,21 @@ TEST(Target, StageGoalsNeedFreeParametersOnlyOneWay) {
   EXPECT_FALSE(target.goals_in(calibrator::Stage::kPacking).empty());
 }
 
+TEST(Target, PeakStrengthGoalsNameAConfinementOfTheTarget) {
+  json t = tiny_target();  // confining_Pa [60000]
+  t["goals"]["q_peak_Pa@60000"] = {{"value", 90e3}, {"tolerance", 5e3}};
+  const calibrator::Target target = calibrator::parse_target(with_fractions(t), "t.json");
+  ASSERT_EQ(target.goals_in(calibrator::Stage::kTest).size(), 2u) << "phi_peak and q_peak at 60 kPa";
+  t["goals"]["q_peak_Pa@70000"] = {{"value", 90e3}, {"tolerance", 5e3}};
+  try {
+    calibrator::parse_target(with_fractions(t), "bad.json");
+    FAIL() << "a confinement the target does not test";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("q_peak_Pa@70000"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("q_peak_Pa@60000"), std::string::npos) << "lists the allowed: " << e.what();
+  }
+}
+
 TEST(Target, PerSpeciesParameterSetsItsSelfPairAndRemixesUnlikePairs) {
   json t = tiny_target();
   t["free"].push_back({{"name", "test.mu_rolling@b"}, {"bounds", {0.0, 0.4}}});
@@ -169,6 +184,8 @@ TEST_F(Resume, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
     whole = lib.evaluations(lib.campaigns()[0].id);
   }
   ASSERT_GE(whole.size(), 6u);
+  for (const library::EvaluationRecord& e : whole)
+    if (e.stage == "strength") EXPECT_TRUE(e.results.contains("q_peak_Pa@60000")) << "per-confinement peak, for q goals";
 
   // The same campaign, killed with SIGKILL after its third stored evaluation.
   const fs::path pid_file = dir_ / "pid";
