@@ -153,6 +153,19 @@ TEST(IsotropicCompression, ReachesTargetPressureAndStability) {
   EXPECT_TRUE(sim.state().domain.velocity_gradient_1_s.isZero()) << "the cell is left at rest";
 }
 
+/// A random gas of n spheres of R = 2.5 mm (library default material), one pair law.
+Simulation mono_sand_gas(std::size_t n, const PairCoefficients& pair) {
+  lab::SpecimenSpec spec;
+  Species s;
+  s.name = "sand";
+  spec.grains.push_back({s, 0.0025, 1.0});
+  spec.particles = n;
+  SimModel model;
+  model.species = {s};
+  model.pair_coefficients = {pair};
+  return Simulation(std::move(model), lab::make_random_gas(spec));
+}
+
 TEST(IsotropicCompression, StrongTangentialDampingSettlesUnderTheDashpotStepCap) {
   test::use_one_thread();
   // Report Table 3.4.1.1 row 1 (NDAMP = TDAMP = 1, mu 1, mu_r 0.1) at the
@@ -160,17 +173,9 @@ TEST(IsotropicCompression, StrongTangentialDampingSettlesUnderTheDashpotStepCap)
   // tangential dashpots overshoot every step and this packing never settles
   // (measured with 500 spheres: unbalanced-force ratio stuck near 0.7 after
   // 200,000 steps); with it (dt ~ 0.1 dt_c here) it settles in ~1e5 steps.
-  lab::SpecimenSpec spec;
-  Species s;
-  s.name = "sand";
-  spec.grains.push_back({s, 0.0025, 1.0});
-  spec.particles = 500;
-  SimModel model;
-  model.species = {s};
   PairCoefficients c;
   c.norm_k = 1, c.shear_k = 0.9, c.ndamp = 1.0, c.tdamp = 1.0, c.mu_sliding = 1.0, c.mu_rolling = 0.1;
-  model.pair_coefficients = {c};
-  Simulation sim(std::move(model), lab::make_random_gas(spec));
+  Simulation sim = mono_sand_gas(500, c);
   EXPECT_TRUE(sim.model().time_step_limited_by_damping);
   EXPECT_LT(sim.dt_s(), 0.2 * sim.model().critical_time_step_s);
   lab::CompressionSettings settings;
@@ -188,17 +193,9 @@ TEST(IsotropicCompression, StrongTangentialDampingSettlesUnderTheDashpotStepCap)
 // +-0.3% scatter, well inside the lag it replaces.
 TEST(TriaxialServo, LateralStressHeldAtFastShearing) {
   test::use_one_thread();
-  lab::SpecimenSpec spec;
-  Species s;
-  s.name = "sand";
-  spec.grains.push_back({s, 0.0025, 1.0});
-  spec.particles = 300;
-  SimModel model;
-  model.species = {s};
   PairCoefficients c;
   c.norm_k = 1, c.shear_k = 0.9, c.ndamp = 0.7, c.tdamp = 0.4, c.mu_sliding = 0.5, c.mu_rolling = 0.1;
-  model.pair_coefficients = {c};
-  Simulation sim(std::move(model), lab::make_random_gas(spec));
+  Simulation sim = mono_sand_gas(300, c);
   lab::CompressionSettings consolidation;
   consolidation.pressure_Pa = 70e3;
   ASSERT_TRUE(lab::compress_isotropically(sim, consolidation).converged);
