@@ -22,6 +22,8 @@ add_library(soilunit_engine
   lab/lab_program.cpp
   lab/regular_packings.cpp
   lab/study.cpp
+  lab/deposition.cpp
+  lab/direct_shear.cpp
 )
 target_include_directories(soilunit_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(soilunit_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json soilunit_version)
@@ -32,6 +34,8 @@ add_executable(soilunit
   app/cmd_run.cpp
   app/cmd_bench.cpp
   app/cmd_lab.cpp
+  app/cmd_shear.cpp
+  app/lab_report.cpp
   app/cmd_study.cpp
   app/cmd_library.cpp
   app/library_export.cpp

@@ -1,11 +1,15 @@
 #!/usr/bin/env python3
 """Draws the curves of a soilunit laboratory test as PNG files.
 
-    scripts/plot_test.py OUT_DIR        # a `soilunit triaxial` output folder
+    scripts/plot_test.py OUT_DIR        # a `soilunit triaxial` or `soilunit shear` output folder
 
-writes OUT_DIR/q_axial.png (q against axial strain), OUT_DIR/volumetric.png
-(volumetric strain against axial strain) and OUT_DIR/mohr.png (Mohr circles at
-peak with the K_f-line envelope). Needs python3-matplotlib (Debian package).
+Triaxial: writes OUT_DIR/q_axial.png (q against axial strain),
+OUT_DIR/volumetric.png (volumetric strain against axial strain) and
+OUT_DIR/mohr.png (Mohr circles at peak with the K_f-line envelope).
+Direct shear: writes OUT_DIR/tau_displacement.png (shear stress and plate rise
+against horizontal displacement) and OUT_DIR/envelope.png (peak shear stress
+against normal stress with the Mohr-Coulomb line).
+Needs python3-matplotlib (Debian package).
 """
 import csv
 import json
@@ -25,9 +29,46 @@ def read_curve(path):
     return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
+def plot_direct_shear(out, summary):
+    tests = summary["tests"]
+    fig, (ax_t, ax_v) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 7.2))
+    for t in tests:
+        c = read_curve(out / t["curve_file"])
+        label = f'{t["normal_stress_Pa"] / 1e3:g} kPa (e0 {t["e0"]:.3f})'
+        mm = [1e3 * d for d in c["displacement_m"]]
+        ax_t.plot(mm, [s / 1e3 for s in c["shear_stress_Pa"]], label=label)
+        ax_v.plot(mm, [1e3 * v for v in c["vertical_displacement_m"]], label=label)
+    ax_t.set(ylabel="shear stress [kPa]", title="Direct shear")
+    ax_v.set(xlabel="horizontal displacement [mm]", ylabel="plate rise [mm] (dilation +)")
+    for ax in (ax_t, ax_v):
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+    fig.savefig(out / "tau_displacement.png", dpi=120)
+
+    fig_e, ax_e = plt.subplots()
+    sigma = [t["normal_stress_Pa"] / 1e3 for t in tests]
+    ax_e.plot(sigma, [t["tau_peak_Pa"] / 1e3 for t in tests], "o", label="peak (95th percentile)")
+    ax_e.plot(sigma, [t["tau_max_Pa"] / 1e3 for t in tests], "^", label="maximum")
+    c = summary["cohesion_Pa"] / 1e3
+    phi = math.radians(summary["phi_peak_deg"])
+    s_max = max(sigma) * 1.1
+    ax_e.plot([0, s_max], [c, c + s_max * math.tan(phi)], "k--",
+              label=f'phi = {summary["phi_peak_deg"]:.1f} deg, c = {c:.2f} kPa')
+    ax_e.set(xlabel="normal stress [kPa]", ylabel="shear stress [kPa]", title="Mohr-Coulomb envelope")
+    ax_e.set_xlim(left=0)
+    ax_e.set_ylim(bottom=0)
+    ax_e.grid(True, alpha=0.3)
+    ax_e.legend()
+    fig_e.savefig(out / "envelope.png", dpi=120)
+    print(f"wrote {out}/tau_displacement.png, envelope.png")
+
+
 def main(out_dir):
     out = Path(out_dir)
     summary = json.loads((out / "summary.json").read_text())
+    if summary.get("test") == "direct_shear":
+        plot_direct_shear(out, summary)
+        return
     tests = summary["tests"]
     fig_q, ax_q = plt.subplots()
     fig_v, ax_v = plt.subplots()

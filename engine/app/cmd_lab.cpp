@@ -1,4 +1,4 @@
-// Laboratory-test commands on a periodic cell:
+// Laboratory-test commands (the direct shear test is in cmd_shear.cpp):
 //   soilunit pack CONFIG [--out DIR] [--threads N]
 //   soilunit triaxial CONFIG [--confining 70e3,140e3] [--specimen FILE] [--out DIR] [--threads N]
 // Files appear in DIR all together or not at all (io/staged_dir.hpp).
@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/lab_report.hpp"
+#include "app/text_format.hpp"
 #include "core/version.hpp"
 #include "io/json_reader.hpp"
 #include "io/output.hpp"
@@ -34,61 +36,6 @@ struct LabArgs {
   int threads = 0;
 };
 
-std::string brief(double x, const char* format = "%.4g") {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, x);
-  return buffer;
-}
-
-bool is_lab_output(const std::string& name) {
-  return name == "specimen.json" || name == "pack_summary.json" || name == "summary.json" ||
-         (name.rfind("curve_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".csv");
-}
-
-json compression_json(const lab::CompressionResult& c) {
-  return {{"converged", c.converged},
-          {"steps", c.steps},
-          {"stress_Pa", {c.stress_Pa(0, 0), c.stress_Pa(1, 1), c.stress_Pa(2, 2)}},
-          {"unbalanced_force_ratio", c.unbalanced_force_ratio},
-          {"kinetic_energy_J", c.kinetic_energy_J},
-          {"wall_s", c.wall_s}};
-}
-
-json pack_json(const lab::LabConfig& config, const lab::PackResult& r) {
-  return {{"config", config.source},
-          {"particles", r.specimen.state.particles.size()},
-          {"per_class", lab::particles_per_class(config.specimen)},
-          {"seed", config.specimen.seed},
-          {"packing_pressure_Pa", config.packing_compression.pressure_Pa},
-          {"void_ratio", r.void_ratio},
-          {"D_rel", r.relative_density},
-          {"e_max", config.bounds.e_max},
-          {"e_min", config.bounds.e_min},
-          {"coordination", r.coordination},
-          {"mechanical_coordination", r.mechanical_coordination},
-          {"cell_height_m", r.cell_height_m},
-          {"time_step_s", r.time_step_s},
-          {"time_step_limited_by_damping", r.time_step_limited_by_damping},
-          {"local_damping", config.packing.local_damping},
-          {"compression", compression_json(r.compression)},
-          {"wall_s", r.wall_s},
-          {"threads", omp_get_max_threads()}};
-}
-
-void print_pack(const lab::PackResult& r, const lab::LabConfig& config) {
-  std::cout << "  packed " << r.specimen.state.particles.size() << " spheres at "
-            << brief(config.packing_compression.pressure_Pa / 1e3) << " kPa: e = " << brief(r.void_ratio)
-            << ", D_rel = " << brief(100 * r.relative_density, "%.1f") << "%, coordination "
-            << brief(r.coordination) << " (mechanical " << brief(r.mechanical_coordination) << "), "
-            << r.compression.steps << " steps, " << brief(r.wall_s, "%.1f") << " s"
-            << (r.compression.converged ? "" : "  [NOT converged: raise packing.max_steps]") << '\n';
-  if (r.time_step_limited_by_damping)
-    std::cout << "  dt " << brief(r.time_step_s) << " s: lowered below time_step_factor * dt_c by the tangential "
-                 "dashpot's stability limit (strong TDAMP)\n";
-  if (config.packing.local_damping > 0)
-    std::cout << "  packing used local (non-viscous) damping " << config.packing.local_damping << '\n';
-}
-
 void write_curve(const std::filesystem::path& path, const lab::TriaxialRun& run) {
   AtomicFile file(path);
   std::ostream& out = file.stream();
@@ -102,8 +49,6 @@ void write_curve(const std::filesystem::path& path, const lab::TriaxialRun& run)
         << p.unbalanced_force_ratio << '\n';
   file.commit();
 }
-
-std::string kpa_label(double pa) { return brief(pa / 1e3, "%g") + "kPa"; }
 
 void run_pack(const LabArgs& args) {
   if (args.threads > 0) omp_set_num_threads(args.threads);
@@ -126,6 +71,8 @@ void run_triaxial_command(const LabArgs& args) {
   if (args.threads > 0) omp_set_num_threads(args.threads);
   const auto start = std::chrono::steady_clock::now();
   lab::LabConfig config = lab::load_lab_config(args.config);
+  if (!config.has_triaxial)
+    throw InputError(args.config, "/triaxial", "missing: `soilunit triaxial` needs a \"triaxial\" section (a config with \"direct_shear\" runs with `soilunit shear`)");
   if (!args.confining_Pa.empty()) config.confining_Pa = args.confining_Pa;
   StagedOutputDir out(args.out_dir, is_lab_output);
   std::cout << "soilunit triaxial " << args.config << " (periodic cell, " << omp_get_max_threads() << " threads)\n";
@@ -227,7 +174,8 @@ void run_triaxial_command(const LabArgs& args) {
 void register_lab_commands(CLI::App& app) {
   auto pack_args = std::make_shared<LabArgs>();
   pack_args->out_dir = "out/pack";
-  CLI::App* pack = app.add_subcommand("pack", "Pack a specimen in a periodic cell and save it");
+  CLI::App* pack =
+      app.add_subcommand("pack", "Pack a specimen (periodic cell or gravity deposition in a cylinder) and save it");
   pack->add_option("config", pack_args->config, "lab-test config (JSON; see configs/README.md)")->required();
   pack->add_option("--out", pack_args->out_dir, "output folder")->capture_default_str();
   pack->add_option("--threads", pack_args->threads, "OpenMP threads")->check(CLI::Range(1, 1024));

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/text_format.hpp"
 #include "core/version.hpp"
 #include "core/measure.hpp"
 #include "io/output.hpp"
@@ -61,13 +62,6 @@ std::string snapshot_name(std::uint64_t step, std::uint64_t last_step) {
 std::uint64_t next_multiple(std::uint64_t done, std::uint64_t every, std::uint64_t end) {
   if (every == 0) return end;
   return std::min(end, (done / every + 1) * every);
-}
-
-/// Four significant digits, for the printed summary (the files keep full precision).
-std::string brief(double x) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.4g", x);
-  return buffer;
 }
 
 void run_scene(const RunArgs& args) {

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/text_format.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "io/output.hpp"
@@ -36,15 +37,9 @@ struct StudyArgs {
   int threads = 0;
 };
 
-std::string num(double x, const char* format = "%.4g") {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, x);
-  return buffer;
-}
-
 std::string setting_label(const lab::StudySetting& s) {
-  return "N " + std::to_string(s.particles) + ", I " + num(s.inertial_number, "%.3g") + ", dt " +
-         num(s.time_step_factor, "%.3g") + ", damping " + num(s.local_damping, "%.3g");
+  return "N " + std::to_string(s.particles) + ", I " + brief(s.inertial_number, "%.3g") + ", dt " +
+         brief(s.time_step_factor, "%.3g") + ", damping " + brief(s.local_damping, "%.3g");
 }
 
 void write_runs(const std::filesystem::path& path, const std::vector<lab::StudyRun>& runs,
@@ -52,7 +47,7 @@ void write_runs(const std::filesystem::path& path, const std::vector<lab::StudyR
   AtomicFile file(path);
   std::ostream& out = file.stream();
   out << "particles,inertial_number,time_step_factor,local_damping,seed,stable,phi_peak_deg,phi_cv_deg,e0";
-  for (double s : confining_Pa) out << ",q_peak_" << num(s, "%.0f") << "Pa_Pa";
+  for (double s : confining_Pa) out << ",q_peak_" << brief(s, "%.0f") << "Pa_Pa";
   out << ",max_inertial_number,steps,pack_wall_s,test_wall_s,wall_s\n";
   out.precision(10);
   for (const lab::StudyRun& r : runs) {
@@ -156,8 +151,8 @@ void run_study(const StudyArgs& args) {
       std::cout << "  [" << i + 1 << "/" << settings.size() << "] " << setting_label(r.setting) << ", seed " << seed
                 << ": ";
       if (r.stable)
-        std::cout << "phi_peak " << num(r.phi_peak_deg, "%.2f") << " deg, phi_cv " << num(r.phi_cv_deg, "%.2f")
-                  << " deg, e0 " << num(r.e0) << ", " << num(r.pack_wall_s + r.test_wall_s, "%.1f") << " s";
+        std::cout << "phi_peak " << brief(r.phi_peak_deg, "%.2f") << " deg, phi_cv " << brief(r.phi_cv_deg, "%.2f")
+                  << " deg, e0 " << brief(r.e0) << ", " << brief(r.pack_wall_s + r.test_wall_s, "%.1f") << " s";
       else
         std::cout << "UNSTABLE: " << r.error;
       std::cout << std::endl;

@@ -24,6 +24,8 @@ void register_run_command(CLI::App& app);
 void register_bench_command(CLI::App& app);
 /// `soilunit pack ...` and `soilunit triaxial ...` (cmd_lab.cpp).
 void register_lab_commands(CLI::App& app);
+/// `soilunit shear ...` (cmd_shear.cpp).
+void register_shear_command(CLI::App& app);
 /// `soilunit study ...` (cmd_study.cpp).
 void register_study_command(CLI::App& app);
 /// `soilunit calibrate|query|show|export|import-reference ...` (cmd_library.cpp).

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   soilunit::register_run_command(app);
   soilunit::register_bench_command(app);
   soilunit::register_lab_commands(app);
+  soilunit::register_shear_command(app);
   soilunit::register_study_command(app);
   soilunit::register_library_commands(app);
   try {

@@ -72,8 +72,23 @@ void validate(const SimModel& m, const SimState& s) {
     if (spec.species >= n) throw InputError(file, at + "/species", "unknown species " + std::to_string(spec.species));
     if (std::abs(spec.direction.norm() - 1.0) > 1e-9)
       throw InputError(file, at, "direction must be a unit vector");
-    if (spec.shape == WallShape::kCylinder && !(spec.radius_m > 0))
+    if (spec.shape != WallShape::kPlane && !(spec.radius_m > 0))
       throw InputError(file, at + "/radius_m", number(spec.radius_m) + " is not allowed; must be > 0");
+    if (spec.servo.enabled && spec.servo.stiffness_fraction != 0 &&
+        !(spec.servo.stiffness_fraction > 0 && spec.servo.stiffness_fraction < 1))
+      throw InputError(file, at + "/servo/stiffness_fraction",
+                       number(spec.servo.stiffness_fraction) + " is not allowed; must be in (0, 1) (0: fixed gain)");
+    if (spec.servo.enabled && spec.servo.stiffness_fraction > 0 && m.law.normal_law == NormalLaw::kHertzMindlin)
+      throw InputError(file, at + "/servo/stiffness_fraction", "the stiffness-scaled servo reads the linear law's k_N");
+    if (spec.shape == WallShape::kRing) {
+      if (!(spec.ring.axial_min_m < spec.ring.axial_max_m))
+        throw InputError(file, at + "/axial_max_m", "the ring's axial extent is empty; axial_max_m must exceed axial_min_m");
+      if (spec.ring.flange_outer_radius_m != 0 && !(spec.ring.flange_outer_radius_m > spec.radius_m))
+        throw InputError(file, at + "/flange_outer_radius_m",
+                         number(spec.ring.flange_outer_radius_m) + " is not allowed; 0 (no flange) or > radius_m");
+      if (spec.servo.enabled || spec.radial_velocity_m_s != 0)
+        throw InputError(file, at, "a ring takes a prescribed translation only (no servo, no radial velocity)");
+    }
   }
   if (!(m.local_damping >= 0 && m.local_damping < 1))
     throw InputError(file, "/local_damping", number(m.local_damping) + " is not allowed; must be in [0, 1)");

@@ -370,7 +370,10 @@ void wall_forces(const SimModel& model, SimState& s, double dt) {
   const std::ptrdiff_t m = std::ptrdiff_t(wc.size());
 #pragma omp parallel for schedule(static) if (m >= kMinParallelItems)
   for (std::ptrdiff_t k = 0; k < m; ++k) wc.touching[k] = wall_kernel(model, s, std::size_t(k), dt) ? 1 : 0;
-  for (WallState& w : s.walls) w.force_N = w.torque_Nm = Vec3::Zero(), w.compressive_force_N = 0;
+  for (WallState& w : s.walls) {
+    w.force_N = w.torque_Nm = Vec3::Zero();
+    w.compressive_force_N = w.contact_stiffness_N_m = w.elastic_compressive_force_N = 0;
+  }
   ParticleArrays& p = s.particles;
   for (std::ptrdiff_t k = 0; k < m; ++k) {
     if (!wc.touching[k]) continue;
@@ -384,6 +387,15 @@ void wall_forces(const SimModel& model, SimState& s, double dt) {
     w.torque_Nm -= (point - w.point_m).cross(f);
     const WallGap g = wall_gap(model.walls[wc.wall[k]], w, Vec3(p.x[q], p.y[q], p.z[q]), p.radius_m[q]);
     w.compressive_force_N += f.dot(g.normal);
+    if (!model.features.hertz) {
+      const WallSpec& spec = model.walls[wc.wall[k]];
+      const PairConstants& c = model.pair_table[spec.species * model.species.size() + p.species[q]];
+      const double k_n = contact::linear_normal_stiffness(
+          c.norm_k_factor, c.absolute_kn_N_m, model.species[spec.species].bulk_modulus_Pa() * p.radius_m[q],
+          p.bulk_radius_N_m[q]);
+      w.contact_stiffness_N_m += k_n;
+      w.elastic_compressive_force_N += k_n * -g.gap_m;
+    }
   }
 }
 

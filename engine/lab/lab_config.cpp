@@ -31,6 +31,65 @@ void read_compression(const Obj& o, CompressionSettings& c) {
   c.max_steps = o.whole("max_steps", c.max_steps, 1, "max_steps");
 }
 
+std::vector<double> read_stresses(const Obj& o, const char* key, const char* what) {
+  const json& list = o.array(key);
+  if (list.empty()) o.fail(o.at(key), std::string("give at least one value (") + what + ")");
+  std::vector<double> out;
+  for (std::size_t k = 0; k < list.size(); ++k)
+    out.push_back(o.checked_number(list[k], o.at(key) + "/" + std::to_string(k), positive(what)));
+  return out;
+}
+
+void read_triaxial(const Obj& root, const SpeciesTable& table, LabConfig& c) {
+  const Obj tx = root.object("triaxial",
+                             stage_keys({"confining_Pa", "max_axial_strain", "inertial_number", "axial_strain_rate_1_s",
+                                         "record_every_strain", "consolidation"}),
+                             "triaxial");
+  c.test = read_stage(tx, table);
+  if (tx.has("confining_Pa")) c.confining_Pa = read_stresses(tx, "confining_Pa", "a confining stress");
+  c.triaxial.max_axial_strain = tx.number("max_axial_strain", c.triaxial.max_axial_strain,
+                                          {"the final axial strain", 0.0, 0.5, false, true});
+  c.triaxial.inertial_number =
+      tx.number("inertial_number", c.triaxial.inertial_number, {"the inertial number", 0.0, 0.1, false, true});
+  c.triaxial.axial_strain_rate_1_s =
+      tx.number("axial_strain_rate_1_s", 0.0, non_negative("the axial strain rate (0: from inertial_number)"));
+  c.triaxial.record_every_strain = tx.number("record_every_strain", c.triaxial.record_every_strain,
+                                             {"the recording interval", 0.0, 0.05, false, true});
+  if (tx.has("consolidation"))
+    read_compression(tx.object("consolidation",
+                               {"stress_tolerance", "unbalanced_force_tolerance", "inertial_number", "max_steps"},
+                               "consolidation"),
+                     c.consolidation);
+}
+
+void read_direct_shear(const Obj& root, const SpeciesTable& table, LabConfig& c) {
+  const Obj ds = root.object("direct_shear",
+                             stage_keys({"normal_stress_Pa", "inertial_number", "shear_speed_m_s", "max_displacement_m",
+                                         "record_every_m", "flange_width_m", "gap_m", "loading"}),
+                             "direct_shear");
+  c.test = read_stage(ds, table);
+  if (ds.has("normal_stress_Pa")) c.normal_stress_Pa = read_stresses(ds, "normal_stress_Pa", "a normal stress");
+  DirectShearSettings& d = c.direct_shear;
+  d.inertial_number = ds.number("inertial_number", d.inertial_number, {"the inertial number", 0.0, 0.1, false, true});
+  d.shear_speed_m_s = ds.number("shear_speed_m_s", 0.0, non_negative("the shear speed (0: from inertial_number)"));
+  d.max_displacement_m =
+      ds.number("max_displacement_m", 0.0, non_negative("the shear travel (0: 10% of the box diameter)"));
+  d.record_every_m = ds.number("record_every_m", 0.0, non_negative("the recording interval (0: travel / 200)"));
+  d.flange_width_m = ds.number("flange_width_m", 0.0, non_negative("the extender width (0: travel + 2 diameters)"));
+  d.gap_m = ds.number("gap_m", 0.0, non_negative("the opening between the rings"));
+  if (ds.has("loading")) {
+    const Obj ld = ds.object("loading",
+                             {"stress_tolerance", "unbalanced_force_tolerance", "inertial_number", "max_steps"},
+                             "loading");
+    d.stress_tolerance = ld.number("stress_tolerance", d.stress_tolerance, {"the stress tolerance", 0.0, 0.5, false, true});
+    d.unbalanced_force_tolerance = ld.number("unbalanced_force_tolerance", d.unbalanced_force_tolerance,
+                                             {"the unbalanced-force tolerance", 0.0, 1.0, false, true});
+    d.loading_inertial_number =
+        ld.number("inertial_number", d.loading_inertial_number, {"the inertial number", 0.0, 0.1, false, true});
+    d.max_loading_steps = ld.whole("max_steps", d.max_loading_steps, 1, "max_steps");
+  }
+}
+
 }  // namespace
 
 std::vector<Species> LabConfig::species() const {
@@ -54,7 +113,7 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
   const json doc = parse_strict(text, source);
   const Obj root(source, doc, "",
                  {"description", "specimen", "contact_law", "time_step_factor", "void_ratio_bounds", "packing",
-                  "triaxial"},
+                  "triaxial", "direct_shear"},
                  "a lab-test config");
   LabConfig c;
   c.source = source;
@@ -106,39 +165,49 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
   }
 
   const Obj pk = root.object("packing",
-                             stage_keys({"pressure_Pa", "stress_tolerance", "unbalanced_force_tolerance",
-                                         "inertial_number", "max_steps"}),
+                             stage_keys({"method", "pressure_Pa", "stress_tolerance", "unbalanced_force_tolerance",
+                                         "kinetic_energy_tolerance", "inertial_number", "max_steps", "container",
+                                         "gravity_m_s2"}),
                              "packing");
   c.packing = read_stage(pk, table);
-  c.packing_compression.pressure_Pa = pk.number("pressure_Pa", 10e3, positive("the packing pressure"));
-  read_compression(pk, c.packing_compression);
-
-  const Obj tx = root.object("triaxial",
-                             stage_keys({"confining_Pa", "max_axial_strain", "inertial_number", "axial_strain_rate_1_s",
-                                         "record_every_strain", "consolidation"}),
-                             "triaxial");
-  c.test = read_stage(tx, table);
-  if (tx.has("confining_Pa")) {
-    const json& list = tx.array("confining_Pa");
-    if (list.empty()) tx.fail(tx.at("confining_Pa"), "give at least one confining stress");
-    c.confining_Pa.clear();
-    for (std::size_t k = 0; k < list.size(); ++k)
-      c.confining_Pa.push_back(
-          tx.checked_number(list[k], tx.at("confining_Pa") + "/" + std::to_string(k), positive("a confining stress")));
+  const std::string method = pk.has("method") ? pk.string("method") : "isotropic_periodic";
+  if (method == "isotropic_periodic") {
+    c.packing_method = PackingMethod::kIsotropicPeriodic;
+    for (const char* key : {"container", "gravity_m_s2", "kinetic_energy_tolerance"})
+      if (pk.has(key)) pk.fail(pk.at(key), "applies to \"method\": \"gravity_cylinder\" only");
+    c.packing_compression.pressure_Pa = pk.number("pressure_Pa", 10e3, positive("the packing pressure"));
+    read_compression(pk, c.packing_compression);
+  } else if (method == "gravity_cylinder") {
+    c.packing_method = PackingMethod::kGravityCylinder;
+    for (const char* key : {"pressure_Pa", "stress_tolerance", "inertial_number"})
+      if (pk.has(key)) pk.fail(pk.at(key), "applies to \"method\": \"isotropic_periodic\" only");
+    if (pk.has("container")) {
+      const Obj box = pk.object("container", {"radius_m", "height_m"}, "container");
+      c.container.radius_m = box.number("radius_m", c.container.radius_m, positive("the container radius"));
+      c.container.height_m = box.number("height_m", c.container.height_m, positive("the container height"));
+    }
+    DepositionSettings& d = c.deposition;
+    d.gravity_m_s2 = pk.number("gravity_m_s2", d.gravity_m_s2, {"gravity", 0.0, 1000.0, false, true});
+    d.unbalanced_force_tolerance = pk.number("unbalanced_force_tolerance", d.unbalanced_force_tolerance,
+                                             {"the unbalanced-force tolerance", 0.0, 1.0, false, true});
+    d.kinetic_energy_tolerance = pk.number("kinetic_energy_tolerance", d.kinetic_energy_tolerance,
+                                           {"the kinetic-energy tolerance", 0.0, 1.0, false, true});
+    d.max_steps = pk.whole("max_steps", d.max_steps, 1, "max_steps");
+  } else {
+    pk.fail(pk.at("method"), "\"" + method + "\" is not allowed; use \"isotropic_periodic\" or \"gravity_cylinder\"");
   }
-  c.triaxial.max_axial_strain = tx.number("max_axial_strain", c.triaxial.max_axial_strain,
-                                          {"the final axial strain", 0.0, 0.5, false, true});
-  c.triaxial.inertial_number =
-      tx.number("inertial_number", c.triaxial.inertial_number, {"the inertial number", 0.0, 0.1, false, true});
-  c.triaxial.axial_strain_rate_1_s =
-      tx.number("axial_strain_rate_1_s", 0.0, non_negative("the axial strain rate (0: from inertial_number)"));
-  c.triaxial.record_every_strain = tx.number("record_every_strain", c.triaxial.record_every_strain,
-                                             {"the recording interval", 0.0, 0.05, false, true});
-  if (tx.has("consolidation"))
-    read_compression(tx.object("consolidation",
-                               {"stress_tolerance", "unbalanced_force_tolerance", "inertial_number", "max_steps"},
-                               "consolidation"),
-                     c.consolidation);
+
+  c.has_triaxial = root.has("triaxial");
+  c.has_direct_shear = root.has("direct_shear");
+  if (c.has_triaxial && c.has_direct_shear)
+    root.fail("/direct_shear", "give one test per file: \"triaxial\" or \"direct_shear\", not both");
+  if (c.has_triaxial && c.packing_method != PackingMethod::kIsotropicPeriodic)
+    root.fail("/packing/method", "the triaxial test runs in a periodic cell and needs \"isotropic_periodic\" packing "
+                                 "(the membrane triaxial on a cylinder specimen is not available yet)");
+  if (c.has_direct_shear && c.packing_method != PackingMethod::kGravityCylinder)
+    root.fail("/packing/method", "the direct shear test fills its box by \"gravity_cylinder\" packing");
+  if (c.has_triaxial) read_triaxial(root, table, c);
+  if (c.has_direct_shear) read_direct_shear(root, table, c);
   return c;
 }
 

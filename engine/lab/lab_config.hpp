@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "core/simulation.hpp"
+#include "lab/deposition.hpp"
+#include "lab/direct_shear.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"
 
@@ -20,6 +22,11 @@ struct StageModel {
   double local_damping = 0;                         ///< Cundall non-viscous damping, reported when used
 };
 
+/// How the specimen is made: isotropic compression in a periodic cell (the
+/// calibration default, no walls) or gravity deposition into a rigid cylinder
+/// (the report's funnel packing; direct shear specimens).
+enum class PackingMethod { kIsotropicPeriodic, kGravityCylinder };
+
 struct LabConfig {
   std::string source;  ///< the file name, for messages and provenance
   SpecimenSpec specimen;
@@ -28,12 +35,20 @@ struct LabConfig {
   VoidRatioBounds bounds;
 
   StageModel packing;
-  CompressionSettings packing_compression;  ///< pressure_Pa: the packing pressure
+  PackingMethod packing_method = PackingMethod::kIsotropicPeriodic;
+  CompressionSettings packing_compression;  ///< isotropic: pressure_Pa is the packing pressure
+  CylinderContainer container;              ///< gravity_cylinder: the vessel (and the shear box)
+  DepositionSettings deposition;            ///< gravity_cylinder: gravity and the stop rule
 
   StageModel test;
   std::vector<double> confining_Pa = {70e3, 140e3};
   CompressionSettings consolidation;  ///< pressure_Pa set per confinement
   TriaxialSettings triaxial;          ///< confining_Pa set per confinement
+  bool has_triaxial = false;          ///< the file has a "triaxial" section
+
+  bool has_direct_shear = false;      ///< the file has a "direct_shear" section (its stage replaces `test`)
+  std::vector<double> normal_stress_Pa = {54.5e3, 109e3, 163.5e3};
+  DirectShearSettings direct_shear;   ///< normal_stress_Pa set per test
 
   std::vector<Species> species() const;
   /// A simulation model for one stage on this config's species and law.

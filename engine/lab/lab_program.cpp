@@ -2,8 +2,11 @@
 #include "core/version.hpp"
 
 #include <chrono>
+#include <cmath>
 
+#include "core/error.hpp"
 #include "core/measure.hpp"
+#include "lab/deposition.hpp"
 
 namespace soilunit::lab {
 namespace {
@@ -23,21 +26,49 @@ nlohmann::json coefficients_json(const std::vector<PairCoefficients>& pairs) {
 
 }  // namespace
 
-PackResult pack_specimen(const LabConfig& config) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+PackResult pack_in_cylinder(const LabConfig& config) {
+  SimModel model = config.model_for(config.packing);
+  model.gravity_m_s2 = Vec3(0, 0, -config.deposition.gravity_m_s2);
+  model.walls = cylinder_container_walls(config.container, 0);
+  Simulation sim(std::move(model), make_cylinder_gas(config.specimen, config.container.radius_m));
+  PackResult r;
+  r.deposition = deposit_under_gravity(sim, config.deposition);
+  const SimState& s = sim.state();
+  const CylinderVoidRatio e = cylinder_void_ratio(s, config.container.radius_m);
+  r.cell_height_m = e.surface_height_m;
+  r.void_ratio = e.core;
+  r.void_ratio_bulk = e.bulk;
+  r.time_step_s = sim.dt_s();
+  r.time_step_limited_by_damping = sim.model().time_step_limited_by_damping;
+  r.specimen.state = std::move(sim).take_state();
+  return r;
+}
+
+PackResult pack_in_periodic_cell(const LabConfig& config) {
   Simulation sim(config.model_for(config.packing), make_random_gas(config.specimen));
   PackResult r;
   r.compression = compress_isotropically(sim, config.packing_compression);
+  r.cell_height_m = sim.state().domain.cell_m(2, 2);
+  r.void_ratio = void_ratio(sim.state());
   r.time_step_s = sim.dt_s();
   r.time_step_limited_by_damping = sim.model().time_step_limited_by_damping;
-  const SimState& s = sim.state();
-  r.void_ratio = void_ratio(s);
+  r.specimen.state = std::move(sim).take_state();
+  return r;
+}
+
+}  // namespace
+
+PackResult pack_specimen(const LabConfig& config) {
+  const auto start = std::chrono::steady_clock::now();
+  const bool cylinder = config.packing_method == PackingMethod::kGravityCylinder;
+  PackResult r = cylinder ? pack_in_cylinder(config) : pack_in_periodic_cell(config);
+  const SimState& s = r.specimen.state;
   r.relative_density = relative_density(r.void_ratio, config.bounds);
   r.coordination = coordination_number(s);
   r.mechanical_coordination = mechanical_coordination_number(s);
-  r.cell_height_m = s.domain.cell_m(2, 2);
   r.specimen.species = config.species();
-  r.specimen.state = std::move(sim).take_state();
   r.wall_s = seconds_since(start);
   r.specimen.provenance = {
       {"config", config.source},
@@ -45,14 +76,21 @@ PackResult pack_specimen(const LabConfig& config) {
       {"git_commit", soilunit::git_commit()},
       {"seed", config.specimen.seed},
       {"particles", config.specimen.particles},
-      {"packing_pressure_Pa", config.packing_compression.pressure_Pa},
+      {"packing_method", cylinder ? "gravity_cylinder" : "isotropic_periodic"},
       {"packing_pairs", coefficients_json(config.packing.pair_coefficients)},
       {"packing_local_damping", config.packing.local_damping},
-      {"converged", r.compression.converged},
-      {"steps", r.compression.steps},
+      {"converged", cylinder ? r.deposition.converged : r.compression.converged},
+      {"steps", cylinder ? r.deposition.steps : r.compression.steps},
       {"void_ratio", r.void_ratio},
       {"wall_s", r.wall_s},
   };
+  if (cylinder) {
+    r.specimen.provenance["container"] = {{"radius_m", config.container.radius_m},
+                                          {"height_m", config.container.height_m}};
+    r.specimen.provenance["gravity_m_s2"] = config.deposition.gravity_m_s2;
+  } else {
+    r.specimen.provenance["packing_pressure_Pa"] = config.packing_compression.pressure_Pa;
+  }
   return r;
 }
 
@@ -76,6 +114,24 @@ TriaxialTest run_triaxial(const LabConfig& config, const Specimen& specimen, dou
   t.run = shear_triaxial(sim, shear);
   t.properties = test_properties(t.run, confining_Pa);
   return t;
+}
+
+}  // namespace soilunit::lab
+
+namespace soilunit::lab {
+
+DirectShearTest run_direct_shear(const LabConfig& config, const Specimen& specimen, double normal_stress_Pa) {
+  const nlohmann::json& made = specimen.provenance;
+  const double radius = made.contains("container") ? made["container"].value("radius_m", 0.0) : 0.0;
+  if (!(std::abs(radius - config.container.radius_m) <= 1e-9 * config.container.radius_m))
+    throw InputError(config.source, "/packing/container/radius_m",
+                     "the specimen was deposited in a cylinder of radius " + std::to_string(radius) +
+                         " m (0: not in a cylinder); the shear box must have the same radius, " +
+                         std::to_string(config.container.radius_m) + " m here");
+  DirectShearSettings settings = config.direct_shear;
+  settings.normal_stress_Pa = normal_stress_Pa;
+  return run_direct_shear(config.model_for(config.test), specimen.state, config.container,
+                          config.deposition.gravity_m_s2, settings);
 }
 
 }  // namespace soilunit::lab

@@ -18,14 +18,17 @@ struct PackResult {
   double relative_density = 0;  ///< fraction, Eqn 3.4.3.1
   double coordination = 0;
   double mechanical_coordination = 0;
-  double cell_height_m = 0;
+  double cell_height_m = 0;  ///< periodic cell's z edge, or the settled height in a cylinder
+  DepositionResult deposition;  ///< gravity_cylinder only
+  double void_ratio_bulk = 0;    ///< gravity_cylinder: up to the mean surface (void_ratio is the core's)
   double time_step_s = 0;
   bool time_step_limited_by_damping = false;
   double wall_s = 0;  ///< gas generation + compression
 };
 
-/// Random gas from config.specimen, compressed isotropically to the packing
-/// pressure with the packing-stage contact parameters.
+/// Random gas from config.specimen, with the packing-stage contact
+/// parameters either compressed isotropically to the packing pressure in a
+/// periodic cell, or deposited under gravity into config.container.
 PackResult pack_specimen(const LabConfig& config);
 
 struct TriaxialTest {
@@ -41,5 +44,11 @@ struct TriaxialTest {
 /// Consolidates a copy of the specimen at `confining_Pa` with the test-stage
 /// parameters, then shears it (config.triaxial).
 TriaxialTest run_triaxial(const LabConfig& config, const Specimen& specimen, double confining_Pa);
+
+/// Direct shear of a copy of a cylinder-deposited specimen at one normal
+/// stress, test-stage parameters (config.test) and config.direct_shear.
+/// InputError when the specimen was not deposited in a cylinder of the
+/// config's container radius.
+DirectShearTest run_direct_shear(const LabConfig& config, const Specimen& specimen, double normal_stress_Pa);
 
 }  // namespace soilunit::lab

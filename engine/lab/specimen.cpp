@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <unordered_map>
@@ -30,32 +32,40 @@ std::vector<std::size_t> particles_per_class(const SpecimenSpec& spec) {
   return count;
 }
 
-SimState make_random_gas(const SpecimenSpec& spec) {
+namespace {
+
+/// Bounding box and sampler of the region a random gas fills. Periodic
+/// regions wrap the overlap test across the box (a periodic cell).
+struct GasRegion {
+  Vec3 low_m = Vec3::Zero();
+  Vec3 high_m = Vec3::Zero();
+  bool periodic = false;
+  /// A candidate centre for a sphere of radius r, from three or more uniform draws.
+  std::function<Vec3(std::mt19937_64&, std::uniform_real_distribution<double>&, double radius_m)> draw;
+};
+
+/// Random sequential addition of the spec's spheres into `region`, largest
+/// spheres first (they are the hardest to fit), with a hash grid of cell size
+/// >= 2 r_max for the overlap test. Deterministic for a given spec.
+void add_random_spheres(const SpecimenSpec& spec, const GasRegion& region, SimState& state) {
   const std::vector<std::size_t> count = particles_per_class(spec);
-  double solid = 0, r_max = 0;
-  for (std::size_t c = 0; c < count.size(); ++c) {
-    solid += double(count[c]) * 4.0 / 3.0 * kPi * std::pow(spec.grains[c].radius_m, 3);
-    r_max = std::max(r_max, spec.grains[c].radius_m);
-  }
-  const double side = std::cbrt(solid / spec.initial_solid_fraction);
-
-  SimState state;
-  state.domain.origin_m = Vec3::Zero();
-  state.domain.cell_m = Mat3::Identity() * side;
-  state.domain.periodic = {true, true, true};
-
-  // Random sequential addition, largest spheres first (they are the hardest
-  // to fit), with a hash grid of cell size 2 r_max for the overlap test.
+  double r_max = 0;
+  for (const GrainClass& g : spec.grains) r_max = std::max(r_max, g.radius_m);
   std::vector<std::size_t> order(count.size());
   for (std::size_t c = 0; c < order.size(); ++c) order[c] = c;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return spec.grains[a].radius_m > spec.grains[b].radius_m; });
-  const int bins = std::max(1, int(side / (2 * r_max)));
-  const double bin_size = side / bins;
+  const Vec3 extent = region.high_m - region.low_m;
+  std::array<int, 3> bins;
+  Vec3 bin_size;
+  for (int k = 0; k < 3; ++k) {
+    bins[k] = std::max(1, int(extent[k] / (2 * r_max)));
+    bin_size[k] = extent[k] / bins[k];
+  }
   std::unordered_map<long, std::vector<Index>> grid;
-  auto key = [bins](int a, int b, int c) {
-    auto wrap = [bins](int v) { return ((v % bins) + bins) % bins; };
-    return (long(wrap(a)) * bins + wrap(b)) * bins + wrap(c);
+  auto key = [&](int a, int b, int c) {
+    auto wrap = [&](int v, int k) { return region.periodic ? ((v % bins[k]) + bins[k]) % bins[k] : v + 1; };
+    return (long(wrap(a, 0)) * (bins[1] + 2) + wrap(b, 1)) * (bins[2] + 2) + wrap(c, 2);
   };
   std::mt19937_64 rng(spec.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -65,17 +75,19 @@ SimState make_random_gas(const SpecimenSpec& spec) {
     for (std::size_t n = 0; n < count[c]; ++n) {
       bool placed = false;
       for (int attempt = 0; attempt < 100000 && !placed; ++attempt) {
-        const Vec3 x(unit(rng) * side, unit(rng) * side, unit(rng) * side);
-        const int bx = int(x.x() / bin_size), by = int(x.y() / bin_size), bz = int(x.z() / bin_size);
+        const Vec3 x = region.draw(rng, unit, g.radius_m);
+        int b[3];
+        for (int k = 0; k < 3; ++k) b[k] = std::clamp(int((x[k] - region.low_m[k]) / bin_size[k]), 0, bins[k] - 1);
         bool free = true;
-        for (int a = -1; a <= 1 && free; ++a)
-          for (int b = -1; b <= 1 && free; ++b)
-            for (int d = -1; d <= 1 && free; ++d) {
-              const auto it = grid.find(key(bx + a, by + b, bz + d));
+        for (int da = -1; da <= 1 && free; ++da)
+          for (int db = -1; db <= 1 && free; ++db)
+            for (int dc = -1; dc <= 1 && free; ++dc) {
+              const auto it = grid.find(key(b[0] + da, b[1] + db, b[2] + dc));
               if (it == grid.end()) continue;
               for (Index q : it->second) {
                 Vec3 dx = state.particles.position(q) - x;
-                for (int k = 0; k < 3; ++k) dx[k] -= side * std::round(dx[k] / side);  // nearest image
+                if (region.periodic)
+                  for (int k = 0; k < 3; ++k) dx[k] -= extent[k] * std::round(dx[k] / extent[k]);  // nearest image
                 if (dx.norm() < state.particles.radius_m[q] + g.radius_m) {
                   free = false;
                   break;
@@ -83,7 +95,7 @@ SimState make_random_gas(const SpecimenSpec& spec) {
               }
             }
         if (!free) continue;
-        grid[key(bx, by, bz)].push_back(Index(state.particles.size()));
+        grid[key(b[0], b[1], b[2])].push_back(Index(state.particles.size()));
         state.particles.add(next_id++, std::uint16_t(c), x, g.radius_m, g.material.density_kg_m3,
                             g.material.bulk_modulus_Pa(), false);
         placed = true;
@@ -94,6 +106,64 @@ SimState make_random_gas(const SpecimenSpec& spec) {
                              std::to_string(spec.initial_solid_fraction) + "; lower it (random addition jams near 0.38)");
     }
   }
+}
+
+double spec_solid_volume_m3(const SpecimenSpec& spec) {
+  const std::vector<std::size_t> count = particles_per_class(spec);
+  double solid = 0;
+  for (std::size_t c = 0; c < count.size(); ++c) solid += double(count[c]) * 4.0 / 3.0 * kPi * std::pow(spec.grains[c].radius_m, 3);
+  return solid;
+}
+
+}  // namespace
+
+SimState make_random_gas(const SpecimenSpec& spec) {
+  const double side = std::cbrt(spec_solid_volume_m3(spec) / spec.initial_solid_fraction);
+  SimState state;
+  state.domain.origin_m = Vec3::Zero();
+  state.domain.cell_m = Mat3::Identity() * side;
+  state.domain.periodic = {true, true, true};
+  GasRegion region;
+  region.high_m = Vec3::Constant(side);
+  region.periodic = true;
+  region.draw = [side](std::mt19937_64& rng, std::uniform_real_distribution<double>& unit, double) {
+    // z, y, x: the order in which GCC evaluated the three draws when they
+    // were the arguments of one constructor call (unspecified in C++), kept
+    // so that every seed gives the specimens, and the library rows, it gave.
+    const double z = unit(rng), y = unit(rng), x = unit(rng);
+    return Vec3(x * side, y * side, z * side);
+  };
+  add_random_spheres(spec, region, state);
+  return state;
+}
+
+SimState make_cylinder_gas(const SpecimenSpec& spec, double container_radius_m) {
+  double r_max = 0;
+  for (const GrainClass& g : spec.grains) r_max = std::max(r_max, g.radius_m);
+  if (!(container_radius_m > 2 * r_max))
+    throw InputError("", "/packing/container/radius_m",
+                     std::to_string(container_radius_m) + " m is not allowed; the container must be wider than the "
+                                                          "largest sphere (radius_m > " + std::to_string(2 * r_max) + ")");
+  const double height = spec_solid_volume_m3(spec) / (spec.initial_solid_fraction * kPi * container_radius_m * container_radius_m);
+  SimState state;
+  // A non-periodic bounding box with room to spare around the vessel: a
+  // sphere leaving it stops the run (domain.hpp).
+  const double margin = 4 * r_max;
+  state.domain.origin_m = Vec3(-container_radius_m - margin, -container_radius_m - margin, -margin);
+  state.domain.cell_m = Vec3(2 * (container_radius_m + margin), 2 * (container_radius_m + margin),
+                             height + 2 * margin).asDiagonal();
+  GasRegion region;
+  region.low_m = Vec3(-container_radius_m, -container_radius_m, 0);
+  region.high_m = Vec3(container_radius_m, container_radius_m, height + 2 * r_max);
+  region.draw = [container_radius_m, height](std::mt19937_64& rng, std::uniform_real_distribution<double>& unit,
+                                              double r) {
+    const double reach = container_radius_m - r;
+    for (;;) {  // uniform in the disc of radius R - r by rejection from its square
+      const double a = 2 * unit(rng) - 1, b = 2 * unit(rng) - 1, c = unit(rng);
+      if (a * a + b * b <= 1) return Vec3(a * reach, b * reach, r + c * height);
+    }
+  };
+  add_random_spheres(spec, region, state);
   return state;
 }
 

@@ -41,6 +41,12 @@ std::vector<std::size_t> particles_per_class(const SpecimenSpec& spec);
 /// Deterministic for a given spec (std::mt19937_64 seeded with spec.seed).
 SimState make_random_gas(const SpecimenSpec& spec);
 
+/// A random non-overlapping gas at rest inside a vertical cylinder of radius
+/// `container_radius_m` (axis z through the origin, floor at z = 0), as tall
+/// as spec.initial_solid_fraction asks; the domain is a non-periodic box
+/// around it. Deterministic for a given spec.
+SimState make_cylinder_gas(const SpecimenSpec& spec, double container_radius_m);
+
 /// Solid volume of the spheres [m^3] (overlaps not subtracted: they are a
 /// small fraction of a percent at the stiffness of a soil model).
 double solid_volume_m3(const SimState& state);

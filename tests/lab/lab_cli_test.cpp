@@ -1,4 +1,4 @@
-// `soilunit pack` and `soilunit triaxial`, end to end through the binary:
+// `soilunit pack`, `soilunit triaxial` and `soilunit shear`, end to end through the binary:
 // files, summary keys, reuse of a saved specimen, and input errors.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -73,6 +73,51 @@ TEST_F(LabCli, PackThenTriaxialOnTheSavedSpecimen) {
   EXPECT_FALSE(fs::exists(dir_ / "tx" / "specimen.json")) << "a reused specimen is not copied";
   // q rises with confinement (a frictional material).
   EXPECT_GT(summary["q_peak_Pa"]["60000"].get<double>(), summary["q_peak_Pa"]["30000"].get<double>());
+}
+
+constexpr const char* kShearConfig = R"({
+  "specimen": {"particles": 150, "seed": 4, "initial_solid_fraction": 0.3, "grains": [{"name": "a", "radius_m": 0.0025}]},
+  "packing": {"method": "gravity_cylinder", "container": {"radius_m": 0.0125, "height_m": 0.03},
+              "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3}},
+  "direct_shear": {"normal_stress_Pa": [30000, 60000], "max_displacement_m": 0.001, "gap_m": 0.002,
+                   "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.5}}
+})";
+
+TEST_F(LabCli, PackInACylinderThenShearTheSavedSpecimen) {
+  const std::string config = write("shear.json", kShearConfig);
+  ASSERT_EQ(run("pack \"" + config + "\" --out \"" + (dir_ / "pack").string() + "\""), 0) << log();
+  const json pack = json::parse(std::ifstream(dir_ / "pack" / "pack_summary.json"));
+  EXPECT_EQ(pack["method"], "gravity_cylinder");
+  EXPECT_TRUE(pack["deposition"]["converged"].get<bool>());
+  for (const char* key : {"void_ratio", "void_ratio_bulk", "specimen_height_m", "fill_fraction", "D_rel"})
+    EXPECT_TRUE(pack.contains(key)) << key;
+
+  const std::string specimen = (dir_ / "pack" / "specimen.json").string();
+  ASSERT_EQ(run("shear \"" + config + "\" --specimen \"" + specimen + "\" --out \"" + (dir_ / "ds").string() + "\""), 0)
+      << log();
+  const json summary = json::parse(std::ifstream(dir_ / "ds" / "summary.json"));
+  EXPECT_EQ(summary["test"], "direct_shear");
+  for (const char* key : {"phi_peak_deg", "cohesion_Pa", "envelope_max", "envelope_final", "tests", "wall_s"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  ASSERT_EQ(summary["tests"].size(), 2u);
+  for (const json& t : summary["tests"]) {
+    EXPECT_EQ(t["escaped_spheres"].get<int>(), 0);
+    EXPECT_GT(t["tau_peak_Pa"].get<double>(), 0);
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "ds" / "curve_30kPa.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "ds" / "curve_60kPa.csv"));
+
+  // The same specimen gives the same numbers whether the test packs it in
+  // its own process or reads it from the file: the test starts both without
+  // contact history.
+  ASSERT_EQ(run("shear \"" + config + "\" --normal 30e3 --out \"" + (dir_ / "fresh").string() + "\""), 0) << log();
+  const json fresh = json::parse(std::ifstream(dir_ / "fresh" / "summary.json"));
+  EXPECT_EQ(fresh["tests"][0]["tau_peak_Pa"].get<double>(), summary["tests"][0]["tau_peak_Pa"].get<double>());
+
+  // One test per file; the other command says where to go.
+  EXPECT_EQ(run("triaxial \"" + config + "\" --out \"" + (dir_ / "tx").string() + "\""), 2);
+  EXPECT_NE(log().find("/triaxial: missing"), std::string::npos) << log();
+  EXPECT_FALSE(fs::exists(dir_ / "tx"));
 }
 
 TEST_F(LabCli, BadConfigExitsWithInputErrorAndWritesNothing) {
