@@ -72,28 +72,15 @@ void run_triaxial_command(const LabArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   lab::LabConfig config = lab::load_lab_config(args.config);
   if (!config.has_triaxial)
-    throw InputError(args.config, "/triaxial", "missing: `soilunit triaxial` needs a \"triaxial\" section (a config with \"direct_shear\" runs with `soilunit shear`)");
+    throw InputError(args.config, "/triaxial",
+                     "missing: `soilunit triaxial` needs a \"triaxial\" section (a config with \"direct_shear\" "
+                     "runs with `soilunit shear`)");
   if (!args.confining_Pa.empty()) config.confining_Pa = args.confining_Pa;
   StagedOutputDir out(args.out_dir, is_lab_output);
   std::cout << "soilunit triaxial " << args.config << " (periodic cell, " << omp_get_max_threads() << " threads)\n";
 
   lab::Specimen specimen;
-  json pack = nullptr;
-  if (!args.specimen.empty()) {
-    specimen = lab::load_specimen(args.specimen);
-    if (specimen.species.size() != config.specimen.grains.size())
-      throw InputError(args.specimen, "/species",
-                       std::to_string(specimen.species.size()) + " species, but " + args.config + " defines " +
-                           std::to_string(config.specimen.grains.size()) + " grain classes");
-    std::cout << "  specimen " << args.specimen << ": " << specimen.state.particles.size() << " spheres\n";
-    pack = {{"specimen_file", args.specimen}, {"provenance", specimen.provenance}};
-  } else {
-    lab::PackResult r = lab::pack_specimen(config);
-    print_pack(r, config);
-    pack = pack_json(config, r);
-    specimen = std::move(r.specimen);
-    lab::save_specimen(out.file("specimen.json"), specimen);
-  }
+  const json pack = specimen_for_test(args.config, args.specimen, config, out, specimen);
 
   std::vector<lab::TestProperties> properties;
   json tests = json::array(), q_peak = json::object(), q_ult = json::object(), strain_peak = json::object(),

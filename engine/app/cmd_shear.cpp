@@ -53,29 +53,16 @@ void run_shear(const ShearArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   lab::LabConfig config = lab::load_lab_config(args.config);
   if (!config.has_direct_shear)
-    throw InputError(args.config, "/direct_shear", "missing: `soilunit shear` needs a \"direct_shear\" section (a config with \"triaxial\" runs with `soilunit triaxial`)");
+    throw InputError(args.config, "/direct_shear",
+                     "missing: `soilunit shear` needs a \"direct_shear\" section (a config with \"triaxial\" runs "
+                     "with `soilunit triaxial`)");
   if (!args.normal_Pa.empty()) config.normal_stress_Pa = args.normal_Pa;
   StagedOutputDir out(args.out_dir, is_lab_output);
   std::cout << "soilunit shear " << args.config << " (split cylindrical box, " << omp_get_max_threads()
             << " threads)\n";
 
   lab::Specimen specimen;
-  json pack = nullptr;
-  if (!args.specimen.empty()) {
-    specimen = lab::load_specimen(args.specimen);
-    if (specimen.species.size() != config.specimen.grains.size())
-      throw InputError(args.specimen, "/species",
-                       std::to_string(specimen.species.size()) + " species, but " + args.config + " defines " +
-                           std::to_string(config.specimen.grains.size()) + " grain classes");
-    std::cout << "  specimen " << args.specimen << ": " << specimen.state.particles.size() << " spheres\n";
-    pack = {{"specimen_file", args.specimen}, {"provenance", specimen.provenance}};
-  } else {
-    lab::PackResult r = lab::pack_specimen(config);
-    print_pack(r, config);
-    pack = pack_json(config, r);
-    specimen = std::move(r.specimen);
-    lab::save_specimen(out.file("specimen.json"), specimen);
-  }
+  const json pack = specimen_for_test(args.config, args.specimen, config, out, specimen);
 
   std::vector<double> sigma, tau_p95, tau_max, tau_final;
   json tests = json::array();

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/text_format.hpp"
+#include "core/error.hpp"
 
 namespace soilunit {
 
@@ -94,6 +95,25 @@ void print_pack(const lab::PackResult& r, const lab::LabConfig& config) {
                  "dashpot's stability limit (strong TDAMP)\n";
   if (config.packing.local_damping > 0)
     std::cout << "  packing used local (non-viscous) damping " << config.packing.local_damping << '\n';
+}
+
+json specimen_for_test(const std::string& config_file, const std::string& specimen_file, const lab::LabConfig& config,
+                       StagedOutputDir& out, lab::Specimen& specimen) {
+  if (!specimen_file.empty()) {
+    specimen = lab::load_specimen(specimen_file);
+    if (specimen.species.size() != config.specimen.grains.size())
+      throw InputError(specimen_file, "/species",
+                       std::to_string(specimen.species.size()) + " species, but " + config_file + " defines " +
+                           std::to_string(config.specimen.grains.size()) + " grain classes");
+    std::cout << "  specimen " << specimen_file << ": " << specimen.state.particles.size() << " spheres\n";
+    return {{"specimen_file", specimen_file}, {"provenance", specimen.provenance}};
+  }
+  lab::PackResult r = lab::pack_specimen(config);
+  print_pack(r, config);
+  json pack = pack_json(config, r);
+  specimen = std::move(r.specimen);
+  lab::save_specimen(out.file("specimen.json"), specimen);
+  return pack;
 }
 
 }  // namespace soilunit
