@@ -102,8 +102,9 @@ Target parse_target(const std::string& text, const std::string& source) {
     throw InputError(source, "/lab" + e.path(), e.message());
   }
   if (!t.lab.has_triaxial)
-    root.fail("/lab/triaxial", "missing: a target is calibrated with the periodic triaxial test (give a \"triaxial\" "
-                               "section; direct shear is not a calibration test)");
+    root.fail("/lab/triaxial", "missing: a target is calibrated with the triaxial test (give a \"triaxial\" "
+                               "section, whose \"apparatus\" picks the periodic cell or the membrane; direct shear is "
+                               "not a calibration test)");
   if (t.psd == "binary" && t.lab.specimen.grains.size() < 2)
     root.fail(root.at("psd"), "\"binary\" needs two grain classes in /lab/specimen/grains");
 

@@ -9,6 +9,7 @@ add_library(soilunit_engine
   contact/relations.cpp
   neighbor/neighbor_list.cpp
   forces/forces.cpp
+  forces/bond_forces.cpp
   io/json_reader.cpp
   io/scene_config.cpp
   io/output.cpp
@@ -24,6 +25,8 @@ add_library(soilunit_engine
   lab/study.cpp
   lab/deposition.cpp
   lab/direct_shear.cpp
+  lab/membrane.cpp
+  lab/membrane_triaxial.cpp
 )
 target_include_directories(soilunit_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(soilunit_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json soilunit_version)

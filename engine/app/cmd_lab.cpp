@@ -1,9 +1,11 @@
 // Laboratory-test commands (the direct shear test is in cmd_shear.cpp):
 //   soilunit pack CONFIG [--out DIR] [--threads N]
 //   soilunit triaxial CONFIG [--confining 70e3,140e3] [--specimen FILE] [--out DIR] [--threads N]
+//     (periodic cell or membrane, as the config's triaxial.apparatus says)
 // Files appear in DIR all together or not at all (io/staged_dir.hpp).
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -50,6 +52,43 @@ void write_curve(const std::filesystem::path& path, const lab::TriaxialRun& run)
   file.commit();
 }
 
+/// The barrel: each membrane ring's height and mean radius after
+/// consolidation and at the end of shearing.
+void write_barrel(const std::filesystem::path& path, const lab::MembraneTriaxialTest& m) {
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "ring,z_consolidated_m,radius_consolidated_m,z_final_m,radius_final_m\n";
+  out.precision(17);
+  for (std::size_t k = 0; k < m.profile_final.size(); ++k)
+    out << k << ',' << m.profile_consolidated[k].z_m << ',' << m.profile_consolidated[k].radius_m << ','
+        << m.profile_final[k].z_m << ',' << m.profile_final[k].radius_m << '\n';
+  file.commit();
+}
+
+/// Largest radial strain of a ring from consolidation to the end of shearing.
+double barrel_bulge(const lab::MembraneTriaxialTest& m) {
+  double largest = 0;
+  for (std::size_t k = 0; k < m.profile_final.size(); ++k)
+    largest = std::max(largest, m.profile_final[k].radius_m / m.profile_consolidated[k].radius_m - 1);
+  return largest;
+}
+
+json membrane_json(const lab::MembraneTriaxialTest& m, const std::string& label) {
+  return {{"mould_pressure_Pa", m.mould_pressure_Pa},
+          {"mould", compression_json(m.mould)},
+          {"specimen_spheres", m.specimen_spheres},
+          {"membrane_spheres", m.membrane_spheres},
+          {"specimen_radius_m", m.specimen_radius_m},
+          {"specimen_height_m", m.specimen_height_m},
+          {"sheet_stiffness_N_m", m.sheet_stiffness_N_m},
+          {"barrel_bulge", barrel_bulge(m)},
+          {"max_plate_force_mismatch", m.max_plate_force_mismatch},
+          {"final_lateral_over_cell_pressure", m.run.curve.back().sigma_lateral_Pa / m.confining_Pa},
+          {"slack_lateral_ratio", m.slack_lateral_ratio},
+          {"barrel_file", "barrel_" + label + ".csv"},
+          {"vtk_files", {"membrane_" + label + "_consolidated.vtk", "membrane_" + label + "_final.vtk"}}};
+}
+
 void run_pack(const LabArgs& args) {
   if (args.threads > 0) omp_set_num_threads(args.threads);
   const lab::LabConfig config = lab::load_lab_config(args.config);
@@ -77,7 +116,9 @@ void run_triaxial_command(const LabArgs& args) {
                      "runs with `soilunit shear`)");
   if (!args.confining_Pa.empty()) config.confining_Pa = args.confining_Pa;
   StagedOutputDir out(args.out_dir, is_lab_output);
-  std::cout << "soilunit triaxial " << args.config << " (periodic cell, " << omp_get_max_threads() << " threads)\n";
+  const bool membrane = config.apparatus == lab::TriaxialApparatus::kMembrane;
+  std::cout << "soilunit triaxial " << args.config << " (" << (membrane ? "plates and membrane" : "periodic cell")
+            << ", " << omp_get_max_threads() << " threads)\n";
 
   lab::Specimen specimen;
   const json pack = specimen_for_test(args.config, args.specimen, config, out, specimen);
@@ -94,6 +135,16 @@ void run_triaxial_command(const LabArgs& args) {
     const std::string key = brief(sigma3, "%.0f");
     q_peak[key] = p.q_peak_Pa, q_ult[key] = p.q_ultimate_Pa, strain_peak[key] = p.strain_at_peak;
     e0[key] = t.void_ratio0, d0[key] = t.relative_density0;
+    json membrane_record;
+    if (t.membrane) {
+      write_barrel(out.file("barrel_" + label + ".csv"), *t.membrane);
+      write_vtk_snapshot(out.file("membrane_" + label + "_consolidated.vtk"), t.membrane->consolidated_state);
+      write_vtk_snapshot(out.file("membrane_" + label + "_final.vtk"), t.membrane->final_state);
+      membrane_record = membrane_json(*t.membrane, label);
+      std::cout << "  " << label << ": " << t.membrane->specimen_spheres << " grains in a membrane of "
+                << t.membrane->membrane_spheres << " spheres (E t = " << brief(t.membrane->sheet_stiffness_N_m)
+                << " N/m), barrel bulge " << brief(100 * barrel_bulge(*t.membrane), "%.1f") << "%\n";
+    }
     tests.push_back({{"confining_Pa", sigma3},
                      {"curve_file", "curve_" + label + ".csv"},
                      {"e0", t.void_ratio0},
@@ -111,6 +162,7 @@ void run_triaxial_command(const LabArgs& args) {
                      {"consolidation", compression_json(t.consolidation)},
                      {"shear_steps", t.run.steps},
                      {"shear_wall_s", t.run.wall_s}});
+    if (t.membrane) tests.back()["membrane"] = membrane_record;
     std::cout << "  " << label << ": e0 " << brief(t.void_ratio0) << ", q_peak " << brief(p.q_peak_Pa / 1e3)
               << " kPa at " << brief(100 * p.strain_at_peak, "%.1f") << "%, q_ult " << brief(p.q_ultimate_Pa / 1e3)
               << " kPa, phi_secant " << brief(p.phi_secant_deg, "%.1f") << " deg, phi_cv "
@@ -123,7 +175,7 @@ void run_triaxial_command(const LabArgs& args) {
   const json summary = {{"config", args.config},
                         {"soilunit_version", soilunit::version()},
                         {"git_commit", soilunit::git_commit()},
-                        {"test", "triaxial_periodic"},
+                        {"test", membrane ? "triaxial_membrane" : "triaxial_periodic"},
                         {"threads", omp_get_max_threads()},
                         {"q_peak_Pa", q_peak},
                         {"q_ultimate_Pa", q_ult},
@@ -153,7 +205,8 @@ void run_triaxial_command(const LabArgs& args) {
             << " deg, psi_max " << brief(c.psi_max_deg, "%.1f") << " deg; Bolton phi_cv + 0.8 psi = "
             << brief(c.bolton_phi_peak_deg, "%.1f") << " deg\n"
             << "  " << brief(wall_s, "%.1f") << " s; wrote " << args.out_dir << ": summary.json, curve_*.csv"
-            << (args.specimen.empty() ? ", specimen.json" : "") << '\n';
+            << (membrane ? ", barrel_*.csv, membrane_*.vtk" : "") << (args.specimen.empty() ? ", specimen.json" : "")
+            << '\n';
 }
 
 }  // namespace
@@ -170,7 +223,8 @@ void register_lab_commands(CLI::App& app) {
 
   auto tx_args = std::make_shared<LabArgs>();
   tx_args->out_dir = "out/triaxial";
-  CLI::App* tx = app.add_subcommand("triaxial", "Triaxial compression tests in a periodic cell");
+  CLI::App* tx = app.add_subcommand(
+      "triaxial", "Triaxial compression tests in a periodic cell, or between plates in a bonded-sphere membrane");
   tx->add_option("config", tx_args->config, "lab-test config (JSON; see configs/README.md)")->required();
   tx->add_option("--confining", tx_args->confining_Pa, "confining stresses [Pa], comma separated")
       ->delimiter(',')

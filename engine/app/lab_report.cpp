@@ -12,8 +12,13 @@ namespace soilunit {
 using nlohmann::json;
 
 bool is_lab_output(const std::string& name) {
+  auto ends_with = [&](const char* tail) {
+    const std::string t(tail);
+    return name.size() > t.size() && name.compare(name.size() - t.size(), t.size(), t) == 0;
+  };
   return name == "specimen.json" || name == "pack_summary.json" || name == "summary.json" ||
-         (name.rfind("curve_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".csv");
+         ((name.rfind("curve_", 0) == 0 || name.rfind("barrel_", 0) == 0) && ends_with(".csv")) ||
+         (name.rfind("membrane_", 0) == 0 && ends_with(".vtk"));
 }
 
 json compression_json(const lab::CompressionResult& c) {

@@ -10,6 +10,7 @@
 #include "contact/kernels.hpp"
 #include "contact/relations.hpp"
 #include "core/error.hpp"
+#include "forces/bond_forces.hpp"
 #include "forces/forces.hpp"
 #include "neighbor/neighbor_list.hpp"
 
@@ -95,6 +96,39 @@ void validate(const SimModel& m, const SimState& s) {
   if (!(m.skin_m >= 0)) throw InputError(file, "/skin_m", number(m.skin_m) + " is not allowed; must be >= 0");
 }
 
+/// Bonds and faces must name particles of the state, bonds with a positive
+/// rest length and stiffness; returns the bond Cundall step (infinite without bonds).
+double bond_critical_step_s(const SimModel& m, SimState& s) {
+  if (m.bonds.empty() && m.pressure_faces.empty()) return std::numeric_limits<double>::infinity();
+  refresh_id_map(s);
+  const std::vector<Index>& at = s.ids.index_of_id;
+  auto known = [&](ParticleId id) { return id < at.size() && at[id] != IdMap::kUnmapped; };
+  std::vector<double> stiffness(s.particles.size(), 0.0);
+  for (std::size_t k = 0; k < m.bonds.size(); ++k) {
+    const Bond& b = m.bonds[k];
+    const std::string where = "/bonds/" + std::to_string(k);
+    if (!known(b.a) || !known(b.b) || b.a == b.b)
+      throw InputError(m.source, where, "bond " + std::to_string(b.a) + "-" + std::to_string(b.b) +
+                                            " must join two different particles of the scene");
+    if (!(b.rest_length_m > 0) || !(b.stiffness_N_m > 0) || !(b.damping_ratio >= 0 && b.damping_ratio <= 1))
+      throw InputError(m.source, where, "rest length " + number(b.rest_length_m) + " m and stiffness " +
+                                            number(b.stiffness_N_m) + " N/m must be > 0, damping ratio " +
+                                            number(b.damping_ratio) + " in [0, 1]");
+    stiffness[at[b.a]] += b.stiffness_N_m;
+    stiffness[at[b.b]] += b.stiffness_N_m;
+  }
+  for (std::size_t k = 0; k < m.pressure_faces.size(); ++k) {
+    const PressureFace& f = m.pressure_faces[k];
+    if (!known(f.a) || !known(f.b) || !known(f.c))
+      throw InputError(m.source, "/pressure_faces/" + std::to_string(k), "a face corner is not a particle of the scene");
+  }
+  double dt = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < stiffness.size(); ++i)
+    if (stiffness[i] > 0 && s.particles.inv_mass_1_kg[i] > 0)
+      dt = std::min(dt, 0.2 * kPi * std::sqrt(s.particles.mass_kg[i] / stiffness[i]));
+  return dt;
+}
+
 Features detect_features(const SimModel& m) {
   Features f;
   for (const PairCoefficients& c : m.pair_coefficients) {
@@ -130,6 +164,8 @@ Simulation::Simulation(SimModel model, SimState state) : model_(std::move(model)
                                                            model_.pair_coefficients[k * n + k].norm_k));
   }
   model_.critical_time_step_s = dt_c;
+  model_.bond_time_step_s = bond_critical_step_s(model_, state_);
+  dt_c = std::min(dt_c, model_.bond_time_step_s);
   // Strong tangential damping has its own explicit stability limit (the
   // Cundall step knows only the springs): at TDAMP 1 and f = 0.2 a packing
   // never settles.

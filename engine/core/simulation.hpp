@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bonds.hpp"
 #include "core/domain.hpp"
 #include "core/materials.hpp"
 #include "core/particles.hpp"
@@ -51,6 +52,8 @@ struct SimModel {
   double time_step_factor = kDefaultTimeStepFactor;  ///< f in dt = f dt_c, (0, 1]
   double skin_m = 0.0;            ///< Verlet skin; 0: half the smallest radius
   double local_damping = 0.0;     ///< Cundall non-viscous damping in [0, 1); reported when used
+  std::vector<Bond> bonds;                  ///< bonded particle pairs (core/bonds.hpp)
+  std::vector<PressureFace> pressure_faces; ///< loaded by SimState::face_pressure_Pa
 
   // Derived by Simulation::Simulation, read-only afterwards.
   std::vector<PairConstants> pair_table;
@@ -63,6 +66,9 @@ struct SimModel {
   /// dt came out of time_step_factor but was lowered to damping_time_step_s.
   bool time_step_limited_by_damping = false;
   double capillary_margin_m = 0.0;  ///< largest rupture distance of any bridge
+  /// Cundall step of the stiffest bonded particle, 0.2 pi sqrt(m / sum k_b)
+  /// over its bonds (the form of Eqn 2.4.1.4); infinite without bonds.
+  double bond_time_step_s = 0.0;
 };
 
 /// Positions and cell at the last neighbor rebuild (for the rebuild test).
@@ -86,6 +92,8 @@ struct SimState {
   /// thread they are otherwise summed without being stored). Stress
   /// measurements (measure.hpp) need it.
   bool record_pair_forces = false;
+  double face_pressure_Pa = 0.0;  ///< pressure on SimModel::pressure_faces
+  IdMap ids;                      ///< for bonds and faces; refreshed after each rebuild
 };
 
 class Simulation {

@@ -74,6 +74,9 @@ struct WallSpec {
   Vec3 velocity_m_s = Vec3::Zero();
   double radial_velocity_m_s = 0.0;    ///< cylinder: prescribed dR/dt
   WallServo servo;
+  /// Bit s set: particles of species s pass through this wall (a triaxial
+  /// platen touches the grains with its face and the membrane with its side).
+  std::uint64_t transparent_to_species = 0;
 };
 
 /// What changes during a run.

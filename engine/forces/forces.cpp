@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "contact/kernels.hpp"
+#include "forces/bond_forces.hpp"
 
 namespace soilunit {
 namespace {
@@ -406,6 +407,10 @@ void compute_forces(const SimModel& model, SimState& s, double dt_s) {
   // that starts at zero), then the walls add theirs.
   pick_pair_forces(model.features, s.domain.deforming())(model, s, dt_s);
   wall_forces(model, s, dt_s);
+  if (!model.bonds.empty() || !model.pressure_faces.empty()) {
+    refresh_id_map(s);
+    add_bond_and_face_forces(model, s);
+  }
 }
 
 }  // namespace soilunit

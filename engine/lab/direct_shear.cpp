@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/measure.hpp"
+#include "core/stopwatch.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"
 
@@ -13,8 +14,6 @@ namespace soilunit::lab {
 namespace {
 
 using clock = std::chrono::steady_clock;
-
-double seconds_since(clock::time_point start) { return std::chrono::duration<double>(clock::now() - start).count(); }
 
 double largest_radius_m(const SimState& s) {
   double r = 0;

@@ -40,11 +40,48 @@ std::vector<double> read_stresses(const Obj& o, const char* key, const char* wha
   return out;
 }
 
+void read_membrane(const Obj& o, MembraneTriaxialSettings& t) {
+  MembraneSpec& m = t.membrane;
+  m.sphere_radius_m = o.number("sphere_radius_m", m.sphere_radius_m, positive("the membrane sphere radius"));
+  m.density_kg_m3 = o.number("density_kg_m3", m.density_kg_m3, positive("the membrane density"));
+  m.contact_stiffness_N_m =
+      o.number("contact_stiffness_N_m", m.contact_stiffness_N_m, positive("the membrane contact stiffness"));
+  m.shear_stiffness_ratio =
+      o.number("shear_stiffness_ratio", m.shear_stiffness_ratio, positive("the membrane k_T / k_N"));
+  m.friction = o.number("friction", m.friction, non_negative("the membrane friction"));
+  m.bond_stiffness_Pa_m = o.number("bond_stiffness_Pa_m", m.bond_stiffness_Pa_m, positive("the bond stiffness"));
+  m.bond_damping_ratio =
+      o.number("bond_damping_ratio", m.bond_damping_ratio, {"the bond damping ratio", 0.0, 1.0, true, true});
+  m.contact_ndamp = o.number("contact_NDAMP", m.contact_ndamp, {"NDAMP", 0.0, 1.0, true, true});
+  m.wrinkles = o.boolean("wrinkles", m.wrinkles);
+  t.height_to_diameter =
+      o.number("height_to_diameter", t.height_to_diameter, {"the height-to-diameter ratio", 0.5, 4.0, true, true});
+}
+
 void read_triaxial(const Obj& root, const SpeciesTable& table, LabConfig& c) {
   const Obj tx = root.object("triaxial",
                              stage_keys({"confining_Pa", "max_axial_strain", "inertial_number", "axial_strain_rate_1_s",
-                                         "record_every_strain", "consolidation"}),
+                                         "record_every_strain", "consolidation", "apparatus", "membrane"}),
                              "triaxial");
+  const std::string apparatus = tx.has("apparatus") ? tx.string("apparatus") : "periodic_cell";
+  if (apparatus == "periodic_cell") {
+    c.apparatus = TriaxialApparatus::kPeriodicCell;
+    if (tx.has("membrane")) tx.fail(tx.at("membrane"), "applies to \"apparatus\": \"membrane\" only");
+  } else if (apparatus == "membrane") {
+    c.apparatus = TriaxialApparatus::kMembrane;
+    if (tx.has("membrane")) read_membrane(tx.object("membrane", {"sphere_radius_m", "density_kg_m3",
+                                                                  "contact_stiffness_N_m", "shear_stiffness_ratio",
+                                                                  "friction", "bond_stiffness_Pa_m",
+                                                                  "bond_damping_ratio", "contact_NDAMP", "wrinkles",
+                                                                  "height_to_diameter"},
+                                                     "membrane"),
+                                          c.membrane);
+  } else {
+    tx.fail(tx.at("apparatus"), "\"" + apparatus + "\" is not allowed; use \"periodic_cell\" or \"membrane\"");
+  }
+  if (c.apparatus == TriaxialApparatus::kPeriodicCell && c.packing_method != PackingMethod::kIsotropicPeriodic)
+    root.fail("/packing/method", "the periodic-cell triaxial test needs \"isotropic_periodic\" packing (a "
+                                 "\"gravity_cylinder\" specimen is tested with \"apparatus\": \"membrane\")");
   c.test = read_stage(tx, table);
   if (tx.has("confining_Pa")) c.confining_Pa = read_stresses(tx, "confining_Pa", "a confining stress");
   c.triaxial.max_axial_strain = tx.number("max_axial_strain", c.triaxial.max_axial_strain,
@@ -60,6 +97,11 @@ void read_triaxial(const Obj& root, const SpeciesTable& table, LabConfig& c) {
                                {"stress_tolerance", "unbalanced_force_tolerance", "inertial_number", "max_steps"},
                                "consolidation"),
                      c.consolidation);
+  MembraneTriaxialSettings& mt = c.membrane;
+  mt.stress_tolerance = c.consolidation.stress_tolerance;
+  mt.unbalanced_force_tolerance = c.consolidation.unbalanced_force_tolerance;
+  mt.consolidation_inertial_number = c.consolidation.inertial_number;
+  mt.max_consolidation_steps = c.consolidation.max_steps;
 }
 
 void read_direct_shear(const Obj& root, const SpeciesTable& table, LabConfig& c) {
@@ -92,6 +134,10 @@ void read_direct_shear(const Obj& root, const SpeciesTable& table, LabConfig& c)
 
 }  // namespace
 
+const char* apparatus_name(TriaxialApparatus a) {
+  return a == TriaxialApparatus::kMembrane ? "membrane" : "periodic_cell";
+}
+
 std::vector<Species> LabConfig::species() const {
   std::vector<Species> out;
   for (const GrainClass& g : specimen.grains) out.push_back(g.material);
@@ -118,11 +164,14 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
   LabConfig c;
   c.source = source;
 
-  const Obj sp = root.object("specimen", {"particles", "seed", "initial_solid_fraction", "grains"}, "specimen");
+  const Obj sp =
+      root.object("specimen", {"particles", "seed", "initial_solid_fraction", "cell_aspect", "grains"}, "specimen");
   c.specimen.particles = sp.whole("particles", 10, "the number of particles");
   c.specimen.seed = sp.whole("seed", c.specimen.seed, 0, "the seed");
   c.specimen.initial_solid_fraction = sp.number("initial_solid_fraction", c.specimen.initial_solid_fraction,
                                                 {"the initial solid fraction", 0.0, 0.35, false, true});
+  c.specimen.cell_aspect =
+      sp.number("cell_aspect", c.specimen.cell_aspect, {"the periodic cell's height over width", 0.5, 4.0, true, true});
   const json& grains = sp.array("grains");
   if (grains.empty() || grains.size() > 8) sp.fail(sp.at("grains"), "give 1 to 8 grain classes");
   SpeciesTable table;
@@ -201,9 +250,6 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
   c.has_direct_shear = root.has("direct_shear");
   if (c.has_triaxial && c.has_direct_shear)
     root.fail("/direct_shear", "give one test per file: \"triaxial\" or \"direct_shear\", not both");
-  if (c.has_triaxial && c.packing_method != PackingMethod::kIsotropicPeriodic)
-    root.fail("/packing/method", "the triaxial test runs in a periodic cell and needs \"isotropic_periodic\" packing "
-                                 "(the membrane triaxial on a cylinder specimen is not available yet)");
   if (c.has_direct_shear && c.packing_method != PackingMethod::kGravityCylinder)
     root.fail("/packing/method", "the direct shear test fills its box by \"gravity_cylinder\" packing");
   if (c.has_triaxial) read_triaxial(root, table, c);

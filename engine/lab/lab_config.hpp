@@ -11,6 +11,7 @@
 #include "core/simulation.hpp"
 #include "lab/deposition.hpp"
 #include "lab/direct_shear.hpp"
+#include "lab/membrane_triaxial.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"
 
@@ -26,6 +27,9 @@ struct StageModel {
 /// calibration default, no walls) or gravity deposition into a rigid cylinder
 /// (the report's funnel packing; direct shear specimens).
 enum class PackingMethod { kIsotropicPeriodic, kGravityCylinder };
+
+enum class TriaxialApparatus { kPeriodicCell, kMembrane };
+const char* apparatus_name(TriaxialApparatus a);  ///< "periodic_cell" or "membrane"
 
 struct LabConfig {
   std::string source;  ///< the file name, for messages and provenance
@@ -45,6 +49,10 @@ struct LabConfig {
   CompressionSettings consolidation;  ///< pressure_Pa set per confinement
   TriaxialSettings triaxial;          ///< confining_Pa set per confinement
   bool has_triaxial = false;          ///< the file has a "triaxial" section
+  /// The triaxial apparatus: the wall-free periodic cell (the calibration
+  /// default) or plates and a bonded-sphere membrane (membrane_triaxial.hpp).
+  TriaxialApparatus apparatus = TriaxialApparatus::kPeriodicCell;
+  MembraneTriaxialSettings membrane;  ///< apparatus kMembrane only
 
   bool has_direct_shear = false;      ///< the file has a "direct_shear" section (its stage replaces `test`)
   std::vector<double> normal_stress_Pa = {54.5e3, 109e3, 163.5e3};

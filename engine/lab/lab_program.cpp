@@ -1,19 +1,17 @@
 #include "lab/lab_program.hpp"
-#include "core/version.hpp"
 
 #include <chrono>
 #include <cmath>
 
 #include "core/error.hpp"
 #include "core/measure.hpp"
+#include "core/stopwatch.hpp"
+#include "core/version.hpp"
 #include "lab/deposition.hpp"
 
 namespace soilunit::lab {
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 nlohmann::json coefficients_json(const std::vector<PairCoefficients>& pairs) {
   nlohmann::json out = nlohmann::json::array();
@@ -94,7 +92,35 @@ PackResult pack_specimen(const LabConfig& config) {
   return r;
 }
 
+namespace {
+
+TriaxialTest run_membrane_test(const LabConfig& config, const Specimen& specimen, double confining_Pa) {
+  const nlohmann::json& made = specimen.provenance;
+  const double radius = made.contains("container") ? made["container"].value("radius_m", 0.0) : 0.0;
+  if (!specimen.state.domain.any_periodic() && !(radius > 0))
+    throw InputError(config.source, "/specimen",
+                     "the membrane test needs a periodic specimen (to carve a cylinder from) or one deposited in a "
+                     "cylinder (its file records the container's radius); this one is neither");
+  TriaxialSettings shear = config.triaxial;
+  shear.confining_Pa = confining_Pa;
+  auto m = std::make_shared<MembraneTriaxialTest>(run_membrane_triaxial(
+      config.model_for(config.test), specimen.state, radius, confining_Pa, config.membrane, shear, config.bounds));
+  TriaxialTest t;
+  t.confining_Pa = confining_Pa;
+  t.consolidation = m->consolidation;
+  t.void_ratio0 = m->void_ratio0;
+  t.relative_density0 = m->relative_density0;
+  t.run = m->run;
+  t.properties = test_properties(t.run, confining_Pa);
+  t.time_step_s = m->time_step_s;
+  t.membrane = std::move(m);
+  return t;
+}
+
+}  // namespace
+
 TriaxialTest run_triaxial(const LabConfig& config, const Specimen& specimen, double confining_Pa) {
+  if (config.apparatus == TriaxialApparatus::kMembrane) return run_membrane_test(config, specimen, confining_Pa);
   TriaxialTest t;
   t.confining_Pa = confining_Pa;
   SimState state = specimen.state;  // each confinement starts from the same packed specimen

@@ -4,6 +4,7 @@
 // calibrated parameter set is measured exactly as a user's test would be.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "lab/lab_config.hpp"
@@ -39,10 +40,15 @@ struct TriaxialTest {
   TriaxialRun run;
   TestProperties properties;
   double time_step_s = 0;
+  /// Apparatus kMembrane: the membrane test's own record (sizes, barrel
+  /// profile, snapshots); null for the periodic cell.
+  std::shared_ptr<const MembraneTriaxialTest> membrane;
 };
 
 /// Consolidates a copy of the specimen at `confining_Pa` with the test-stage
-/// parameters, then shears it (config.triaxial).
+/// parameters, then shears it (config.triaxial), in the config's apparatus: a
+/// periodic cell, or plates and a membrane around a cylinder carved from a
+/// periodic specimen or a cylinder-deposited one.
 TriaxialTest run_triaxial(const LabConfig& config, const Specimen& specimen, double confining_Pa);
 
 /// Direct shear of a copy of a cylinder-deposited specimen at one normal

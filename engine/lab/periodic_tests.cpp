@@ -6,16 +6,13 @@
 
 #include "core/error.hpp"
 #include "core/measure.hpp"
+#include "core/stopwatch.hpp"
 #include "lab/specimen.hpp"
 
 namespace soilunit::lab {
 namespace {
 
 using clock = std::chrono::steady_clock;
-
-double seconds_since(clock::time_point start) {
-  return std::chrono::duration<double>(clock::now() - start).count();
-}
 
 void require_periodic_box(const SimState& s, const char* test) {
   const Domain& d = s.domain;

@@ -118,20 +118,21 @@ double spec_solid_volume_m3(const SpecimenSpec& spec) {
 }  // namespace
 
 SimState make_random_gas(const SpecimenSpec& spec) {
-  const double side = std::cbrt(spec_solid_volume_m3(spec) / spec.initial_solid_fraction);
+  const double side = std::cbrt(spec_solid_volume_m3(spec) / spec.initial_solid_fraction / spec.cell_aspect);
+  const double height = spec.cell_aspect * side;  // exactly `side` for a cube
   SimState state;
   state.domain.origin_m = Vec3::Zero();
-  state.domain.cell_m = Mat3::Identity() * side;
+  state.domain.cell_m = Vec3(side, side, height).asDiagonal();
   state.domain.periodic = {true, true, true};
   GasRegion region;
-  region.high_m = Vec3::Constant(side);
+  region.high_m = Vec3(side, side, height);
   region.periodic = true;
-  region.draw = [side](std::mt19937_64& rng, std::uniform_real_distribution<double>& unit, double) {
+  region.draw = [side, height](std::mt19937_64& rng, std::uniform_real_distribution<double>& unit, double) {
     // z, y, x: the order in which GCC evaluated the three draws when they
     // were the arguments of one constructor call (unspecified in C++), kept
     // so that every seed gives the specimens, and the library rows, it gave.
     const double z = unit(rng), y = unit(rng), x = unit(rng);
-    return Vec3(x * side, y * side, z * side);
+    return Vec3(x * side, y * side, z * height);
   };
   add_random_spheres(spec, region, state);
   return state;

@@ -32,12 +32,16 @@ struct SpecimenSpec {
   std::size_t particles = 3000;
   std::uint64_t seed = 1;
   double initial_solid_fraction = 0.2;  ///< of the random gas, (0, 0.35]
+  /// Height (z edge) over width of the periodic gas's cell, [0.5, 4]: 2 gives
+  /// a specimen from which a membrane test can carve a cylinder of H = 2 D.
+  double cell_aspect = 1.0;
 };
 
 /// Spheres per class: N_k proportional to phi_k / R_k^3, rounded so they sum to N.
 std::vector<std::size_t> particles_per_class(const SpecimenSpec& spec);
 
-/// A random non-overlapping gas in a cubic periodic cell, at rest.
+/// A random non-overlapping gas in a periodic cell (square base, height
+/// spec.cell_aspect times the width), at rest.
 /// Deterministic for a given spec (std::mt19937_64 seeded with spec.seed).
 SimState make_random_gas(const SpecimenSpec& spec);
 

@@ -344,6 +344,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   wc.wall.clear(), wc.particle.clear();
   for (std::size_t w = 0; w < model.walls.size(); ++w) {
     for (std::size_t i = 0; i < n; ++i) {
+      if (p.species[i] < 64 && (model.walls[w].transparent_to_species >> p.species[i] & 1u)) continue;
       const WallGap g = wall_gap(model.walls[w], s.walls[w], Vec3(p.x[i], p.y[i], p.z[i]), p.radius_m[i]);
       if (g.gap_m < skin) wc.wall.push_back(static_cast<std::uint32_t>(w)), wc.particle.push_back(Index(i));
     }

@@ -184,8 +184,11 @@ TEST_F(Resume, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
     whole = lib.evaluations(lib.campaigns()[0].id);
   }
   ASSERT_GE(whole.size(), 6u);
-  for (const library::EvaluationRecord& e : whole)
-    if (e.stage == "strength") EXPECT_TRUE(e.results.contains("q_peak_Pa@60000")) << "per-confinement peak, for q goals";
+  for (const library::EvaluationRecord& e : whole) {
+    if (e.stage == "strength") {
+      EXPECT_TRUE(e.results.contains("q_peak_Pa@60000")) << "per-confinement peak, for q goals";
+    }
+  }
 
   // The same campaign, killed with SIGKILL after its third stored evaluation.
   const fs::path pid_file = dir_ / "pid";

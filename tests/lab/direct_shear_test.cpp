@@ -233,9 +233,13 @@ TEST(LabConfigShear, NamesTheKeyOfAMisplacedOrUnknownSetting) {
   bad = base;
   bad.replace(bad.find("\"container\""), 11, "\"pressure_Pa\": 1000, \"container\"");
   EXPECT_NE(message(bad).find("/packing/pressure_Pa"), std::string::npos) << message(bad);
+  // A periodic-cell triaxial cannot test a deposited specimen (the membrane one can).
   bad = base;
-  bad.replace(bad.find("\"direct_shear\""), 14, "\"triaxial\"");
+  bad.replace(bad.find("\"direct_shear\": {\"normal_stress_Pa\": [40000], \"max_displacement_m\": 0.002,"), 74,
+              "\"triaxial\": {\"confining_Pa\": [40000],");
   EXPECT_NE(message(bad).find("isotropic_periodic"), std::string::npos) << message(bad);
+  bad.replace(bad.find("\"triaxial\": {"), 13, "\"triaxial\": {\"apparatus\": \"membrane\",");
+  EXPECT_EQ(message(bad), "no error");
 }
 
 }  // namespace

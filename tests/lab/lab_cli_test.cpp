@@ -1,4 +1,4 @@
-// `soilunit pack`, `soilunit triaxial` and `soilunit shear`, end to end through the binary:
+// `soilunit pack`, `soilunit triaxial` (periodic and membrane) and `soilunit shear`, end to end through the binary:
 // files, summary keys, reuse of a saved specimen, and input errors.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -148,6 +148,43 @@ TEST_F(LabCli, StudyWritesOneRowPerSettingAndRefusesBadSweeps) {
   EXPECT_EQ(run("study \"" + config + "\" --sweep speed=2 --out \"" + (dir_ / "bad").string() + "\""), 2);
   EXPECT_NE(log().find("allowed: particles, rate, dt_factor, damping"), std::string::npos) << log();
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
+constexpr const char* kMembraneConfig = R"({
+  "specimen": {"particles": 600, "seed": 3, "cell_aspect": 2.0, "grains": [{"name": "a", "radius_m": 0.0025}]},
+  "packing": {"pressure_Pa": 10000, "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3}},
+  "triaxial": {"apparatus": "membrane", "membrane": {"sphere_radius_m": 0.00125},
+               "confining_Pa": [70000], "max_axial_strain": 0.005, "inertial_number": 2e-3,
+               "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.5}}
+})";
+
+TEST_F(LabCli, MembraneTriaxialWritesTheBarrelAndItsSnapshots) {
+  const std::string config = write("membrane.json", kMembraneConfig);
+  const fs::path out = dir_ / "membrane";
+  ASSERT_EQ(run("triaxial \"" + config + "\" --out \"" + out.string() + "\""), 0) << log();
+  const json summary = json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(summary["test"], "triaxial_membrane");
+  const json& m = summary["tests"][0]["membrane"];
+  EXPECT_GT(m["membrane_spheres"].get<int>(), m["specimen_spheres"].get<int>());
+  for (const char* name : {"barrel_70kPa.csv", "membrane_70kPa_consolidated.vtk", "membrane_70kPa_final.vtk",
+                           "curve_70kPa.csv", "specimen.json"})
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  // One barrel row per ring: the header and as many lines as rings (at least 3).
+  std::ifstream barrel(out / "barrel_70kPa.csv");
+  std::string line;
+  int rows = 0;
+  while (std::getline(barrel, line)) ++rows;
+  EXPECT_GT(rows, 4);
+  // Every sphere, grains and membrane, is in the final snapshot.
+  std::ifstream vtk(out / "membrane_70kPa_final.vtk");
+  std::string word;
+  long points = -1;
+  while (vtk >> word)
+    if (word == "POINTS") {
+      vtk >> points;
+      break;
+    }
+  EXPECT_EQ(points, m["membrane_spheres"].get<long>() + m["specimen_spheres"].get<long>());
 }
 
 }  // namespace

@@ -1,0 +1,494 @@
+#include "lab/membrane_triaxial.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "contact/kernels.hpp"
+#include "core/error.hpp"
+#include "core/measure.hpp"
+#include "core/stopwatch.hpp"
+
+namespace soilunit::lab {
+namespace {
+
+using clock = std::chrono::steady_clock;
+
+enum : std::size_t { kBottomPlate = 0, kTopPlate = 1, kBottomLip = 2, kTopLip = 3 };
+
+/// A copy of particles `keep` (in that order) with ids 0.., at rest.
+SimState select_particles(const SimState& from, const std::vector<Index>& keep, const Vec3& shift_m) {
+  SimState to;
+  const ParticleArrays& p = from.particles;
+  ParticleId next = 0;
+  for (Index i : keep) {
+    const double r = p.radius_m[i];
+    const double density = p.mass_kg[i] / (4.0 / 3.0 * kPi * r * r * r);
+    to.particles.add(next++, p.species[i], p.position(i) + shift_m, r, density, p.bulk_radius_N_m[i] / r, p.fixed[i]);
+  }
+  return to;
+}
+
+std::vector<Index> in_id_order(const ParticleArrays& p, std::vector<Index> keep) {
+  std::sort(keep.begin(), keep.end(), [&](Index a, Index b) { return p.id[a] < p.id[b]; });
+  return keep;
+}
+
+/// A non-periodic box around the chamber with room for the barrel.
+void fit_domain(SimState& s, double reach_m, double z_low_m, double z_high_m) {
+  s.domain = Domain();
+  s.domain.origin_m = Vec3(-reach_m, -reach_m, z_low_m);
+  s.domain.cell_m = Vec3(2 * reach_m, 2 * reach_m, z_high_m - z_low_m).asDiagonal();
+}
+
+WallSpec plate(const char* name, double z_m, const Vec3& normal) {
+  WallSpec w;
+  w.name = name;
+  w.shape = WallShape::kPlane;
+  w.point_m = Vec3(0, 0, z_m);
+  w.direction = normal;
+  w.species = 0;
+  return w;
+}
+
+/// A plate's lip: a ring of the specimen's radius standing `height_m` from
+/// the face into the specimen, touching the membrane only. It keeps the
+/// membrane next to the clamp from folding over the specimen's corner, as
+/// the platen's side does under a laboratory membrane.
+WallSpec lip(const char* name, double z_m, double radius_m, double axial_min_m, double axial_max_m,
+             std::uint16_t membrane_species) {
+  WallSpec w;
+  w.name = name;
+  w.shape = WallShape::kRing;
+  w.point_m = Vec3(0, 0, z_m);
+  w.direction = Vec3::UnitZ();
+  w.radius_m = radius_m;
+  w.ring = {axial_min_m, axial_max_m, 0.0, false};
+  w.species = 0;
+  w.transparent_to_species = ~(std::uint64_t(1) << membrane_species);
+  return w;
+}
+
+struct PlateForces {
+  double top_N = 0, bottom_N = 0;  ///< compressive, grains only
+  double top_springs_N = 0;        ///< the top plate's grain contacts' k_N delta
+  double top_stiffness_N_m = 0;    ///< and their sum of k_N
+};
+
+/// The plates' forces from the grains alone (the membrane rests on them too).
+PlateForces grain_plate_forces(const SimModel& model, const SimState& s, std::uint16_t membrane_species) {
+  PlateForces f;
+  const WallContacts& wc = s.wall_contacts;
+  const ParticleArrays& p = s.particles;
+  for (std::size_t k = 0; k < wc.size(); ++k) {
+    const Index q = wc.particle[k];
+    if (!wc.touching[k] || p.species[q] == membrane_species) continue;
+    if (wc.wall[k] == kBottomPlate) f.bottom_N += wc.force_z[k];
+    if (wc.wall[k] != kTopPlate) continue;
+    f.top_N -= wc.force_z[k];
+    const WallSpec& spec = model.walls[kTopPlate];
+    const PairConstants& c = model.pair_table[spec.species * model.species.size() + p.species[q]];
+    const double k_n = contact::linear_normal_stiffness(
+        c.norm_k_factor, c.absolute_kn_N_m, model.species[spec.species].bulk_modulus_Pa() * p.radius_m[q],
+        p.bulk_radius_N_m[q]);
+    const double overlap = -wall_gap(spec, s.walls[kTopPlate], p.position(q), p.radius_m[q]).gap_m;
+    f.top_springs_N += k_n * overlap;
+    f.top_stiffness_N_m += k_n;
+  }
+  return f;
+}
+
+/// Grain–grain coordination and the mechanical one (rattlers with fewer
+/// than two grain contacts left out with their contacts, Thornton 2000).
+std::pair<double, double> grain_coordination(const SimState& s, std::uint16_t membrane_species,
+                                             std::size_t grains) {
+  const PairContacts& pc = s.pairs;
+  const std::vector<std::uint16_t>& species = s.particles.species;
+  std::vector<int> count(s.particles.size(), 0);
+  auto grain_pair = [&](std::size_t k) {
+    return pc.touching[k] == 1 && species[pc.i[k]] != membrane_species && species[pc.j[k]] != membrane_species;
+  };
+  std::size_t contacts = 0;
+  for (std::size_t k = 0; k < pc.size(); ++k)
+    if (grain_pair(k)) ++count[pc.i[k]], ++count[pc.j[k]], ++contacts;
+  std::size_t kept_contacts = 0, kept = 0;
+  for (std::size_t k = 0; k < pc.size(); ++k)
+    if (grain_pair(k) && count[pc.i[k]] >= 2 && count[pc.j[k]] >= 2) ++kept_contacts;
+  for (std::size_t i = 0; i < count.size(); ++i)
+    if (species[i] != membrane_species && count[i] >= 2) ++kept;
+  return {grains ? 2.0 * double(contacts) / double(grains) : 0.0,
+          kept ? 2.0 * double(kept_contacts) / double(kept) : 0.0};
+}
+
+double mean_contact_force_N(const SimState& s) { return average_stress(s, 1.0).mean_contact_force_N; }
+
+/// The grains' lateral stress over the cell pressure, measured on the
+/// membrane spheres between the two lips: the inward push of their contacts
+/// on the grains over the inward load of the pressure on them. 1 while the
+/// sleeve is slack; above 1 where a barrel stretches its hoops, whose tension
+/// then confines the specimen too (what ASTM's membrane correction
+/// estimates; here it is measured).
+double lateral_over_cell_pressure(const SimModel& model, const SimState& s, std::size_t grains, double lip_m) {
+  const ParticleArrays& p = s.particles;
+  const double z_low = s.walls[kBottomPlate].point_m.z() + lip_m, z_high = s.walls[kTopPlate].point_m.z() - lip_m;
+  auto counted = [&](Index i) { return std::size_t(p.id[i]) >= grains && p.z[i] > z_low && p.z[i] < z_high; };
+  auto outward = [&](Index i) {
+    const double rho = std::hypot(p.x[i], p.y[i]);
+    return Vec3(p.x[i] / rho, p.y[i] / rho, 0);
+  };
+  double pressure_load = 0, grain_push = 0;
+  const std::vector<Index>& at = s.ids.index_of_id;
+  for (const PressureFace& face : model.pressure_faces) {
+    const Index a = at[face.a], b = at[face.b], c = at[face.c];
+    const Vec3 area = 0.5 * (p.position(b) - p.position(a)).cross(p.position(c) - p.position(a));
+    for (Index q : {a, b, c})
+      if (counted(q)) pressure_load += area.dot(outward(q)) / 3.0;  // times p: the inward load
+  }
+  const PairContacts& pc = s.pairs;
+  for (std::size_t k = 0; k < pc.size(); ++k) {
+    if (pc.touching[k] != 1) continue;
+    const Index i = pc.i[k], j = pc.j[k];
+    const bool i_sleeve = std::size_t(p.id[i]) >= grains, j_sleeve = std::size_t(p.id[j]) >= grains;
+    if (i_sleeve == j_sleeve) continue;
+    const Index sleeve = i_sleeve ? i : j;
+    if (!counted(sleeve)) continue;
+    const Vec3 on_j(pc.force_x[k], pc.force_y[k], pc.force_z[k]);
+    const Vec3 on_sleeve = j_sleeve ? on_j : Vec3(-on_j);
+    grain_push += on_sleeve.dot(outward(sleeve));  // the grains push it out as hard as it pushes them in
+  }
+  return pressure_load > 0 ? grain_push / (s.face_pressure_Pa * pressure_load) : 1.0;
+}
+
+/// One step of the stiffness-scaled servo of walls.hpp on a wall's spring
+/// force: the speed towards the grains, capped.
+double servo_speed(const WallState& w, double target_N, double dt_s, double cap_m_s) {
+  const double error_N = target_N - w.elastic_compressive_force_N;
+  const double speed = w.contact_stiffness_N_m > 0 ? 0.1 * error_N / (w.contact_stiffness_N_m * dt_s)
+                                                   : (error_N > 0 ? cap_m_s : -cap_m_s);
+  return std::clamp(speed, -cap_m_s, cap_m_s);
+}
+
+/// The mapping's last step: the specimen squeezed to `pressure` by a rigid
+/// cylinder and two plates, servo-held on all three (the rigid mould the
+/// report packs in and then removes). A carved specimen's rough outer layer,
+/// whose spheres' centres reach only the cut radius, settles against the
+/// cylinder here, so the membrane later meets a smooth specimen and the cell
+/// pressure strains it by the consolidation's fraction of a percent. Returns
+/// the cylinder's final radius.
+double fit_into_cylinder(Simulation& sim, double pressure_Pa, double rate_1_s, const MembraneTriaxialSettings& c,
+                         CompressionResult& record) {
+  SimState& st = sim.mutable_state();
+  const double dt = sim.dt_s();
+  enum { kFloor, kLid, kMould };
+  // Fast while far from the target (the outer layer is loose), quasi-static near it.
+  sim.set_step_hook([&, dt](Simulation& sm) {
+    SimState& x = sm.mutable_state();
+    const double radius = x.walls[kMould].radius_m;
+    const double height = x.walls[kLid].point_m.z() - x.walls[kFloor].point_m.z();
+    const double near = std::abs(x.walls[kMould].elastic_compressive_force_N /
+                                     (pressure_Pa * 2 * kPi * radius * height) - 1) < 0.2 ? 1.0 : 10.0;
+    x.walls[kLid].velocity_m_s =
+        Vec3(0, 0, -servo_speed(x.walls[kLid], pressure_Pa * kPi * radius * radius, dt, near * rate_1_s * height));
+    x.walls[kMould].radial_velocity_m_s =
+        -servo_speed(x.walls[kMould], pressure_Pa * 2 * kPi * radius * height, dt, near * rate_1_s * radius);
+  });
+  for (std::uint64_t done = 0; done < c.max_consolidation_steps;) {
+    const std::uint64_t chunk = std::min(c.check_every_steps, c.max_consolidation_steps - done);
+    sim.run(chunk);
+    done += chunk;
+    record.steps = done;
+    const double radius = st.walls[kMould].radius_m;
+    const double height = st.walls[kLid].point_m.z() - st.walls[kFloor].point_m.z();
+    const double sigma_z = st.walls[kLid].compressive_force_N / (kPi * radius * radius);
+    const double sigma_r = st.walls[kMould].compressive_force_N / (2 * kPi * radius * height);
+    record.stress_Pa = Vec3(sigma_r, sigma_r, sigma_z).asDiagonal();
+    record.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), st, mean_contact_force_N(st));
+    if (std::abs(sigma_z / pressure_Pa - 1) <= c.stress_tolerance &&
+        std::abs(sigma_r / pressure_Pa - 1) <= c.stress_tolerance &&
+        record.unbalanced_force_ratio <= c.unbalanced_force_tolerance) {
+      record.converged = true;
+      break;
+    }
+  }
+  sim.set_step_hook(nullptr);
+  return st.walls[kMould].radius_m;
+}
+
+}  // namespace
+
+SimState carve_cylinder(const SimState& periodic, double height_to_diameter, double& radius_m) {
+  const Domain& d = periodic.domain;
+  const Mat3& cell = d.cell_m;
+  if (!d.any_periodic() || std::abs(cell(0, 1)) + std::abs(cell(0, 2)) + std::abs(cell(1, 2)) + std::abs(cell(1, 0)) +
+                                   std::abs(cell(2, 0)) + std::abs(cell(2, 1)) >
+                               1e-12 * cell.norm())
+    throw InputError("", "/specimen", "carving a cylinder needs a periodic specimen in an axis-aligned cell");
+  const ParticleArrays& p = periodic.particles;
+  double r_max = 0;
+  for (double r : p.radius_m) r_max = std::max(r_max, r);
+  // Spheres whose centres lie in the cut (a random packing's number density
+  // is right for centres), the cut one largest radius inside the cell so
+  // that no sphere crosses the cell's faces.
+  const double diameter = std::min({cell(0, 0), cell(1, 1), cell(2, 2) / height_to_diameter});
+  const double cut_radius = 0.5 * diameter - r_max;
+  const double cut_height = height_to_diameter * diameter - 2 * r_max;
+  const Vec3 axis = d.origin_m + 0.5 * Vec3(cell(0, 0), cell(1, 1), 0);
+  const double z0 = d.origin_m.z() + 0.5 * (cell(2, 2) - cut_height);
+  std::vector<Index> keep;
+  std::vector<Vec3> wrapped(p.size());
+  double z_low = 1e300;
+  radius_m = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    Vec3 s = d.fractional(p.position(Index(i)));
+    for (int a = 0; a < 3; ++a) s[a] -= std::floor(s[a]);
+    wrapped[i] = d.origin_m + cell * s;
+    const Vec3& x = wrapped[i];
+    const double rho = std::hypot(x.x() - axis.x(), x.y() - axis.y());
+    if (rho <= cut_radius && x.z() >= z0 && x.z() <= z0 + cut_height) {
+      keep.push_back(Index(i));
+      z_low = std::min(z_low, x.z() - p.radius_m[i]);
+      radius_m = std::max(radius_m, rho + p.radius_m[i]);  // the membrane touches the outermost sphere
+    }
+  }
+  if (keep.size() < 10)
+    throw InputError("", "/specimen", "the carved cylinder holds " + std::to_string(keep.size()) +
+                                          " spheres; the periodic specimen is too small for a membrane test");
+  SimState moved = periodic;
+  for (std::size_t i = 0; i < p.size(); ++i) moved.particles.set_position(Index(i), wrapped[i]);
+  return select_particles(moved, in_id_order(p, keep), Vec3(-axis.x(), -axis.y(), -z_low));
+}
+
+MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState& specimen, double container_radius_m,
+                                           double sigma3, const MembraneTriaxialSettings& c,
+                                           const TriaxialSettings& shear, const VoidRatioBounds& bounds) {
+  MembraneTriaxialTest t;
+  t.confining_Pa = sigma3;
+
+  // 1. Map the specimen into the chamber.
+  double radius = container_radius_m;
+  SimState s;
+  if (specimen.domain.any_periodic()) {
+    s = carve_cylinder(specimen, c.height_to_diameter, radius);
+  } else {
+    std::vector<Index> all(specimen.particles.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = Index(i);
+    double z_low = 1e300;
+    for (std::size_t i = 0; i < all.size(); ++i) z_low = std::min(z_low, specimen.particles.z[i] - specimen.particles.radius_m[i]);
+    s = select_particles(specimen, in_id_order(specimen.particles, all), Vec3(0, 0, -z_low));
+  }
+  if (!(radius > 0)) throw InputError(base.source, "/specimen", "the specimen's cylinder radius is unknown");
+  SimModel grains_model = base;
+  grains_model.gravity_m_s2 = Vec3::Zero();
+  const GrainScale scale = grain_scale(grains_model, s);
+  {
+    double z_top = 0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) z_top = std::max(z_top, s.particles.z[i] + s.particles.radius_m[i]);
+    WallSpec mould;
+    mould.name = "mould";
+    mould.shape = WallShape::kCylinder;
+    mould.direction = Vec3::UnitZ();
+    mould.radius_m = radius;
+    mould.inside = true;
+    grains_model.walls = {plate("bottom_plate", 0.0, Vec3::UnitZ()), plate("top_plate", z_top, -Vec3::UnitZ()), mould};
+    fit_domain(s, 2 * radius, -0.5 * z_top, 1.5 * z_top);
+    s.record_pair_forces = true;
+    Simulation fit(std::move(grains_model), std::move(s));
+    // The mould's target: the specimen's own mean stress (its packing
+    // pressure, less what the cut released), at most the confinement.
+    const double p_own = average_stress(fit.state(), kPi * radius * radius * z_top).stress_Pa.trace() / 3.0;
+    t.mould_pressure_Pa = std::clamp(p_own, 0.05 * sigma3, sigma3);
+    const auto mould_start = clock::now();
+    radius = fit_into_cylinder(fit, t.mould_pressure_Pa,
+                               strain_rate_for_inertial_number(c.consolidation_inertial_number, scale, t.mould_pressure_Pa),
+                               c, t.mould);
+    t.mould.wall_s = seconds_since(mould_start);
+    s = std::move(fit).take_state();
+    // Plates at the specimen's lowest and highest points again.
+    double z_low = 1e300;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) z_low = std::min(z_low, s.particles.z[i] - s.particles.radius_m[i]);
+    for (std::size_t i = 0; i < s.particles.size(); ++i) s.particles.z[i] -= z_low;
+    s.wall_contacts = WallContacts();
+    s.walls.clear();
+  }
+  const std::size_t grains = s.particles.size();
+  t.specimen_spheres = grains;
+  t.specimen_radius_m = radius;
+  double z_top = 0, r_max = 0, solid = 0;
+  for (std::size_t i = 0; i < grains; ++i) {
+    const double r = s.particles.radius_m[i];
+    z_top = std::max(z_top, s.particles.z[i] + r);
+    r_max = std::max(r_max, r);
+    solid += 4.0 / 3.0 * kPi * r * r * r;
+  }
+
+  // 2. Plates and membrane.
+  SimModel m = base;
+  m.gravity_m_s2 = Vec3::Zero();
+  const std::size_t n = m.species.size();
+  const auto membrane_species = std::uint16_t(n);
+  Species membrane_material{"membrane", c.membrane.density_kg_m3, 1e7, 0.3};  // E, nu: unused by absolute stiffnesses
+  m.species.push_back(membrane_material);
+  PairCoefficients mc;
+  mc.norm_k = -c.membrane.contact_stiffness_N_m;
+  mc.shear_k = c.membrane.shear_stiffness_ratio;
+  mc.ndamp = c.membrane.contact_ndamp;
+  mc.mu_sliding = c.membrane.friction;
+  std::vector<PairCoefficients> pairs((n + 1) * (n + 1), mc);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) pairs[a * (n + 1) + b] = base.pair_coefficients[a * n + b];
+  if (c.membrane.wrinkles) {
+    // No self-contact: a spring a billionth as stiff and frictionless (the
+    // contact law has no "off"; this one's force is below any resolution).
+    PairCoefficients& self = pairs.back();
+    self.norm_k = -1e-9 * c.membrane.contact_stiffness_N_m;
+    self.mu_sliding = 0;
+  }
+  m.pair_coefficients = std::move(pairs);
+  const double lip_height = 2 * c.membrane.sphere_radius_m;  // about the first free ring
+  m.walls = {plate("bottom_plate", 0.0, Vec3::UnitZ()), plate("top_plate", z_top, -Vec3::UnitZ()),
+             lip("bottom_lip", 0.0, radius, 0.0, lip_height, membrane_species),
+             lip("top_lip", z_top, radius, -lip_height, 0.0, membrane_species)};
+  const MembraneLayout layout =
+      build_membrane(c.membrane, membrane_species, radius, 0.0, z_top, ParticleId(grains), m, s);
+  t.membrane_spheres = s.particles.size() - grains;
+  t.sheet_stiffness_N_m = sheet_stiffness_N_m(c.membrane);
+  fit_domain(s, 2 * radius + 4 * r_max, -4 * r_max, z_top + 4 * r_max);
+  s.record_pair_forces = true;
+  Simulation sim(std::move(m), std::move(s));
+  SimState& st = sim.mutable_state();
+  const double dt = sim.dt_s();
+  t.time_step_s = dt;
+
+  // The top lip and the clamped top ring ride with the top plate.
+  auto carry_top_ring = [&layout](SimState& state, double dt_s) {
+    const WallState& top = state.walls[kTopPlate];
+    state.walls[kTopLip].velocity_m_s = top.velocity_m_s;
+    const double z_next = top.point_m.z() + top.velocity_m_s.z() * dt_s;
+    for (ParticleId id : layout.rings.back()) {
+      const Index i = state.ids.index_of_id[id];
+      state.particles.z[i] = z_next;
+      state.particles.vz[i] = top.velocity_m_s.z();
+    }
+  };
+
+  // The cell pressure acts on the surface through the membrane spheres'
+  // centres, so that surface bounds the region whose mean axial stress the
+  // top plate's force gives (with sigma_3 = the pressure, the region's
+  // boundary tractions balance). The specimen's pore volume is the region's
+  // less the grains and the inner halves of the membrane spheres between the
+  // plates (they nest into the hollows of the grains' surface).
+  const double r_m = c.membrane.sphere_radius_m;
+  const double half_sphere_m3 = 2.0 / 3.0 * kPi * r_m * r_m * r_m;
+  auto region_volume = [&] { return membrane_geometry(st, layout).centre_volume_m3; };
+  auto region_area = [&] {
+    return region_volume() / (st.walls[kTopPlate].point_m.z() - st.walls[kBottomPlate].point_m.z());
+  };
+  auto membrane_inside_m3 = [&] {
+    const double z_low = st.walls[kBottomPlate].point_m.z(), z_high = st.walls[kTopPlate].point_m.z();
+    std::size_t inside = 0;
+    for (std::size_t i = grains; i < st.particles.size(); ++i)
+      inside += st.particles.z[i] > z_low && st.particles.z[i] < z_high ? 1 : 0;
+    return double(inside) * half_sphere_m3;
+  };
+  // Consolidation: the cell pressure ramps up from the mould's.
+  const auto consolidation_start = clock::now();
+  const double p_start = t.mould_pressure_Pa;
+  const double rate = strain_rate_for_inertial_number(c.consolidation_inertial_number, scale, sigma3);
+  const double max_plate_speed = rate * z_top;
+  const auto ramp_steps = std::max<std::uint64_t>(1, std::uint64_t(std::ceil(0.01 / rate / dt)));
+  const std::uint64_t step0 = st.step;
+  double area_m2 = region_area();  // refreshed at every check
+  sim.set_step_hook([&](Simulation& sm) {
+    SimState& x = sm.mutable_state();
+    const double done = std::min(1.0, double(x.step - step0) / double(ramp_steps));
+    x.face_pressure_Pa = p_start + (sigma3 - p_start) * done;
+    // The stiffness-scaled servo of walls.hpp on the grains' springs, on a
+    // target that follows the ramp.
+    const PlateForces f = grain_plate_forces(sm.model(), x, membrane_species);
+    const double error_N = x.face_pressure_Pa * area_m2 - f.top_springs_N;
+    double speed = f.top_stiffness_N_m > 0 ? 0.1 * error_N / (f.top_stiffness_N_m * dt)
+                                           : (error_N > 0 ? max_plate_speed : -max_plate_speed);
+    speed = std::clamp(speed, -max_plate_speed, max_plate_speed);
+    x.walls[kTopPlate].velocity_m_s = Vec3(0, 0, -speed);
+    carry_top_ring(x, dt);
+  });
+  for (std::uint64_t done = 0; done < c.max_consolidation_steps;) {
+    const std::uint64_t chunk = std::min(c.check_every_steps, c.max_consolidation_steps - done);
+    sim.run(chunk);
+    done += chunk;
+    t.consolidation.steps = done;
+    area_m2 = region_area();
+    const double sigma_top = grain_plate_forces(sim.model(), st, membrane_species).top_N / area_m2;
+    t.consolidation.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), st, mean_contact_force_N(st));
+    t.consolidation.stress_Pa = Vec3(sigma3, sigma3, sigma_top).asDiagonal();
+    if (done >= ramp_steps && std::abs(sigma_top / sigma3 - 1) <= c.stress_tolerance &&
+        t.consolidation.unbalanced_force_ratio <= c.unbalanced_force_tolerance) {
+      t.consolidation.converged = true;
+      break;
+    }
+  }
+  t.consolidation.kinetic_energy_J = kinetic_energy(st).total_kinetic_J();
+  t.consolidation.wall_s = seconds_since(consolidation_start);
+
+  // 3. Shearing at a constant platen speed.
+  const auto shear_start = clock::now();
+  const double height0 = st.walls[kTopPlate].point_m.z() - st.walls[kBottomPlate].point_m.z();
+  t.specimen_height_m = height0;
+  const double strain_rate = shear.axial_strain_rate_1_s > 0
+                                 ? shear.axial_strain_rate_1_s
+                                 : strain_rate_for_inertial_number(shear.inertial_number, scale, sigma3);
+  t.run.axial_strain_rate_1_s = strain_rate;
+  const double platen_speed = strain_rate * height0;
+  st.walls[kTopPlate].velocity_m_s = Vec3(0, 0, -platen_speed);
+  st.face_pressure_Pa = sigma3;
+  sim.set_step_hook([&](Simulation& sm) { carry_top_ring(sm.mutable_state(), dt); });
+  const double volume0 = region_volume();
+  // The ratio of the slack sleeve, after consolidation (its bonds carry
+  // tension only and the specimen has just shrunk: sigma_3 is the pressure),
+  // differs from 1 by the count's edges at the lips, a few per cent; it
+  // calibrates the measurement.
+  const double slack_ratio = lateral_over_cell_pressure(sim.model(), st, grains, lip_height);
+  t.slack_lateral_ratio = slack_ratio;
+  auto measure = [&]() {
+    TriaxialPoint pt;
+    const double volume = region_volume();
+    const double height = st.walls[kTopPlate].point_m.z() - st.walls[kBottomPlate].point_m.z();
+    const PlateForces f = grain_plate_forces(sim.model(), st, membrane_species);
+    pt.axial_strain = 1 - height / height0;
+    pt.volumetric_strain = 1 - volume / volume0;
+    pt.sigma_axial_Pa = f.top_N / (volume / height);
+    pt.sigma_lateral_Pa = sigma3 * lateral_over_cell_pressure(sim.model(), st, grains, lip_height) / slack_ratio;
+    pt.q_Pa = pt.sigma_axial_Pa - pt.sigma_lateral_Pa;
+    pt.p_Pa = (pt.sigma_axial_Pa + 2 * pt.sigma_lateral_Pa) / 3;
+    pt.void_ratio = (volume - membrane_inside_m3()) / solid - 1;
+    std::tie(pt.coordination, pt.mechanical_coordination) = grain_coordination(st, membrane_species, grains);
+    const double elastic = elastic_energy_J(sim.model(), st);
+    pt.kinetic_energy_ratio = elastic > 0 ? kinetic_energy(st).total_kinetic_J() / elastic : 0.0;
+    pt.inertial_number = pt.p_Pa > 0 ? strain_rate * scale.mean_diameter_m * std::sqrt(scale.mean_density_kg_m3 / pt.p_Pa) : 0;
+    pt.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), st, mean_contact_force_N(st));
+    if (pt.axial_strain > 0.01 && f.top_N > 0)
+      t.max_plate_force_mismatch = std::max(t.max_plate_force_mismatch, std::abs(f.bottom_N / f.top_N - 1));
+    return pt;
+  };
+  t.run.curve.push_back(measure());
+  t.void_ratio0 = t.run.curve.front().void_ratio;
+  t.relative_density0 = relative_density(t.void_ratio0, bounds);
+  t.profile_consolidated = membrane_profile(st, layout);
+  t.consolidated_state = st;
+  const double step_strain = platen_speed * dt / height0;
+  const auto total = std::uint64_t(std::ceil(shear.max_axial_strain / step_strain));
+  const auto every = std::max<std::uint64_t>(1, std::uint64_t(std::llround(shear.record_every_strain / step_strain)));
+  for (std::uint64_t done = 0; done < total;) {
+    const std::uint64_t chunk = std::min(every, total - done);
+    sim.run(chunk);
+    done += chunk;
+    t.run.curve.push_back(measure());
+  }
+  t.run.steps = total;
+  t.run.wall_s = seconds_since(shear_start);
+  t.profile_final = membrane_profile(st, layout);
+  t.final_state = st;
+  return t;
+}
+
+}  // namespace soilunit::lab
