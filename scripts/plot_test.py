@@ -5,7 +5,9 @@
 
 Triaxial: writes OUT_DIR/q_axial.png (q against axial strain),
 OUT_DIR/volumetric.png (volumetric strain against axial strain) and
-OUT_DIR/mohr.png (Mohr circles at peak with the K_f-line envelope).
+OUT_DIR/mohr.png (Mohr circles at peak with the K_f-line envelope); a membrane
+test also OUT_DIR/barrel.png (each membrane ring's radius against its height,
+after consolidation and at the end).
 Direct shear: writes OUT_DIR/tau_displacement.png (shear stress and plate rise
 against horizontal displacement) and OUT_DIR/envelope.png (peak shear stress
 against normal stress with the Mohr-Coulomb line).
@@ -88,12 +90,14 @@ def main(out_dir):
     fig_m, ax_m = plt.subplots()
     s_max = 0
     for t in tests:
-        s3 = t["confining_Pa"] / 1e3
-        s1 = s3 + t["q_peak_Pa"] / 1e3
+        # Measured principal stresses at peak (a membrane test's sigma_3 is
+        # the cell pressure plus the membrane's share); older files lack them.
+        s3 = t.get("sigma3_peak_Pa", t["confining_Pa"]) / 1e3
+        s1 = t.get("sigma1_peak_Pa", t["confining_Pa"] + t["q_peak_Pa"]) / 1e3
         centre, radius = (s1 + s3) / 2, (s1 - s3) / 2
         xs = [centre + radius * math.cos(a * math.pi / 100) for a in range(101)]
         ys = [radius * math.sin(a * math.pi / 100) for a in range(101)]
-        ax_m.plot(xs, ys, label=f"{s3:g} kPa")
+        ax_m.plot(xs, ys, label=f'{t["confining_Pa"] / 1e3:g} kPa')
         s_max = max(s_max, s1)
     phi = math.radians(summary["phi_peak_deg"])
     c = summary.get("cohesion_Pa", 0.0) / 1e3
@@ -104,7 +108,23 @@ def main(out_dir):
     ax_m.grid(True, alpha=0.3)
     ax_m.legend()
     fig_m.savefig(out / "mohr.png", dpi=120)
-    print(f"wrote {out}/q_axial.png, volumetric.png, mohr.png")
+    written = "q_axial.png, volumetric.png, mohr.png"
+    barrels = [t for t in tests if "membrane" in t]
+    if barrels:
+        fig_b, ax_b = plt.subplots(figsize=(4, 6))
+        for t in barrels:
+            b = read_curve(out / t["membrane"]["barrel_file"])
+            kpa = f'{t["confining_Pa"] / 1e3:g} kPa'
+            ax_b.plot([1e3 * r for r in b["radius_consolidated_m"]], [1e3 * z for z in b["z_consolidated_m"]], ":",
+                      label=f"{kpa}, consolidated")
+            ax_b.plot([1e3 * r for r in b["radius_final_m"]], [1e3 * z for z in b["z_final_m"]], label=f"{kpa}, end")
+        ax_b.set(xlabel="ring radius [mm]", ylabel="height [mm]", title="Membrane: the barrel")
+        ax_b.grid(True, alpha=0.3)
+        ax_b.legend(fontsize="small")
+        fig_b.tight_layout()
+        fig_b.savefig(out / "barrel.png", dpi=120)
+        written += ", barrel.png"
+    print(f"wrote {out}/{written}")
 
 
 if __name__ == "__main__":

@@ -3,14 +3,16 @@
 //
 // A bond is a linear spring–dashpot along the line between two particles'
 // centres, with its own rest length, in tension and compression or (a
-// wrinkling sheet) in tension only. A net of
-// bonds on the edges of a triangulation is rigid in its plane and has no
-// bending stiffness: a membrane. A pressure face is a triangle of three
-// particles loaded by a uniform pressure on its flat area; a closed set of
-// faces is a pressure boundary whose enclosed volume can be measured.
+// wrinkling sheet) in tension only. A net of bonds on the edges of a
+// triangulation is rigid in its plane and has no bending stiffness: a
+// membrane. A pressure face is a triangle of three particles loaded by a
+// uniform pressure on its flat area; a closed set of faces is a pressure
+// boundary whose enclosed volume can be measured.
 //
 // Both refer to particles by stable id (the arrays are re-sorted in space):
-// the force stage maps ids to positions once per neighbor rebuild.
+// the force stage maps ids to positions once per neighbor rebuild. They read
+// positions and velocities as stored, so a scene with bonds or faces must
+// not be periodic (no images) or deforming (no affine flow): checked.
 #pragma once
 
 #include <cstdint>

@@ -100,6 +100,9 @@ void validate(const SimModel& m, const SimState& s) {
 /// rest length and stiffness; returns the bond Cundall step (infinite without bonds).
 double bond_critical_step_s(const SimModel& m, SimState& s) {
   if (m.bonds.empty() && m.pressure_faces.empty()) return std::numeric_limits<double>::infinity();
+  if (s.domain.any_periodic() || s.domain.deforming())
+    throw InputError(m.source, m.bonds.empty() ? "/pressure_faces" : "/bonds",
+                     "bonds and pressure faces need a non-periodic, non-deforming domain");
   refresh_id_map(s);
   const std::vector<Index>& at = s.ids.index_of_id;
   auto known = [&](ParticleId id) { return id < at.size() && at[id] != IdMap::kUnmapped; };

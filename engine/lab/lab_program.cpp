@@ -12,7 +12,6 @@
 namespace soilunit::lab {
 namespace {
 
-
 nlohmann::json coefficients_json(const std::vector<PairCoefficients>& pairs) {
   nlohmann::json out = nlohmann::json::array();
   for (const PairCoefficients& c : pairs)

@@ -96,6 +96,10 @@ TEST(Bond, BadBondsAreRejectedNamingTheBond) {
   }
   m.bonds = {Bond{0, 1, 0.0, 100.0, 0.0, false}};
   EXPECT_THROW({ Simulation sim(m, s); }, InputError);
+  m.bonds = {Bond{0, 1, 0.003, 100.0, 0.0, false}};
+  EXPECT_NO_THROW({ Simulation sim(m, s); });
+  s.domain.periodic = {true, true, true};  // no periodic images for bonds
+  EXPECT_THROW({ Simulation sim(m, s); }, InputError);
 }
 
 struct Sleeve {
