@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -39,12 +40,12 @@ void write_curve(const std::filesystem::path& path, const lab::DirectShearTest& 
   AtomicFile file(path);
   std::ostream& out = file.stream();
   out << "displacement_m,shear_stress_Pa,shear_stress_lower_Pa,normal_stress_Pa,vertical_displacement_m,void_ratio,"
-         "coordination,kinetic_energy_ratio,unbalanced_force_ratio\n";
+         "coordination,kinetic_energy_ratio,unbalanced_force_ratio,capillary_suction_Pa\n";
   out.precision(17);
   for (const lab::ShearPoint& p : t.curve)
     out << p.displacement_m << ',' << p.shear_stress_Pa << ',' << p.shear_stress_lower_Pa << ',' << p.normal_stress_Pa
         << ',' << p.vertical_displacement_m << ',' << p.void_ratio << ',' << p.coordination << ','
-        << p.kinetic_energy_ratio << ',' << p.unbalanced_force_ratio << '\n';
+        << p.kinetic_energy_ratio << ',' << p.unbalanced_force_ratio << ',' << p.capillary_suction_Pa << '\n';
   file.commit();
 }
 
@@ -65,6 +66,7 @@ void run_shear(const ShearArgs& args) {
   const json pack = specimen_for_test(args.config, args.specimen, config, out, specimen);
 
   std::vector<double> sigma, tau_p95, tau_max, tau_final;
+  double suction_sum_Pa = 0;
   json tests = json::array();
   for (double sigma_n : config.normal_stress_Pa) {
     const lab::DirectShearTest t = lab::run_direct_shear(config, specimen, sigma_n);
@@ -72,6 +74,7 @@ void run_shear(const ShearArgs& args) {
     write_curve(out.file("curve_" + label + ".csv"), t);
     sigma.push_back(sigma_n), tau_p95.push_back(t.tau_p95_Pa), tau_max.push_back(t.tau_max_Pa);
     tau_final.push_back(t.tau_final_Pa);
+    suction_sum_Pa += t.capillary_suction_Pa;
     tests.push_back({{"normal_stress_Pa", sigma_n},
                      {"curve_file", "curve_" + label + ".csv"},
                      {"tau_peak_Pa", t.tau_p95_Pa},
@@ -88,6 +91,7 @@ void run_shear(const ShearArgs& args) {
                      {"loading", {{"converged", t.loading_converged}, {"steps", t.loading_steps},
                                   {"wall_s", t.loading_wall_s}}},
                      {"escaped_spheres", t.escaped_spheres},
+                     {"capillary_suction_Pa", t.capillary_suction_Pa},
                      {"shear_steps", t.shear_steps},
                      {"shear_wall_s", t.shear_wall_s}});
     std::cout << "  " << label << ": e0 " << brief(t.void_ratio0) << ", tau_peak (p95) " << brief(t.tau_p95_Pa / 1e3)
@@ -100,6 +104,10 @@ void run_shear(const ShearArgs& args) {
   const lab::MohrCoulombFit peak = lab::fit_mohr_coulomb(sigma, tau_p95);
   const lab::MohrCoulombFit peak_max = lab::fit_mohr_coulomb(sigma, tau_max);
   const lab::MohrCoulombFit ultimate = lab::fit_mohr_coulomb(sigma, tau_final);
+  // The bridges' apparent cohesion by Bishop's effective stress (measure.hpp):
+  // their mean suction over the tests times tan(phi) of the envelope.
+  const double suction_Pa = suction_sum_Pa / double(config.normal_stress_Pa.size());
+  const double capillary_cohesion_Pa = suction_Pa * std::tan(peak.phi_deg * kPi / 180);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   auto fit_json = [](const lab::MohrCoulombFit& f) {
     return json{{"phi_deg", f.phi_deg}, {"cohesion_Pa", f.cohesion_Pa}, {"r_squared", f.r_squared}};
@@ -113,6 +121,8 @@ void run_shear(const ShearArgs& args) {
                         {"cohesion_Pa", peak.cohesion_Pa},
                         {"peak_definition", "95th percentile of the recorded shear stress (report Sec. 3.2.4); "
                                             "envelope: least squares tau = c + sigma tan(phi)"},
+                        {"capillary_suction_Pa", suction_Pa},
+                        {"capillary_cohesion_Pa", capillary_cohesion_Pa},
                         {"envelope_peak", fit_json(peak)},
                         {"envelope_max", fit_json(peak_max)},
                         {"envelope_final", fit_json(ultimate)},
@@ -128,7 +138,11 @@ void run_shear(const ShearArgs& args) {
   out.commit();
   std::cout << "  Mohr-Coulomb (peak, p95): phi " << brief(peak.phi_deg, "%.1f") << " deg, c "
             << brief(peak.cohesion_Pa / 1e3, "%.2f") << " kPa (R^2 " << brief(peak.r_squared, "%.3f")
-            << "); final: phi " << brief(ultimate.phi_deg, "%.1f") << " deg\n"
+            << "); final: phi " << brief(ultimate.phi_deg, "%.1f") << " deg"
+            << (suction_Pa > 0 ? "; capillary suction " + brief(suction_Pa) + " Pa, cohesion (Bishop) " +
+                                     brief(capillary_cohesion_Pa) + " Pa"
+                               : std::string())
+            << "\n"
             << "  " << brief(wall_s, "%.1f") << " s; wrote " << args.out_dir << ": summary.json, curve_*.csv"
             << (args.specimen.empty() ? ", specimen.json" : "") << '\n';
 }

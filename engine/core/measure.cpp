@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <algorithm>
 #include <array>
 
 #include "contact/kernels.hpp"
@@ -183,6 +184,29 @@ double unbalanced_force_ratio(const SimModel& m, const SimState& s, double mean_
   }
   if (mobile == 0 || !(mean_contact_force_N > 0)) return 0.0;
   return total / double(mobile) / mean_contact_force_N;
+}
+
+double capillary_suction_Pa(const SimModel& m, const SimState& s, double volume_m3) {
+  if (!m.features.capillary || s.pairs.bridge.empty() || !(volume_m3 > 0)) return 0.0;
+  const ParticleArrays& p = s.particles;
+  const PairContacts& pc = s.pairs;
+  std::array<Vec3, 27> shift;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c) shift[(a + 1) * 9 + (b + 1) * 3 + (c + 1)] = s.domain.cell_m * Vec3(a, b, c);
+  double sum = 0;
+  for (std::size_t k = 0; k < pc.size(); ++k) {
+    if (pc.touching[k] == 0 || !pc.bridge[k]) continue;
+    const Index i = pc.i[k], j = pc.j[k];
+    const PairConstants& c = m.pair_table[p.species[i] * m.species.size() + p.species[j]];
+    if (c.capillary_volume_factor <= 0) continue;
+    const double ri = p.radius_m[i], rj = p.radius_m[j];
+    const double l = (p.position(j) - p.position(i) + shift[pc.image[k]]).norm();
+    const double volume = c.capillary_volume_factor * (ri * ri * ri + rj * rj * rj);
+    const double r_harm = 2 * ri * rj / (ri + rj);
+    sum += contact::capillary_attraction(c.capillary_force_N_m, volume, r_harm, std::max(0.0, l - ri - rj)) * l;
+  }
+  return sum / (3 * volume_m3);
 }
 
 }  // namespace soilunit

@@ -58,4 +58,12 @@ StressReport average_stress(const SimState& state, double volume_m3);
 /// contact carries force). Gravity counts in the net force.
 double unbalanced_force_ratio(const SimModel& model, const SimState& state, double mean_contact_force_N);
 
+/// Mean tensile stress of the live capillary bridges in a volume, the
+/// suction they add to the grains' effective stress: (1/3V) sum F_cap |l|
+/// over bridged pairs (Love–Weber, Eqn 2.4.7.10's force at each pair's
+/// separation; at contact its maximum 2 pi GAMMA cos(theta) R_harm) [Pa],
+/// tension positive; 0 without capillarity. By Bishop's effective stress,
+/// tau = (sigma_n + suction) tan(phi): an apparent cohesion suction tan(phi).
+double capillary_suction_Pa(const SimModel& model, const SimState& state, double volume_m3);
+
 }  // namespace soilunit

@@ -164,6 +164,7 @@ DirectShearTest run_direct_shear(const SimModel& base, SimState state, const Cyl
     pt.coordination = coordination_number(s);
     pt.kinetic_energy_ratio = grain_froude_squared(sim.model(), s);
     pt.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), s, mean_contact_force_N(s));
+    pt.capillary_suction_Pa = capillary_suction_Pa(sim.model(), s, area * s.walls[kPlate].point_m.z());
     return pt;
   };
   t.curve.push_back(measure(0));
@@ -192,6 +193,8 @@ DirectShearTest run_direct_shear(const SimModel& base, SimState state, const Cyl
 
   std::vector<double> tau;
   for (std::size_t k = 1; k < t.curve.size(); ++k) tau.push_back(t.curve[k].shear_stress_Pa);
+  for (std::size_t k = 1; k < t.curve.size(); ++k) t.capillary_suction_Pa += t.curve[k].capillary_suction_Pa;
+  if (t.curve.size() > 1) t.capillary_suction_Pa /= double(t.curve.size() - 1);
   for (std::size_t k = 1; k < t.curve.size(); ++k)
     if (t.curve[k].shear_stress_Pa > t.tau_max_Pa)
       t.tau_max_Pa = t.curve[k].shear_stress_Pa, t.displacement_at_max_m = t.curve[k].displacement_m;

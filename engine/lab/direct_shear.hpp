@@ -57,6 +57,7 @@ struct ShearPoint {
   double coordination = 0;
   double kinetic_energy_ratio = 0;     ///< grain Froude number squared, deposition.hpp
   double unbalanced_force_ratio = 0;
+  double capillary_suction_Pa = 0;     ///< of the live bridges in the box (measure.hpp); 0 when dry
 };
 
 struct DirectShearTest {
@@ -78,6 +79,7 @@ struct DirectShearTest {
   double tau_p95_Pa = 0;            ///< 95th percentile of the recorded shear stress (the report's peak, Sec. 3.2.4)
   double displacement_at_max_m = 0;
   double tau_final_Pa = 0;          ///< mean over the last 10% of the travel
+  double capillary_suction_Pa = 0;  ///< mean over the shearing (measure.hpp); 0 when dry
   /// Spheres whose centre ended outside the box (outside both rings'
   /// footprints, below the floor or above the plate): 0 unless the
   /// extender flanges or the gap let one through.

@@ -211,6 +211,59 @@ TEST(DirectShear, HalvesBalanceAndTheBoxHoldsEverySphere) {
   EXPECT_EQ(t.escaped_spheres, 0u);
 }
 
+// Love–Weber closed form for one bridge at contact: suction = F_max l / (3 V),
+// F_max = 2 pi GAMMA cos(theta) R_harm (Eqn 2.4.7.10); exact to rounding.
+TEST(CapillarySuction, OneBridgeAtContactGivesTheLoveWeberClosedForm) {
+  SimModel m;
+  m.source = "capillary";
+  m.species = {Species{"steel", 7833.4, 2e11, 0.28}};
+  PairCoefficients c;
+  c.norm_k = 0.01;
+  c.capillary_gamma_N_m = 0.072, c.capillary_vol = 0.5, c.capillary_angle_deg = 20;
+  m.pair_coefficients = {c};
+  SimState s;
+  s.domain.origin_m = Vec3::Constant(-0.01);
+  s.domain.cell_m = Mat3::Identity() * 0.02;
+  const double r = 0.001, l = 2 * r - 1e-6;  // touching
+  s.particles.add(0, 0, Vec3(0, 0, 0), r, 7833.4, m.species[0].bulk_modulus_Pa(), false);
+  s.particles.add(1, 0, Vec3(l, 0, 0), r, 7833.4, m.species[0].bulk_modulus_Pa(), false);
+  const Simulation sim(m, s);  // the first force stage forms the bridge
+  const double volume = 1e-6;
+  const double f_max = 2 * kPi * 0.072 * std::cos(20 * kPi / 180) * r;  // R_harm = r
+  EXPECT_NEAR(capillary_suction_Pa(sim.model(), sim.state(), volume) / (f_max * l / (3 * volume)), 1.0, 1e-12);
+  // Dry: no bridge, no suction.
+  m.pair_coefficients[0].capillary_gamma_N_m = 0;
+  const Simulation dry(m, s);
+  EXPECT_EQ(capillary_suction_Pa(dry.model(), dry.state(), volume), 0.0);
+}
+
+// With Table 3.2.6.1's bridges (GAMMA 0.072 N/m, VOL 0.5, theta 20 deg) on
+// the test stage the box carries a suction, and by Bishop an apparent
+// cohesion > 0; the dry box none. Order of magnitude: bridges on the Z
+// contacts per sphere at solid fraction phi give Z phi F_max / (pi d^2);
+// a factor 3 either way allows for bridge-only pairs (more), stretched
+// bridges (weaker) and the box's looser wall layer.
+TEST(DirectShear, CapillaryBridgesAddSuctionAndTheDryBoxHasNone) {
+  const lab::LabConfig dry = lab::parse_lab_config(kSmallBox, "small_box.json");
+  std::string wet_text = kSmallBox;
+  const std::string test_pairs = R"("pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3}}
+})";
+  wet_text.replace(wet_text.rfind(test_pairs), test_pairs.size(),
+                   R"("pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3,
+                       "GAMMA_N_m": 0.072, "VOL": 0.5, "ANG_deg": 20}}
+})");
+  const lab::LabConfig wet = lab::parse_lab_config(wet_text, "small_box_wet.json");
+  const lab::DirectShearTest w = lab::run_direct_shear(wet, small_box_specimen().specimen, 40e3);
+  const lab::DirectShearTest d = lab::run_direct_shear(dry, small_box_specimen().specimen, 40e3);
+  EXPECT_EQ(d.capillary_suction_Pa, 0.0);
+  ASSERT_GT(w.capillary_suction_Pa, 0.0);
+  const double r = 0.0025, f_max = 2 * kPi * 0.072 * std::cos(20 * kPi / 180) * r;
+  const lab::ShearPoint& end = w.curve.back();
+  const double estimate = end.coordination * (1 / (1 + end.void_ratio)) * f_max / (kPi * 4 * r * r);
+  EXPECT_GT(w.capillary_suction_Pa, estimate / 3);
+  EXPECT_LT(w.capillary_suction_Pa, estimate * 3);
+}
+
 TEST(DirectShear, RefusesASpecimenFromAnotherContainer) {
   lab::LabConfig config = lab::parse_lab_config(kSmallBox, "small_box.json");
   config.container.radius_m = 0.02;
