@@ -4,6 +4,7 @@
 // (label "validation"). Prints the friction angle next to the physical range.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -67,6 +68,47 @@ TEST(DirectShearValidation, SteelSpheresAgainstOSullivan2004b) {
   // within the peaks' scatter, 10% of the lowest peak.
   EXPECT_GT(e.fit.r_squared, 0.95);
   EXPECT_LT(std::abs(e.fit.cohesion_Pa), 0.1 * e.tau_Pa[0]);
+}
+
+// The capillary case of Table 3.2.6.1 on the same specimen, at the lowest
+// normal stress: the bridges put the grains under a suction, and by Bishop's
+// effective stress an intercept suction * tan(phi) > 0 appears. (The
+// envelope's own intercept cannot show it: a fraction of a kPa against peaks
+// that scatter by 0.2-2.5 kPa from seed to seed.) The bridge law's size: on
+// Z contacts per sphere at solid fraction phi_s, Z phi_s F_max / (pi d^2);
+// within a factor 3 either way (bridge-only pairs add, stretched bridges
+// pull less, the box's wall layer is looser). The report's 3.23 kPa is
+// printed beside it (BENCHMARKS.md: 58x what these bridges can give). The
+// contact stiffness stays the benchmark's NormK 0.01 (the table's 1.0 would
+// make the step 10x shorter; the bridges do not depend on it).
+TEST(DirectShearValidation, CapillaryCaseAddsAnInterceptOfSuction) {
+  test::use_one_thread();
+  const nlohmann::json wet = reference()["capillary_case"];
+  lab::LabConfig config = benchmark_config();
+  for (PairCoefficients& c : config.test.pair_coefficients) {
+    c.mu_sliding = wet["fric"], c.mu_rolling = wet["fricr"], c.shear_k = wet["sheark"];
+    c.ndamp = wet["ndamp"], c.tdamp = wet["tdamp"];
+    c.capillary_gamma_N_m = wet["surface_tension_N_m"], c.capillary_vol = wet["initial_volume_fraction"];
+    c.capillary_angle_deg = wet["contact_angle_deg"];
+  }
+  const lab::PackResult& packed = benchmark_specimen();
+  ASSERT_TRUE(packed.deposition.converged);
+  const double sigma = config.normal_stress_Pa.front();
+  const lab::DirectShearTest t = lab::run_direct_shear(config, packed.specimen, sigma);
+  ASSERT_TRUE(t.loading_converged);
+  const double phi = std::atan2(t.tau_p95_Pa, sigma);  // one test: the secant
+  const double cohesion = t.capillary_suction_Pa * std::tan(phi);
+  const double r = reference()["radius_m"], theta = wet["contact_angle_deg"].get<double>() * kPi / 180;
+  const double f_max = 2 * kPi * wet["surface_tension_N_m"].get<double>() * std::cos(theta) * r;
+  const lab::ShearPoint& end = t.curve.back();
+  const double estimate = end.coordination * (1 / (1 + end.void_ratio)) * f_max / (kPi * 4 * r * r);
+  std::printf("capillary case at %.1f kPa: tau_p95 %.2f kPa, suction %.1f Pa (estimate %.1f), cohesion (Bishop) "
+              "%.1f Pa; the report's intercept %.2f kPa\n",
+              sigma / 1e3, t.tau_p95_Pa / 1e3, t.capillary_suction_Pa, estimate, cohesion,
+              wet["report_intercept_kPa"].get<double>());
+  EXPECT_GT(cohesion, 0.0);
+  EXPECT_GT(t.capillary_suction_Pa, estimate / 3);
+  EXPECT_LT(t.capillary_suction_Pa, estimate * 3);
 }
 
 }  // namespace
