@@ -24,6 +24,10 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # No FMA contraction: the serial and the threaded force paths must round
 # identically, so results are bit-identical whatever OMP_NUM_THREADS is.
 add_compile_options(-ffp-contract=off)
+# No errno from the math library (nothing reads it): std::sqrt becomes one
+# instruction instead of an instruction, a test and a call for negative input.
+# Results are unchanged bit for bit.
+add_compile_options(-fno-math-errno)
 if(SOILUNIT_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -2,9 +2,13 @@
 // timed the way the peers were (settle, then time the settled bed).
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <limits>
+#include <string>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -25,7 +29,23 @@ struct BedBenchArgs {
   double mu_rolling = 0.0;
   std::uint64_t seed = 12345;
   bool clamp = false;
+  std::vector<std::string> compile_in;  ///< kernel features compiled in unused
 };
+
+/// High-water mark of the resident set (VmHWM of /proc/self/status) [bytes]; 0 if unknown.
+double peak_resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kib = 0;
+      status >> kib;
+      return kib * 1024.0;
+    }
+    status.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
 
 void run_bed_bench(const BedBenchArgs& args) {
   if (args.threads > 0) omp_set_num_threads(args.threads);
@@ -35,13 +55,30 @@ void run_bed_bench(const BedBenchArgs& args) {
   options.seed = args.seed;
   options.clamp_normal_force = args.clamp;
   BedScene scene = make_bed_scene(options);
+  for (const std::string& feature : args.compile_in) {
+    if (feature == "rolling") scene.model.kernel_compiled_in.rolling = true;
+    else if (feature == "capillary") scene.model.kernel_compiled_in.capillary = true;
+    else if (feature == "affine") scene.model.kernel_affine_compiled_in = true;
+  }
   using clock = std::chrono::steady_clock;
   Simulation sim(std::move(scene.model), std::move(scene.state));
   const auto t0 = clock::now();
   sim.run(args.settle_steps);
   const auto t1 = clock::now();
   const std::uint64_t rebuilds_before = sim.state().rebuilds;
-  sim.run(args.steps);
+  // Timed in ten blocks as well: the best block is the figure least spoiled by
+  // a neighbour on this shared machine (A/B comparisons of one code); the
+  // whole phase is what compares with the peers' loop time.
+  const std::uint64_t block = std::max<std::uint64_t>(1, args.steps / 10);
+  double best_block_s = 0;
+  for (std::uint64_t done = 0; done < args.steps;) {
+    const std::uint64_t now = std::min(block, args.steps - done);
+    const auto b0 = clock::now();
+    sim.run(now);
+    const double s = std::chrono::duration<double>(clock::now() - b0).count() / double(now);
+    best_block_s = done == 0 ? s : std::min(best_block_s, s);
+    done += now;
+  }
   const auto t2 = clock::now();
   const double settle_s = std::chrono::duration<double>(t1 - t0).count();
   const double seconds = std::chrono::duration<double>(t2 - t1).count();
@@ -53,6 +90,7 @@ void run_bed_bench(const BedBenchArgs& args) {
       {"threads", omp_get_max_threads()},
       {"mu_rolling", args.mu_rolling},
       {"clamp_normal_force", args.clamp},
+      {"kernel_compiled_in", args.compile_in},
       {"dt_s", sim.dt_s()},
       {"settle_steps", args.settle_steps},
       {"settle_seconds", settle_s},
@@ -60,6 +98,9 @@ void run_bed_bench(const BedBenchArgs& args) {
       {"steps", args.steps},
       {"seconds", seconds},
       {"particle_steps_per_s", seconds > 0 ? n * double(args.steps) / seconds : 0.0},
+      {"best_block_particle_steps_per_s", best_block_s > 0 ? n / best_block_s : 0.0},
+      {"candidate_pairs_per_particle", double(sim.state().pairs.size()) / n},
+      {"peak_rss_bytes", peak_resident_bytes()},
       {"rebuilds_timed", sim.state().rebuilds - rebuilds_before},
       {"surface_height_m", bed.surface_height_m},
       {"porosity", bed.porosity_bulk},
@@ -142,6 +183,10 @@ void register_bench_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 10.0));
   bed->add_option("--seed", args->seed, "seed of the lattice jitter and initial velocities");
   bed->add_flag("--clamp", args->clamp, "clamp the normal force at zero (the peers do not; off by default)");
+  bed->add_option("--compile-in", args->compile_in,
+                  "kernel features to compile in although unused (rolling, capillary, affine): what specialisation saves")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"rolling", "capillary", "affine"}));
   bed->callback([args]() { run_bed_bench(*args); });
 
   auto impact = std::make_shared<ImpactBenchArgs>();

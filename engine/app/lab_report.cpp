@@ -50,6 +50,7 @@ json pack_json(const lab::LabConfig& config, const lab::PackResult& r) {
               {"mechanical_coordination", r.mechanical_coordination},
               {"time_step_s", r.time_step_s},
               {"time_step_limited_by_damping", r.time_step_limited_by_damping},
+              {"time_step_limited_by_tangential_spring", r.time_step_limited_by_tangential_spring},
               {"local_damping", config.packing.local_damping},
               {"wall_s", r.wall_s},
               {"threads", omp_get_max_threads()}};
@@ -98,6 +99,9 @@ void print_pack(const lab::PackResult& r, const lab::LabConfig& config) {
   if (r.time_step_limited_by_damping)
     std::cout << "  dt " << brief(r.time_step_s) << " s: lowered below time_step_factor * dt_c by the tangential "
                  "dashpot's stability limit (strong TDAMP)\n";
+  if (r.time_step_limited_by_tangential_spring)
+    std::cout << "  dt " << brief(r.time_step_s) << " s: lowered below time_step_factor * dt_c by the tangential "
+                 "spring's stability limit (large ShearK)\n";
   if (config.packing.local_damping > 0)
     std::cout << "  packing used local (non-viscous) damping " << config.packing.local_damping << '\n';
 }

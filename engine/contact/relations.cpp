@@ -56,6 +56,11 @@ double tangential_dashpot_stable_step_s(double tdamp, double shear_k, double k_n
   return kTangentialDashpotStability / (c_t * w);
 }
 
+double tangential_spring_stable_step_s(double shear_k, double k_n, double m_i, double m_j) {
+  const double w = 3.5 * (1.0 / m_i + 1.0 / m_j);
+  return kTangentialSpringStability / std::sqrt(shear_k * k_n * w);
+}
+
 double tdamp_over_ndamp(double poisson_ratio) {
   const double kappa = 2.0 * (1.0 - poisson_ratio) / (2.0 - poisson_ratio);
   return 1.0 / std::sqrt(3.5 * kappa);

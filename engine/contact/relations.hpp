@@ -31,6 +31,17 @@ double cundall_critical_step_s(double density_kg_m3, double radius_m, double bul
 /// c_T w dt = 0.83 never settles (unbalanced-force ratio stuck at 0.7),
 /// 0.42 settles; 0.4 is the limit taken. Infinite for TDAMP = 0.
 inline constexpr double kTangentialDashpotStability = 0.4;
+/// Largest step at which the tangential spring of a contact stays stable with
+/// a margin: omega_T dt <= kTangentialSpringStability, omega_T = sqrt(k_T w),
+/// k_T = ShearK k_N, w as above. The Cundall step (Eqn 2.4.1.4, LS-DYNA's
+/// convention) knows only the normal spring; the contact point's mode is
+/// sqrt(3.5 ShearK) times faster than the normal one. The bound per contact is
+/// 2 (velocity Verlet); shared rotation lowers it, so half of it is taken. At
+/// the default f = 0.2 this binds only above ShearK ~ 18 (omega_T dt = 0.22 at
+/// ShearK 0.9): without it ShearK 400 ran at omega_T dt = 4.7, the tangential
+/// springs rang between their Coulomb caps, and a packing never settled.
+inline constexpr double kTangentialSpringStability = 1.0;
+double tangential_spring_stable_step_s(double shear_k, double k_n_N_m, double mass_i_kg, double mass_j_kg);
 double tangential_dashpot_stable_step_s(double tdamp, double shear_k, double k_n_N_m, double mass_i_kg,
                                         double mass_j_kg);
 

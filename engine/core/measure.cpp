@@ -136,7 +136,7 @@ StressReport average_stress(const SimState& s, double volume_m3) {
       if (pc.touching[k] == 0) continue;
       const Index j = pc.j[k];
       const Vec3 l = p.position(j) - p.position(Index(i)) + shift[pc.image[k]];
-      const Vec3 f(pc.force_x[k], pc.force_y[k], pc.force_z[k]);
+      const Vec3 f = pc.load[k].force();
       o[0] += f.x() * l.x(), o[1] += f.y() * l.y(), o[2] += f.z() * l.z();
       o[3] += 0.5 * (f.x() * l.y() + f.y() * l.x());
       o[4] += 0.5 * (f.x() * l.z() + f.z() * l.x());

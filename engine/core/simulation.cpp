@@ -139,6 +139,8 @@ Features detect_features(const SimModel& m) {
     f.capillary = f.capillary || (c.capillary_gamma_N_m > 0 && c.capillary_vol > 0);
   }
   f.hertz = m.law.normal_law == NormalLaw::kHertzMindlin;
+  f.rolling = f.rolling || m.kernel_compiled_in.rolling;
+  f.capillary = f.capillary || m.kernel_compiled_in.capillary;
   return f;
 }
 
@@ -173,6 +175,7 @@ Simulation::Simulation(SimModel model, SimState state) : model_(std::move(model)
   // Cundall step knows only the springs): at TDAMP 1 and f = 0.2 a packing
   // never settles.
   double dt_damp = std::numeric_limits<double>::infinity();
+  double dt_spring = std::numeric_limits<double>::infinity();
   if (!model_.features.hertz) {
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = 0; b < n; ++b) {
@@ -186,9 +189,12 @@ Simulation::Simulation(SimModel model, SimState state) : model_(std::move(model)
         auto mass = [](const Species& s, double r) { return s.density_kg_m3 * 4.0 / 3.0 * kPi * r * r * r; };
         dt_damp = std::min(dt_damp, contact::tangential_dashpot_stable_step_s(
                                         0.5 * c.two_tdamp, c.shear_k, k_n, mass(sa, smallest[a]), mass(sb, smallest[b])));
+        dt_spring = std::min(dt_spring, contact::tangential_spring_stable_step_s(c.shear_k, k_n, mass(sa, smallest[a]),
+                                                                                 mass(sb, smallest[b])));
       }
   }
   model_.damping_time_step_s = dt_damp;
+  model_.tangential_spring_time_step_s = dt_spring;
   if (model_.time_step_s > 0) {
     if (model_.time_step_s > dt_c * (1 + 1e-12))
       throw InputError(model_.source, "/time_step_s",
@@ -199,6 +205,11 @@ Simulation::Simulation(SimModel model, SimState state) : model_(std::move(model)
                        number(model_.time_step_s) + " s is above the stability limit of the tangential dashpots, " +
                            number(dt_damp) + " s (TDAMP too strong for this step); allowed: (0, " + number(dt_damp) +
                            "] s, or lower TDAMP");
+    if (model_.time_step_s > dt_spring * (1 + 1e-12))
+      throw InputError(model_.source, "/time_step_s",
+                       number(model_.time_step_s) + " s is above the stability limit of the tangential springs, " +
+                           number(dt_spring) + " s (ShearK too large for this step); allowed: (0, " +
+                           number(dt_spring) + "] s, or lower ShearK");
     dt_s_ = model_.time_step_s;
   } else {
     if (!(model_.time_step_factor > 0 && model_.time_step_factor <= 1))
@@ -208,6 +219,11 @@ Simulation::Simulation(SimModel model, SimState state) : model_(std::move(model)
     if (dt_s_ > dt_damp) {
       dt_s_ = dt_damp;
       model_.time_step_limited_by_damping = true;
+    }
+    if (dt_s_ > dt_spring) {
+      dt_s_ = dt_spring;
+      model_.time_step_limited_by_damping = false;
+      model_.time_step_limited_by_tangential_spring = true;
     }
   }
   if (p.size() == 0) dt_s_ = model_.time_step_s > 0 ? model_.time_step_s : 1e-6;
@@ -285,23 +301,74 @@ bool half_kick(const SimModel& m, ParticleArrays& p, double dt) {
   return m.local_damping > 0 ? half_kick<true>(m, p, dt) : half_kick<false>(m, p, dt);
 }
 
-void drift(const SimModel&, SimState& s, double dt) {
+/// The first half kick and the drift in one pass over the particles, which
+/// also writes the pair kernel's packed records (packed_particles.hpp) from
+/// the values it has in registers: the same arithmetic, per particle and in
+/// the same order, as a half kick followed by a drift, so the results are
+/// those of the separate passes, with two fewer sweeps over the columns.
+template <bool Damped, bool Deforming>
+void kick_drift_pack(const SimModel& m, SimState& s, double dt) {
   ParticleArrays& p = s.particles;
-  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
-  const bool deforming = s.domain.deforming();
+  const double h = 0.5 * dt;
+  const double gx = m.gravity_m_s2.x(), gy = m.gravity_m_s2.y(), gz = m.gravity_m_s2.z();
+  const double alpha = m.local_damping;
   const Mat3 l = s.domain.velocity_gradient_1_s;
   const Vec3 o = s.domain.origin_m;
+  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
+  PackedParticles& packed = s.packed;
+  packed.pos.resize(std::size_t(n) * kPosStride);
+  packed.vel.resize(std::size_t(n) * kVelStride);
+  double* __restrict pp = packed.pos.data();
+  double* __restrict vv = packed.vel.data();
+  const std::uint8_t* __restrict fixed = p.fixed.data();
+  const double* __restrict im = p.inv_mass_1_kg.data();
+  const double* __restrict ii = p.inv_inertia_1_kgm2.data();
+  const double* __restrict mass = p.mass_kg.data();
+  const double* __restrict radius = p.radius_m.data();
+  const double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
+  const double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
+  double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
+  double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
+  double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.fixed[i]) continue;
-    double ux = p.vx[i], uy = p.vy[i], uz = p.vz[i];
-    if (deforming) {
-      const Vec3 affine = l * (Vec3(p.x[i], p.y[i], p.z[i]) - o);
-      ux += affine.x(), uy += affine.y(), uz += affine.z();
+    double ux = vx[i], uy = vy[i], uz = vz[i], qx = wx[i], qy = wy[i], qz = wz[i];
+    double px = x[i], py = y[i], pz = z[i];
+    if (!fixed[i]) {
+      double ax = fx[i] + mass[i] * gx, ay = fy[i] + mass[i] * gy, az = fz[i] + mass[i] * gz;
+      double bx = tx[i], by = ty[i], bz = tz[i];
+      if constexpr (Damped) {
+        auto damp = [alpha](double f, double v) { return v == 0 ? f : f - alpha * std::abs(f) * (v > 0 ? 1 : -1); };
+        ax = damp(ax, ux), ay = damp(ay, uy), az = damp(az, uz);
+        bx = damp(bx, qx), by = damp(by, qy), bz = damp(bz, qz);
+      }
+      ux += h * ax * im[i], uy += h * ay * im[i], uz += h * az * im[i];
+      qx += h * bx * ii[i], qy += h * by * ii[i], qz += h * bz * ii[i];
+      vx[i] = ux, vy[i] = uy, vz[i] = uz, wx[i] = qx, wy[i] = qy, wz[i] = qz;
+      double sx = ux, sy = uy, sz = uz;
+      if constexpr (Deforming) {
+        const Vec3 affine = l * (Vec3(px, py, pz) - o);
+        sx += affine.x(), sy += affine.y(), sz += affine.z();
+      }
+      px += sx * dt, py += sy * dt, pz += sz * dt;
+      x[i] = px, y[i] = py, z[i] = pz;
     }
-    p.x[i] += ux * dt, p.y[i] += uy * dt, p.z[i] += uz * dt;
+    double* rec = pp + kPosStride * i;
+    rec[0] = px, rec[1] = py, rec[2] = pz, rec[3] = radius[i];
+    double* vel = vv + kVelStride * i;
+    vel[0] = ux, vel[1] = uy, vel[2] = uz, vel[3] = qx, vel[4] = qy, vel[5] = qz, vel[6] = im[i], vel[7] = 0.0;
   }
-  if (deforming) s.domain.cell_m = (Mat3::Identity() + l * dt) * s.domain.cell_m;
+  if constexpr (Deforming) s.domain.cell_m = (Mat3::Identity() + l * dt) * s.domain.cell_m;
+  packed.current = true;
+}
+
+void kick_drift_pack(const SimModel& m, SimState& s, double dt) {
+  const bool damped = m.local_damping > 0, deforming = s.domain.deforming();
+  if (damped) {
+    deforming ? kick_drift_pack<true, true>(m, s, dt) : kick_drift_pack<true, false>(m, s, dt);
+  } else {
+    deforming ? kick_drift_pack<false, true>(m, s, dt) : kick_drift_pack<false, false>(m, s, dt);
+  }
 }
 
 }  // namespace
@@ -325,8 +392,7 @@ void Simulation::report_non_finite() const {
 
 void Simulation::step() {
   if (hook_) hook_(*this);
-  half_kick(model_, state_.particles, dt_s_);
-  drift(model_, state_, dt_s_);
+  kick_drift_pack(model_, state_, dt_s_);
   for (std::size_t w = 0; w < model_.walls.size(); ++w) advance_wall(model_.walls[w], state_.walls[w], dt_s_);
   if (needs_rebuild()) rebuild_neighbor_lists(model_, state_);
   compute_forces();

@@ -17,6 +17,7 @@
 #include "core/bonds.hpp"
 #include "core/domain.hpp"
 #include "core/materials.hpp"
+#include "core/packed_particles.hpp"
 #include "core/particles.hpp"
 #include "core/walls.hpp"
 #include "neighbor/contact_list.hpp"
@@ -54,6 +55,11 @@ struct SimModel {
   double local_damping = 0.0;     ///< Cundall non-viscous damping in [0, 1); reported when used
   std::vector<Bond> bonds;                  ///< bonded particle pairs (core/bonds.hpp)
   std::vector<PressureFace> pressure_faces; ///< loaded by SimState::face_pressure_Pa
+  /// Benchmarks only (`soilunit bench bed --compile-in`): kernel features
+  /// compiled in although the scene does not use them, to measure what the
+  /// specialisation saves. Results are unchanged; only the cost moves.
+  Features kernel_compiled_in;
+  bool kernel_affine_compiled_in = false;
 
   // Derived by Simulation::Simulation, read-only afterwards.
   std::vector<PairConstants> pair_table;
@@ -65,6 +71,12 @@ struct SimModel {
   double damping_time_step_s = 0.0;
   /// dt came out of time_step_factor but was lowered to damping_time_step_s.
   bool time_step_limited_by_damping = false;
+  /// Stability limit of the tangential springs (relations.hpp,
+  /// tangential_spring_stable_step_s), minimum over species pairs at their
+  /// smallest radii; infinite under Hertz.
+  double tangential_spring_time_step_s = 0.0;
+  /// dt came out of time_step_factor but was lowered to tangential_spring_time_step_s.
+  bool time_step_limited_by_tangential_spring = false;
   double capillary_margin_m = 0.0;  ///< largest rupture distance of any bridge
   /// Cundall step of the stiffest bonded particle, 0.2 pi sqrt(m / sum k_b)
   /// over its bonds (the form of Eqn 2.4.1.4); infinite without bonds.
@@ -94,6 +106,7 @@ struct SimState {
   bool record_pair_forces = false;
   double face_pressure_Pa = 0.0;  ///< pressure on SimModel::pressure_faces
   IdMap ids;                      ///< for bonds and faces; refreshed after each rebuild
+  PackedParticles packed;         ///< the pair kernel's inputs (packed_particles.hpp)
 };
 
 class Simulation {

@@ -11,14 +11,6 @@
 namespace soilunit {
 namespace {
 
-/// Per-particle data the pair kernel reads, packed per particle for this
-/// stage: position and radius in one 32-byte record, velocities and inverse
-/// mass in one 64-byte record. The particle arrays stay structure-of-arrays
-/// for every other stage; this copy (one pass over N per step) lets a
-/// contact load its partner from two cache lines instead of eleven.
-inline constexpr int kPosStride = 4;  // x, y, z [m], radius [m]
-inline constexpr int kVelStride = 8;  // vx, vy, vz [m/s], wx, wy, wz [rad/s], 1/m [1/kg], unused
-
 /// Raw views of everything the pair kernel reads, so the hot loop does no
 /// container indirection.
 struct PairView {
@@ -68,6 +60,38 @@ struct PairResult {
 /// contact, 2 capillary bridge only.
 enum : std::uint8_t { kApart = 0, kTouching = 1, kBridgeOnly = 2 };
 
+/// A candidate pair without mechanical contact (apart, or both particles
+/// fixed): clears the history it kept from the last step, and pulls through a
+/// live capillary bridge.
+template <bool Rolling, bool Capillary>
+inline std::uint8_t apart_kernel(const PairView& v, const PairColumns& pc, std::size_t k, Index i, Index j, double dx,
+                                 double dy, double dz, double r2, PairResult& out) {
+  // History is already zero unless the pair touched at the last step.
+  if (pc.touching[k] == kTouching) {
+    pc.shear_x[k] = pc.shear_y[k] = pc.shear_z[k] = 0.0;
+    if constexpr (Rolling) pc.roll_x[k] = pc.roll_y[k] = pc.roll_z[k] = 0.0;
+  }
+  if constexpr (Capillary) {
+    // A bridge formed at contact pulls until it ruptures (Lian et al. 1993).
+    if (pc.bridge[k] && v.vel[kVelStride * i + 6] + v.vel[kVelStride * j + 6] > 0.0) {
+      const PairConstants& c = v.table[v.species[i] * v.species_count + v.species[j]];
+      const double ri = v.pos[kPosStride * i + 3], rj = v.pos[kPosStride * j + 3];
+      const double sum = ri + rj;
+      const double r = std::sqrt(r2);
+      const double separation = r - sum;
+      const double volume = c.capillary_volume_factor * (ri * ri * ri + rj * rj * rj);
+      if (separation < contact::capillary_rupture_distance(c.capillary_rupture_factor, volume)) {
+        const double r_harm = 2.0 * ri * rj / sum;
+        const double f = -contact::capillary_attraction(c.capillary_force_N_m, volume, r_harm, separation) / r;
+        out = {f * dx, f * dy, f * dz, 0, 0, 0, 0, 0, 0};
+        return kBridgeOnly;
+      }
+      pc.bridge[k] = 0;
+    }
+  }
+  return kApart;
+}
+
 template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
 inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::size_t k, PairResult& out) {
   const Index i = pc.i[k], j = pc.j[k];
@@ -78,32 +102,12 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
   const double r2 = dx * dx + dy * dy + dz * dz;
   const double ri = v.pos[kPosStride * i + 3], rj = v.pos[kPosStride * j + 3];
   const double sum = ri + rj;
-  const PairConstants& c = v.table[v.species[i] * v.species_count + v.species[j]];
+  // Most candidates are apart: decide that from the position records alone,
+  // before the velocity records and the pair table are loaded.
+  if (r2 >= sum * sum) return apart_kernel<Rolling, Capillary>(v, pc, k, i, j, dx, dy, dz, r2, out);
   const double inv_mass_sum = v.vel[kVelStride * i + 6] + v.vel[kVelStride * j + 6];
-
-  if (r2 >= sum * sum || inv_mass_sum == 0.0) {
-    // History is already zero unless the pair touched at the last step.
-    if (pc.touching[k] == kTouching) {
-      pc.shear_x[k] = pc.shear_y[k] = pc.shear_z[k] = 0.0;
-      if constexpr (Rolling) pc.roll_x[k] = pc.roll_y[k] = pc.roll_z[k] = 0.0;
-    }
-    if constexpr (Capillary) {
-      // A bridge formed at contact pulls until it ruptures (Lian et al. 1993).
-      if (pc.bridge[k] && inv_mass_sum > 0.0) {
-        const double r = std::sqrt(r2);
-        const double separation = r - sum;
-        const double volume = c.capillary_volume_factor * (ri * ri * ri + rj * rj * rj);
-        if (separation < contact::capillary_rupture_distance(c.capillary_rupture_factor, volume)) {
-          const double r_harm = 2.0 * ri * rj / sum;
-          const double f = -contact::capillary_attraction(c.capillary_force_N_m, volume, r_harm, separation) / r;
-          out = {f * dx, f * dy, f * dz, 0, 0, 0, 0, 0, 0};
-          return kBridgeOnly;
-        }
-        pc.bridge[k] = 0;
-      }
-    }
-    return kApart;
-  }
+  if (inv_mass_sum == 0.0) return apart_kernel<Rolling, Capillary>(v, pc, k, i, j, dx, dy, dz, r2, out);
+  const PairConstants& c = v.table[v.species[i] * v.species_count + v.species[j]];
 
   const double r = std::sqrt(r2);
   const double inv_r = 1.0 / r;
@@ -184,31 +188,37 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
   return kTouching;
 }
 
-/// Packs the kernel's per-particle inputs (see kPosStride) into scratch
-/// buffers owned by the calling thread.
-PairView make_view(const SimModel& model, const SimState& s, double dt) {
+/// The kernel's view of the state, its per-particle records packed here
+/// unless the step's kick-drift pass already did (packed_particles.hpp).
+PairView make_view(const SimModel& model, SimState& s, double dt) {
   const ParticleArrays& p = s.particles;
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
-  thread_local std::vector<double> pos, vel;
-  pos.resize(std::size_t(n) * kPosStride);
-  vel.resize(std::size_t(n) * kVelStride);
-  double* __restrict pp = pos.data();
-  double* __restrict vv = vel.data();
+  PackedParticles& packed = s.packed;
+  if (!packed.current || packed.pos.size() != std::size_t(n) * kPosStride) {
+    packed.pos.resize(std::size_t(n) * kPosStride);
+    packed.vel.resize(std::size_t(n) * kVelStride);
+    double* __restrict pp = packed.pos.data();
+    double* __restrict vv = packed.vel.data();
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    pp[kPosStride * i + 0] = p.x[i], pp[kPosStride * i + 1] = p.y[i], pp[kPosStride * i + 2] = p.z[i];
-    pp[kPosStride * i + 3] = p.radius_m[i];
-    vv[kVelStride * i + 0] = p.vx[i], vv[kVelStride * i + 1] = p.vy[i], vv[kVelStride * i + 2] = p.vz[i];
-    vv[kVelStride * i + 3] = p.wx[i], vv[kVelStride * i + 4] = p.wy[i], vv[kVelStride * i + 5] = p.wz[i];
-    vv[kVelStride * i + 6] = p.inv_mass_1_kg[i], vv[kVelStride * i + 7] = 0.0;
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      pp[kPosStride * i + 0] = p.x[i], pp[kPosStride * i + 1] = p.y[i], pp[kPosStride * i + 2] = p.z[i];
+      pp[kPosStride * i + 3] = p.radius_m[i];
+      vv[kVelStride * i + 0] = p.vx[i], vv[kVelStride * i + 1] = p.vy[i], vv[kVelStride * i + 2] = p.vz[i];
+      vv[kVelStride * i + 3] = p.wx[i], vv[kVelStride * i + 4] = p.wy[i], vv[kVelStride * i + 5] = p.wz[i];
+      vv[kVelStride * i + 6] = p.inv_mass_1_kg[i], vv[kVelStride * i + 7] = 0.0;
+    }
   }
-  PairView v{pp, vv, p.species.data(), model.species.size(), model.pair_table.data(), {},
+  packed.current = false;  // the caller may change the particles before the next force stage
+  PairView v{packed.pos.data(), packed.vel.data(), p.species.data(), model.species.size(), model.pair_table.data(), {},
              s.domain.velocity_gradient_1_s, model.law.clamp_normal_force, dt};
   for (int a = -1; a <= 1; ++a)
     for (int b = -1; b <= 1; ++b)
       for (int c = -1; c <= 1; ++c) v.shift[(a + 1) * 9 + (b + 1) * 3 + (c + 1)] = s.domain.cell_m * Vec3(a, b, c);
   return v;
 }
+
+/// How many pairs ahead the force loop prefetches the partner's records.
+inline constexpr std::uint32_t kPrefetchAhead = 8;
 
 template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
 void pair_forces(const SimModel& model, SimState& s, double dt) {
@@ -226,6 +236,8 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   if (direct) j_sums.assign(std::size_t(n) * 8, 0.0);
   double* __restrict js = j_sums.data();
   const std::uint32_t* __restrict owner_offsets = pc.owner_offsets.data();
+  PairLoad* __restrict loads = pc.load.data();
+  const std::uint32_t total_pairs = static_cast<std::uint32_t>(pc.size());
   double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
   double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
 #pragma omp parallel if (!direct && n >= kMinParallelItems)
@@ -234,6 +246,13 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;  // i side, ascending pairs
       for (std::uint32_t k = owner_offsets[i]; k < owner_offsets[i + 1]; ++k) {
+        // The partner's records are the loads that miss: ask for those of a
+        // pair a few ahead (the list is in memory order; no effect on results).
+        if (k + kPrefetchAhead < total_pairs) {
+          const Index ahead = cols.j[k + kPrefetchAhead];
+          __builtin_prefetch(v.pos + kPosStride * ahead);
+          __builtin_prefetch(v.vel + kVelStride * ahead);
+        }
         PairResult r;
         const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, cols, k, r);
         cols.touching[k] = state;
@@ -245,8 +264,9 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
           sj[0] += r.fx, sj[1] += r.fy, sj[2] += r.fz;
           sj[3] += r.tjx, sj[4] += r.tjy, sj[5] += r.tjz;
         } else {
-          pc.force_x[k] = r.fx, pc.force_y[k] = r.fy, pc.force_z[k] = r.fz;
-          pc.torque_j_x[k] = r.tjx, pc.torque_j_y[k] = r.tjy, pc.torque_j_z[k] = r.tjz;
+          PairLoad& load = loads[k];
+          load.force_N[0] = r.fx, load.force_N[1] = r.fy, load.force_N[2] = r.fz;
+          load.torque_j_Nm[0] = r.tjx, load.torque_j_Nm[1] = r.tjy, load.torque_j_Nm[2] = r.tjz;
         }
       }
       fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
@@ -263,8 +283,9 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
         for (std::uint32_t e = pc.j_offsets[q]; e < pc.j_offsets[q + 1]; ++e) {
           const std::uint32_t k = pc.j_pairs[e];
           if (cols.touching[k] == kApart) continue;
-          gx += pc.force_x[k], gy += pc.force_y[k], gz += pc.force_z[k];
-          gtx += pc.torque_j_x[k], gty += pc.torque_j_y[k], gtz += pc.torque_j_z[k];
+          const PairLoad& load = loads[k];
+          gx += load.force_N[0], gy += load.force_N[1], gz += load.force_N[2];
+          gtx += load.torque_j_Nm[0], gty += load.torque_j_Nm[1], gtz += load.torque_j_Nm[2];
         }
       }
       fx[q] += gx, fy[q] += gy, fz[q] += gz;
@@ -405,7 +426,7 @@ void wall_forces(const SimModel& model, SimState& s, double dt) {
 void compute_forces(const SimModel& model, SimState& s, double dt_s) {
   // Every particle's force and torque is assigned by the pair stage (a sum
   // that starts at zero), then the walls add theirs.
-  pick_pair_forces(model.features, s.domain.deforming())(model, s, dt_s);
+  pick_pair_forces(model.features, s.domain.deforming() || model.kernel_affine_compiled_in)(model, s, dt_s);
   wall_forces(model, s, dt_s);
   if (!model.bonds.empty() || !model.pressure_faces.empty()) {
     refresh_id_map(s);

@@ -39,6 +39,7 @@ PackResult pack_in_cylinder(const LabConfig& config) {
   r.void_ratio_bulk = e.bulk;
   r.time_step_s = sim.dt_s();
   r.time_step_limited_by_damping = sim.model().time_step_limited_by_damping;
+  r.time_step_limited_by_tangential_spring = sim.model().time_step_limited_by_tangential_spring;
   r.specimen.state = std::move(sim).take_state();
   return r;
 }
@@ -51,6 +52,7 @@ PackResult pack_in_periodic_cell(const LabConfig& config) {
   r.void_ratio = void_ratio(sim.state());
   r.time_step_s = sim.dt_s();
   r.time_step_limited_by_damping = sim.model().time_step_limited_by_damping;
+  r.time_step_limited_by_tangential_spring = sim.model().time_step_limited_by_tangential_spring;
   r.specimen.state = std::move(sim).take_state();
   return r;
 }

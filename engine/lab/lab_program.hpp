@@ -24,6 +24,7 @@ struct PackResult {
   double void_ratio_bulk = 0;    ///< gravity_cylinder: up to the mean surface (void_ratio is the core's)
   double time_step_s = 0;
   bool time_step_limited_by_damping = false;
+  bool time_step_limited_by_tangential_spring = false;
   double wall_s = 0;  ///< gas generation + compression
 };
 

@@ -152,7 +152,7 @@ double lateral_over_cell_pressure(const SimModel& model, const SimState& s, std:
     if (i_sleeve == j_sleeve) continue;
     const Index sleeve = i_sleeve ? i : j;
     if (!counted(sleeve)) continue;
-    const Vec3 on_j(pc.force_x[k], pc.force_y[k], pc.force_z[k]);
+    const Vec3 on_j = pc.load[k].force();
     const Vec3 on_sleeve = j_sleeve ? on_j : Vec3(-on_j);
     grain_push += on_sleeve.dot(outward(sleeve));  // the grains push it out as hard as it pushes them in
   }

@@ -23,6 +23,16 @@ namespace soilunit {
 /// Image code: (a+1)*9 + (b+1)*3 + (c+1) for the periodic shift a*A + b*B + c*C.
 inline constexpr std::uint8_t kNoImage = 13;
 
+/// Force on j and torque on j of one contact, in one cache line so that the
+/// j-side gather of the threaded force stage loads one line per contact
+/// (six separate columns cost six).
+struct alignas(64) PairLoad {
+  double force_N[3];      ///< force on j [N]
+  double torque_j_Nm[3];  ///< torque on j [N m]
+
+  Vec3 force() const { return Vec3(force_N[0], force_N[1], force_N[2]); }
+};
+
 struct PairContacts {
   std::vector<Index> i, j;
   std::vector<std::uint8_t> image;  ///< j is taken at x_j + shift(image)
@@ -35,9 +45,8 @@ struct PairContacts {
   // radii and masses do not change): k_N [N/m], c_N and c_T [N s/m]. They
   // save two divisions and one or two square roots per contact per step.
   std::vector<double> stiffness_N_m, normal_damping_Ns_m, tangential_damping_Ns_m;
-  // Per-pair results for the j side: force on j and torque on j.
-  std::vector<double> force_x, force_y, force_z;           ///< force on j [N]
-  std::vector<double> torque_j_x, torque_j_y, torque_j_z;  ///< torque on j [N m]
+  /// Per-pair results for the j side; valid where touching != 0.
+  std::vector<PairLoad> load;
   /// Pairs are sorted by owner i: owner i's pairs are [owner_offsets[i], owner_offsets[i+1]).
   std::vector<std::uint32_t> owner_offsets;
   /// Pairs in which particle p is the j side, ascending:

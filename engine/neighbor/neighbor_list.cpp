@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "contact/kernels.hpp"
 #include "core/error.hpp"
@@ -73,7 +75,37 @@ struct Grid {
   std::array<int, 3> bins{1, 1, 1};
   double cell_size_m = 0;  // the pair cutoff this grid serves (largest radius of the level)
   std::size_t first_bin = 0;  // offset of this grid's bins in the global bin numbering
+  std::vector<std::uint32_t> rank;  // row-major bin -> its place on the Z-order curve
   std::size_t bin_count() const { return std::size_t(bins[0]) * bins[1] * bins[2]; }
+  /// Global number of bin (bx, by, bz): bins are numbered along a Z-order
+  /// (Morton) curve, so the particles, sorted by bin, keep their neighbours
+  /// close in memory at any domain size. Row-major numbering put the bins of
+  /// the layer below a whole layer away, which stops fitting the cache as the
+  /// domain widens (cost per particle-step fell with N; BENCHMARKS.md).
+  std::size_t bin(int bx, int by, int bz) const {
+    return first_bin + rank[(std::size_t(bz) * bins[1] + by) * bins[0] + bx];
+  }
+  void number_bins_along_z_order() {
+    auto spread = [](std::uint64_t v) {  // bit k of v to bit 3k (v < 2^21)
+      v &= 0x1fffff;
+      v = (v | v << 32) & 0x1f00000000ffffULL;
+      v = (v | v << 16) & 0x1f0000ff0000ffULL;
+      v = (v | v << 8) & 0x100f00f00f00f00fULL;
+      v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+      v = (v | v << 2) & 0x1249249249249249ULL;
+      return v;
+    };
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> code(bin_count());
+    for (int z = 0; z < bins[2]; ++z)
+      for (int y = 0; y < bins[1]; ++y)
+        for (int x = 0; x < bins[0]; ++x) {
+          const std::uint32_t row_major = static_cast<std::uint32_t>((std::size_t(z) * bins[1] + y) * bins[0] + x);
+          code[row_major] = {spread(x) | spread(y) << 1 | spread(z) << 2, row_major};
+        }
+    std::sort(code.begin(), code.end());
+    rank.resize(code.size());
+    for (std::size_t r = 0; r < code.size(); ++r) rank[code[r].second] = static_cast<std::uint32_t>(r);
+  }
   int coordinate(double s, int axis) const {
     int c = static_cast<int>(std::floor(s * bins[axis]));
     return std::clamp(c, 0, bins[axis] - 1);
@@ -95,6 +127,7 @@ double largest_interaction_range_m(const SimModel& model, const SimState& state)
 }
 
 void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
+  s.packed.current = false;  // positions wrap and the particles are re-sorted
   ParticleArrays& p = s.particles;
   const std::size_t n = p.size();
   const Domain& d = s.domain;
@@ -170,6 +203,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
     }
     g.first_bin = total_bins;
     total_bins += g.bin_count();
+    g.number_bins_along_z_order();
   }
 
   // 4. Counting sort by (level, bin): spatial locality and cell ranges at once.
@@ -179,7 +213,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
     const Vec3 f = h_inv * (Vec3(p.x[i], p.y[i], p.z[i]) - d.origin_m);
     const Grid& g = grids[level[i]];
     const int bx = g.coordinate(f.x(), 0), by = g.coordinate(f.y(), 1), bz = g.coordinate(f.z(), 2);
-    bin_of[i] = static_cast<std::uint32_t>(g.first_bin + (std::size_t(bz) * g.bins[1] + by) * g.bins[0] + bx);
+    bin_of[i] = static_cast<std::uint32_t>(g.bin(bx, by, bz));
   }
   std::vector<std::uint32_t> bin_start(total_bins + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++bin_start[bin_of[i] + 1];
@@ -240,7 +274,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
                 }
               }
               if (!inside) continue;
-              bins_seen.push_back(g.first_bin + (std::size_t(q[2]) * g.bins[1] + q[1]) * g.bins[0] + q[0]);
+              bins_seen.push_back(g.bin(q[0], q[1], q[2]));
             }
         std::sort(bins_seen.begin(), bins_seen.end());
         bins_seen.erase(std::unique(bins_seen.begin(), bins_seen.end()), bins_seen.end());
@@ -283,9 +317,8 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   }
   const bool rolling = model.features.rolling;
   const bool capillary = model.features.capillary;
-  for (auto* column : {&pc.shear_x, &pc.shear_y, &pc.shear_z, &pc.force_x, &pc.force_y, &pc.force_z,
-                       &pc.torque_j_x, &pc.torque_j_y, &pc.torque_j_z})
-    column->assign(total, 0.0);
+  for (auto* column : {&pc.shear_x, &pc.shear_y, &pc.shear_z}) column->assign(total, 0.0);
+  pc.load.assign(total, PairLoad{});
   for (auto* column : {&pc.roll_x, &pc.roll_y, &pc.roll_z}) column->assign(rolling ? total : 0, 0.0);
   pc.bridge.assign(capillary ? total : 0, 0);
   pc.touching.assign(total, 0);

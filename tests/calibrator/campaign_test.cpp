@@ -231,9 +231,16 @@ TEST_F(Resume, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
     EXPECT_EQ(resumed[k].params_key, whole[k].params_key) << k;
     EXPECT_EQ(resumed[k].results, whole[k].results) << "deterministic: the same numbers, evaluation " << k;
   }
-  // The second run served exactly the stored evaluations from the library.
+  // The second run computed exactly the evaluations not stored, and served the
+  // stored ones, plus the points the optimizer revisits (served from the
+  // library in the uninterrupted run too: its summary says how many).
+  const std::string whole_log = read("whole.log");
+  const std::string marker = "evaluations computed, ";
+  const std::size_t at = whole_log.find(marker);
+  ASSERT_NE(at, std::string::npos) << whole_log;
+  const std::size_t revisits = std::stoul(whole_log.substr(at + marker.size()));
   EXPECT_NE(read("second.log").find(std::to_string(whole.size() - survived) + " evaluations computed, " +
-                                    std::to_string(survived) + " served from the library"),
+                                    std::to_string(survived + revisits) + " served from the library"),
             std::string::npos)
       << read("second.log");
   // And the soil unit is the one the uninterrupted run stored.

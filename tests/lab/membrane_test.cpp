@@ -296,7 +296,7 @@ TEST(MembraneTriaxial, CellPressureIsCarriedByTheGrains) {
     const bool i_membrane = p.species[i] == membrane, j_membrane = p.species[j] == membrane;
     if (i_membrane == j_membrane) continue;
     const Index grain = i_membrane ? j : i;
-    const Vec3 on_j(pc.force_x[k], pc.force_y[k], pc.force_z[k]);
+    const Vec3 on_j = pc.load[k].force();
     const Vec3 on_grain = i_membrane ? on_j : Vec3(-on_j);
     const double rho = std::hypot(p.x[grain], p.y[grain]);
     inward -= (on_grain.x() * p.x[grain] + on_grain.y() * p.y[grain]) / rho;

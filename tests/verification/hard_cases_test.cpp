@@ -249,5 +249,59 @@ TEST(HardCases, BinaryOneToTenCompressesToTargetAndMissesNoContact) {
   EXPECT_GT(touching_pairs(sim.state()), 18u);  // the big spheres' skeleton carries the pressure
 }
 
+// A tangential spring much stiffer than the normal one (ShearK 400, no
+// damping, mu 5 so it seldom slides) must not outrun the time step: the
+// Cundall step knows only k_N, and the contact point's mode is
+// sqrt(3.5 ShearK) = 37 times faster. The automatic dt must fall to
+// omega_T dt = kTangentialSpringStability (closed form), and the packing must
+// then be quiet. Before that limit existed, this packing rang: unbalanced-force
+// ratio 1.03 and kinetic energy 5.6e-5 J after 200,000 steps (200 spheres);
+// with it 0.08 and 4.3e-8 J. The bound 0.3 separates the two by a factor 3
+// either way (the packing has no damping, so it need not reach the 0.005
+// convergence target: that is physics, not instability).
+TEST(HardCases, StiffTangentialSpringsGetTheirOwnStepLimit) {
+  test::use_one_thread();
+  lab::SpecimenSpec spec;
+  Species s;
+  s.name = "sand";
+  spec.grains.push_back({s, 0.0025, 1.0});
+  spec.particles = 200;
+  spec.seed = 1;
+  SimModel model;
+  model.species = {s};
+  PairCoefficients pair = Scene::zero_pair();
+  pair.norm_k = 1, pair.shear_k = 400, pair.ndamp = 0, pair.tdamp = 0, pair.mu_sliding = 5;
+  model.pair_coefficients = {pair};
+  SimState state = lab::make_random_gas(spec);
+  Simulation sim(model, std::move(state));
+  ASSERT_TRUE(sim.model().time_step_limited_by_tangential_spring);
+  const double mass = s.density_kg_m3 * 4.0 / 3.0 * kPi * std::pow(0.0025, 3);
+  const double k_n = s.bulk_modulus_Pa() * 0.0025 / 2;  // NormK K R_i R_j / (R_i + R_j)
+  const double omega_t = std::sqrt(400 * k_n * 3.5 * 2 / mass);
+  EXPECT_NEAR(omega_t * sim.dt_s(), contact::kTangentialSpringStability, 1e-12);
+  lab::CompressionSettings settings;
+  settings.pressure_Pa = 10e3;
+  settings.max_steps = 200000;
+  const lab::CompressionResult r = lab::compress_isotropically(sim, settings);
+  test::note("ShearK 400: dt " + test::num(sim.dt_s()) + " s (f dt_c would be " +
+             test::num(0.2 * sim.model().critical_time_step_s) + " s), UBF " + test::num(r.unbalanced_force_ratio) +
+             ", KE " + test::num(r.kinetic_energy_J) + " J");
+  EXPECT_LT(r.unbalanced_force_ratio, 0.3) << "the tangential springs still ring";
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(r.stress_Pa(k, k), settings.pressure_Pa, 0.2 * settings.pressure_Pa);
+}
+
+// At the defaults the tangential limit must not bind (ShearK 0.9: omega_T dt
+// = 0.22 at f = 0.2), so every earlier result keeps its time step.
+TEST(HardCases, TangentialSpringLimitLeavesTheDefaultStepAlone) {
+  Scene scene;
+  scene.pair().shear_k = 0.9;
+  scene.box(Vec3::Zero(), Vec3(1, 1, 1), {true, true, true});
+  scene.add_sphere(0, Vec3(0.5, 0.5, 0.5), 0.0025);
+  Simulation sim(scene.model, scene.state);
+  EXPECT_FALSE(sim.model().time_step_limited_by_tangential_spring);
+  EXPECT_DOUBLE_EQ(sim.dt_s(), 0.2 * sim.model().critical_time_step_s);
+  EXPECT_GT(sim.model().tangential_spring_time_step_s, 4 * sim.dt_s());  // 1 / 0.22
+}
+
 }  // namespace
 }  // namespace soilunit
