@@ -259,39 +259,52 @@ void Simulation::compute_forces() { soilunit::compute_forces(model_, state_, dt_
 
 namespace {
 
-/// v += dt/2 (f/m + g), w += dt/2 T/I, with optional Cundall local damping
-/// (each component of the unbalanced force reduced by alpha |F| against v).
-/// Returns true if any velocity became non-finite.
+/// One particle's half kick, v += dt/2 (f/m + g), w += dt/2 T/I, with
+/// optional Cundall local damping (each component of the unbalanced force
+/// reduced by alpha |F| against v), on values the caller holds: the separate
+/// half kick and the fused kick-drift pass share this arithmetic exactly.
+struct HalfKick {
+  double h, gx, gy, gz, alpha;
+  const double *__restrict im, *__restrict ii, *__restrict mass;
+  const double *__restrict fx, *__restrict fy, *__restrict fz, *__restrict tx, *__restrict ty, *__restrict tz;
+
+  HalfKick(const SimModel& m, const ParticleArrays& p, double dt)
+      : h(0.5 * dt), gx(m.gravity_m_s2.x()), gy(m.gravity_m_s2.y()), gz(m.gravity_m_s2.z()),
+        alpha(m.local_damping), im(p.inv_mass_1_kg.data()), ii(p.inv_inertia_1_kgm2.data()), mass(p.mass_kg.data()),
+        fx(p.fx.data()), fy(p.fy.data()), fz(p.fz.data()), tx(p.tx.data()), ty(p.ty.data()), tz(p.tz.data()) {}
+
+  template <bool Damped>
+  void apply(std::ptrdiff_t i, double& ux, double& uy, double& uz, double& qx, double& qy, double& qz) const {
+    double ax = fx[i] + mass[i] * gx, ay = fy[i] + mass[i] * gy, az = fz[i] + mass[i] * gz;
+    double bx = tx[i], by = ty[i], bz = tz[i];
+    if constexpr (Damped) {
+      auto damp = [a = alpha](double f, double v) { return v == 0 ? f : f - a * std::abs(f) * (v > 0 ? 1 : -1); };
+      ax = damp(ax, ux), ay = damp(ay, uy), az = damp(az, uz);
+      bx = damp(bx, qx), by = damp(by, qy), bz = damp(bz, qz);
+    }
+    ux += h * ax * im[i], uy += h * ay * im[i], uz += h * az * im[i];
+    qx += h * bx * ii[i], qy += h * by * ii[i], qz += h * bz * ii[i];
+  }
+};
+
+/// The half kick of every free particle. Returns true if any velocity became
+/// non-finite.
 template <bool Damped>
 bool half_kick(const SimModel& m, ParticleArrays& p, double dt) {
-  const double h = 0.5 * dt;
-  const double gx = m.gravity_m_s2.x(), gy = m.gravity_m_s2.y(), gz = m.gravity_m_s2.z();
-  const double alpha = m.local_damping;
+  const HalfKick kick(m, p, dt);
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
   const std::uint8_t* __restrict fixed = p.fixed.data();
-  const double* __restrict im = p.inv_mass_1_kg.data();
-  const double* __restrict ii = p.inv_inertia_1_kgm2.data();
-  const double* __restrict mass = p.mass_kg.data();
-  const double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
-  const double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
   double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
   double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
   int bad = 0;
 #pragma omp parallel for schedule(static) reduction(| : bad) if (n >= kMinParallelItems)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (fixed[i]) continue;
-    double ax = fx[i] + mass[i] * gx, ay = fy[i] + mass[i] * gy, az = fz[i] + mass[i] * gz;
-    double bx = tx[i], by = ty[i], bz = tz[i];
-    if constexpr (Damped) {
-      auto damp = [alpha](double f, double v) { return v == 0 ? f : f - alpha * std::abs(f) * (v > 0 ? 1 : -1); };
-      ax = damp(ax, vx[i]), ay = damp(ay, vy[i]), az = damp(az, vz[i]);
-      bx = damp(bx, wx[i]), by = damp(by, wy[i]), bz = damp(bz, wz[i]);
-    }
-    vx[i] += h * ax * im[i], vy[i] += h * ay * im[i], vz[i] += h * az * im[i];
-    wx[i] += h * bx * ii[i], wy[i] += h * by * ii[i], wz[i] += h * bz * ii[i];
+    double ux = vx[i], uy = vy[i], uz = vz[i], qx = wx[i], qy = wy[i], qz = wz[i];
+    kick.apply<Damped>(i, ux, uy, uz, qx, qy, qz);
+    vx[i] = ux, vy[i] = uy, vz[i] = uz, wx[i] = qx, wy[i] = qy, wz[i] = qz;
     // x - x is 0 for finite x and NaN for NaN or Inf: one test for all six.
-    const double probe = (vx[i] - vx[i]) + (vy[i] - vy[i]) + (vz[i] - vz[i]) + (wx[i] - wx[i]) +
-                         (wy[i] - wy[i]) + (wz[i] - wz[i]);
+    const double probe = (ux - ux) + (uy - uy) + (uz - uz) + (qx - qx) + (qy - qy) + (qz - qz);
     bad |= probe == 0.0 ? 0 : 1;
   }
   return bad != 0;
@@ -309,9 +322,7 @@ bool half_kick(const SimModel& m, ParticleArrays& p, double dt) {
 template <bool Damped, bool Deforming>
 void kick_drift_pack(const SimModel& m, SimState& s, double dt) {
   ParticleArrays& p = s.particles;
-  const double h = 0.5 * dt;
-  const double gx = m.gravity_m_s2.x(), gy = m.gravity_m_s2.y(), gz = m.gravity_m_s2.z();
-  const double alpha = m.local_damping;
+  const HalfKick kick(m, p, dt);
   const Mat3 l = s.domain.velocity_gradient_1_s;
   const Vec3 o = s.domain.origin_m;
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
@@ -322,11 +333,7 @@ void kick_drift_pack(const SimModel& m, SimState& s, double dt) {
   double* __restrict vv = packed.vel.data();
   const std::uint8_t* __restrict fixed = p.fixed.data();
   const double* __restrict im = p.inv_mass_1_kg.data();
-  const double* __restrict ii = p.inv_inertia_1_kgm2.data();
-  const double* __restrict mass = p.mass_kg.data();
   const double* __restrict radius = p.radius_m.data();
-  const double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
-  const double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
   double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
   double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
   double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
@@ -335,15 +342,7 @@ void kick_drift_pack(const SimModel& m, SimState& s, double dt) {
     double ux = vx[i], uy = vy[i], uz = vz[i], qx = wx[i], qy = wy[i], qz = wz[i];
     double px = x[i], py = y[i], pz = z[i];
     if (!fixed[i]) {
-      double ax = fx[i] + mass[i] * gx, ay = fy[i] + mass[i] * gy, az = fz[i] + mass[i] * gz;
-      double bx = tx[i], by = ty[i], bz = tz[i];
-      if constexpr (Damped) {
-        auto damp = [alpha](double f, double v) { return v == 0 ? f : f - alpha * std::abs(f) * (v > 0 ? 1 : -1); };
-        ax = damp(ax, ux), ay = damp(ay, uy), az = damp(az, uz);
-        bx = damp(bx, qx), by = damp(by, qy), bz = damp(bz, qz);
-      }
-      ux += h * ax * im[i], uy += h * ay * im[i], uz += h * az * im[i];
-      qx += h * bx * ii[i], qy += h * by * ii[i], qz += h * bz * ii[i];
+      kick.apply<Damped>(i, ux, uy, uz, qx, qy, qz);
       vx[i] = ux, vy[i] = uy, vz[i] = uz, wx[i] = qx, wy[i] = qy, wz[i] = qz;
       double sx = ux, sy = uy, sz = uz;
       if constexpr (Deforming) {
