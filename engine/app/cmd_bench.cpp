@@ -30,6 +30,7 @@ struct BedBenchArgs {
   std::uint64_t seed = 12345;
   bool clamp = false;
   std::vector<std::string> compile_in;  ///< kernel features compiled in unused
+  bool scalar_kernel = false;           ///< the one-pair kernel even where AVX2 is there
 };
 
 /// High-water mark of the resident set (VmHWM of /proc/self/status) [bytes]; 0 if unknown.
@@ -60,6 +61,7 @@ void run_bed_bench(const BedBenchArgs& args) {
     else if (feature == "capillary") scene.model.kernel_compiled_in.capillary = true;
     else if (feature == "affine") scene.model.kernel_affine_compiled_in = true;
   }
+  scene.model.kernel_simd = !args.scalar_kernel;
   using clock = std::chrono::steady_clock;
   Simulation sim(std::move(scene.model), std::move(scene.state));
   const auto t0 = clock::now();
@@ -91,6 +93,7 @@ void run_bed_bench(const BedBenchArgs& args) {
       {"mu_rolling", args.mu_rolling},
       {"clamp_normal_force", args.clamp},
       {"kernel_compiled_in", args.compile_in},
+      {"kernel", args.scalar_kernel ? "scalar" : "simd where available"},
       {"dt_s", sim.dt_s()},
       {"settle_steps", args.settle_steps},
       {"settle_seconds", settle_s},
@@ -187,6 +190,8 @@ void register_bench_command(CLI::App& app) {
                   "kernel features to compile in although unused (rolling, capillary, affine): what specialisation saves")
       ->delimiter(',')
       ->check(CLI::IsMember({"rolling", "capillary", "affine"}));
+  bed->add_flag("--scalar-kernel", args->scalar_kernel,
+                "use the one-pair kernel even where the four-pair AVX2 kernel runs (same results; for A/B timing)");
   bed->callback([args]() { run_bed_bench(*args); });
 
   auto impact = std::make_shared<ImpactBenchArgs>();

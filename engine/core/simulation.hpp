@@ -60,6 +60,10 @@ struct SimModel {
   /// specialisation saves. Results are unchanged; only the cost moves.
   Features kernel_compiled_in;
   bool kernel_affine_compiled_in = false;
+  /// Use the four-pair AVX2 kernel where the processor has it and the scene's
+  /// law is one it implements (forces/pair_batch_avx2.hpp); false forces the
+  /// scalar kernel. Same bits either way; a knob for tests and benchmarks.
+  bool kernel_simd = true;
 
   // Derived by Simulation::Simulation, read-only afterwards.
   std::vector<PairConstants> pair_table;

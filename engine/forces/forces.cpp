@@ -2,191 +2,19 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
 #include "contact/kernels.hpp"
 #include "forces/bond_forces.hpp"
+#include "forces/pair_batch_avx2.hpp"
+#include "forces/pair_kernel.hpp"
 
 namespace soilunit {
 namespace {
 
-/// Raw views of everything the pair kernel reads, so the hot loop does no
-/// container indirection.
-struct PairView {
-  const double* __restrict pos;
-  const double* __restrict vel;
-  const std::uint16_t* species;
-  std::size_t species_count;
-  const PairConstants* table;
-  std::array<Vec3, 27> shift;
-  Mat3 velocity_gradient;
-  bool clamp;
-  double dt;
-};
-
-/// Raw, non-aliasing views of the pair columns: without them the compiler
-/// reloads every column pointer after each history store.
-struct PairColumns {
-  const Index* __restrict i;
-  const Index* __restrict j;
-  const std::uint8_t* __restrict image;
-  std::uint8_t* __restrict touching;
-  double* __restrict shear_x;
-  double* __restrict shear_y;
-  double* __restrict shear_z;
-  double* __restrict roll_x;
-  double* __restrict roll_y;
-  double* __restrict roll_z;
-  std::uint8_t* __restrict bridge;
-  const double* __restrict stiffness;
-  const double* __restrict normal_damping;
-  const double* __restrict tangential_damping;
-};
-
-PairColumns columns_of(PairContacts& pc) {
-  return {pc.i.data(),       pc.j.data(),       pc.image.data(),  pc.touching.data(),
-          pc.shear_x.data(), pc.shear_y.data(), pc.shear_z.data(), pc.roll_x.data(),
-          pc.roll_y.data(),  pc.roll_z.data(),  pc.bridge.data(),  pc.stiffness_N_m.data(),
-          pc.normal_damping_Ns_m.data(), pc.tangential_damping_Ns_m.data()};
-}
-
-/// Result of one contact: force on j, torques on i and j.
-struct PairResult {
-  double fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
-};
-
-/// Contact state of a contact after the kernel: 0 no force, 1 mechanical
-/// contact, 2 capillary bridge only.
-enum : std::uint8_t { kApart = 0, kTouching = 1, kBridgeOnly = 2 };
-
-/// A candidate pair without mechanical contact (apart, or both particles
-/// fixed): clears the history it kept from the last step, and pulls through a
-/// live capillary bridge.
-template <bool Rolling, bool Capillary>
-inline std::uint8_t apart_kernel(const PairView& v, const PairColumns& pc, std::size_t k, Index i, Index j, double dx,
-                                 double dy, double dz, double r2, PairResult& out) {
-  // History is already zero unless the pair touched at the last step.
-  if (pc.touching[k] == kTouching) {
-    pc.shear_x[k] = pc.shear_y[k] = pc.shear_z[k] = 0.0;
-    if constexpr (Rolling) pc.roll_x[k] = pc.roll_y[k] = pc.roll_z[k] = 0.0;
-  }
-  if constexpr (Capillary) {
-    // A bridge formed at contact pulls until it ruptures (Lian et al. 1993).
-    if (pc.bridge[k] && v.vel[kVelStride * i + 6] + v.vel[kVelStride * j + 6] > 0.0) {
-      const PairConstants& c = v.table[v.species[i] * v.species_count + v.species[j]];
-      const double ri = v.pos[kPosStride * i + 3], rj = v.pos[kPosStride * j + 3];
-      const double sum = ri + rj;
-      const double r = std::sqrt(r2);
-      const double separation = r - sum;
-      const double volume = c.capillary_volume_factor * (ri * ri * ri + rj * rj * rj);
-      if (separation < contact::capillary_rupture_distance(c.capillary_rupture_factor, volume)) {
-        const double r_harm = 2.0 * ri * rj / sum;
-        const double f = -contact::capillary_attraction(c.capillary_force_N_m, volume, r_harm, separation) / r;
-        out = {f * dx, f * dy, f * dz, 0, 0, 0, 0, 0, 0};
-        return kBridgeOnly;
-      }
-      pc.bridge[k] = 0;
-    }
-  }
-  return kApart;
-}
-
-template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
-inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::size_t k, PairResult& out) {
-  const Index i = pc.i[k], j = pc.j[k];
-  const Vec3& sh = v.shift[pc.image[k]];
-  const double dx = v.pos[kPosStride * j + 0] - v.pos[kPosStride * i + 0] + sh.x();
-  const double dy = v.pos[kPosStride * j + 1] - v.pos[kPosStride * i + 1] + sh.y();
-  const double dz = v.pos[kPosStride * j + 2] - v.pos[kPosStride * i + 2] + sh.z();
-  const double r2 = dx * dx + dy * dy + dz * dz;
-  const double ri = v.pos[kPosStride * i + 3], rj = v.pos[kPosStride * j + 3];
-  const double sum = ri + rj;
-  // Most candidates are apart: decide that from the position records alone,
-  // before the velocity records and the pair table are loaded.
-  if (r2 >= sum * sum) return apart_kernel<Rolling, Capillary>(v, pc, k, i, j, dx, dy, dz, r2, out);
-  const double inv_mass_sum = v.vel[kVelStride * i + 6] + v.vel[kVelStride * j + 6];
-  if (inv_mass_sum == 0.0) return apart_kernel<Rolling, Capillary>(v, pc, k, i, j, dx, dy, dz, r2, out);
-  const PairConstants& c = v.table[v.species[i] * v.species_count + v.species[j]];
-
-  const double r = std::sqrt(r2);
-  const double inv_r = 1.0 / r;
-  const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-  const double delta = sum - r;
-  const double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
-
-  double vrx = v.vel[kVelStride * j + 0] - v.vel[kVelStride * i + 0], vry = v.vel[kVelStride * j + 1] - v.vel[kVelStride * i + 1], vrz = v.vel[kVelStride * j + 2] - v.vel[kVelStride * i + 2];
-  if constexpr (Affine) {
-    const Vec3 affine = v.velocity_gradient * Vec3(dx, dy, dz);
-    vrx += affine.x(), vry += affine.y(), vrz += affine.z();
-  }
-  // Contact-point velocity of j relative to i: v_rel - (a_i w_i + a_j w_j) x n.
-  const double sx = arm_i * v.vel[kVelStride * i + 3] + arm_j * v.vel[kVelStride * j + 3];
-  const double sy = arm_i * v.vel[kVelStride * i + 4] + arm_j * v.vel[kVelStride * j + 4];
-  const double sz = arm_i * v.vel[kVelStride * i + 5] + arm_j * v.vel[kVelStride * j + 5];
-  const double vcx = vrx - (sy * nz - sz * ny);
-  const double vcy = vry - (sz * nx - sx * nz);
-  const double vcz = vrz - (sx * ny - sy * nx);
-  const double vn = vrx * nx + vry * ny + vrz * nz;  // > 0: separating
-  const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
-
-  double f_n, k_t, c_t;
-  if constexpr (Hertz) {
-    const double m_eff = 1.0 / inv_mass_sum;
-    const double r_star = ri * rj / sum;
-    const contact::HertzStiffness hm = contact::hertz_mindlin(c.hertz_E_star_Pa, c.hertz_G_star_Pa, r_star, delta);
-    const double c_n = contact::dashpot(c.two_ndamp, m_eff, hm.normal_tangent_N_m);
-    f_n = hm.force_N - c_n * vn;
-    if (v.clamp && f_n < 0.0) f_n = 0.0;
-    k_t = hm.tangential_N_m;
-    c_t = c.two_tdamp > 0.0 ? contact::dashpot(c.two_tdamp, m_eff, k_t) : 0.0;
-  } else {
-    const double k_n = pc.stiffness[k];
-    f_n = contact::normal_force(k_n, pc.normal_damping[k], delta, -vn, v.clamp);
-    k_t = c.shear_k * k_n;
-    c_t = pc.tangential_damping[k];
-  }
-
-  double shx = pc.shear_x[k], shy = pc.shear_y[k], shz = pc.shear_z[k];
-  contact::rotate_into_plane(shx, shy, shz, nx, ny, nz);
-  shx += vtx * v.dt, shy += vty * v.dt, shz += vtz * v.dt;
-  double ftx, fty, ftz;
-  contact::tangential_force(k_t, c_t, c.mu * std::abs(f_n), shx, shy, shz, vtx, vty, vtz, ftx, fty, ftz);
-  pc.shear_x[k] = shx, pc.shear_y[k] = shy, pc.shear_z[k] = shz;
-
-  double f_total_n = f_n;
-  if constexpr (Capillary) {
-    if (c.capillary_volume_factor > 0.0) {
-      pc.bridge[k] = 1;
-      f_total_n -= c.capillary_force_N_m * 2.0 * ri * rj / sum;
-    }
-  }
-  out.fx = f_total_n * nx + ftx;
-  out.fy = f_total_n * ny + fty;
-  out.fz = f_total_n * nz + ftz;
-  // n x f_t; torque on i is -a_i (n x f_t), on j -a_j (n x f_t).
-  const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-  out.tix = -arm_i * cx, out.tiy = -arm_i * cy, out.tiz = -arm_i * cz;
-  out.tjx = -arm_j * cx, out.tjy = -arm_j * cy, out.tjz = -arm_j * cz;
-
-  if constexpr (Rolling) {
-    if (c.mu_rolling > 0.0) {
-      double wrx = v.vel[kVelStride * i + 3] - v.vel[kVelStride * j + 3], wry = v.vel[kVelStride * i + 4] - v.vel[kVelStride * j + 4], wrz = v.vel[kVelStride * i + 5] - v.vel[kVelStride * j + 5];
-      const double wn = wrx * nx + wry * ny + wrz * nz;
-      wrx -= wn * nx, wry -= wn * ny, wrz -= wn * nz;  // twisting is not resisted
-      double ax = pc.roll_x[k], ay = pc.roll_y[k], az = pc.roll_z[k];
-      contact::rotate_into_plane(ax, ay, az, nx, ny, nz);
-      ax += wrx * v.dt, ay += wry * v.dt, az += wrz * v.dt;
-      const double r_eff = ri * rj / sum;
-      double mx, my, mz;
-      contact::rolling_torque(k_t, r_eff, c.mu_rolling * std::abs(f_n) * r_eff, ax, ay, az, mx, my, mz);
-      pc.roll_x[k] = ax, pc.roll_y[k] = ay, pc.roll_z[k] = az;
-      out.tix += mx, out.tiy += my, out.tiz += mz;
-      out.tjx -= mx, out.tjy -= my, out.tjz -= mz;
-    }
-  }
-  return kTouching;
-}
+using namespace forces_detail;
 
 /// The kernel's view of the state, its per-particle records packed here
 /// unless the step's kick-drift pass already did (packed_particles.hpp).
@@ -217,8 +45,25 @@ PairView make_view(const SimModel& model, SimState& s, double dt) {
   return v;
 }
 
-/// How many pairs ahead the force loop prefetches the partner's records.
-inline constexpr std::uint32_t kPrefetchAhead = 8;
+/// First owner of thread t of T: the owners are split so that each thread
+/// gets about the same number of candidate pairs (the cost), not of owners.
+/// The split moves no result: each owner's sums are its own, in pair order.
+std::ptrdiff_t first_owner_of(const std::uint32_t* owner_offsets, std::ptrdiff_t n, int t, int threads) {
+  if (t <= 0) return 0;
+  if (t >= threads) return n;
+  const std::uint64_t share = std::uint64_t(owner_offsets[n]) * std::uint64_t(t) / std::uint64_t(threads);
+  return std::lower_bound(owner_offsets, owner_offsets + n, std::uint32_t(share)) - owner_offsets;
+}
+
+/// Whether this processor runs the four-pair kernel (pair_batch_avx2.hpp).
+bool cpu_has_avx2() {
+#ifdef SOILUNIT_HAVE_AVX2_KERNEL
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+#else
+  return false;
+#endif
+}
 
 template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
 void pair_forces(const SimModel& model, SimState& s, double dt) {
@@ -232,47 +77,37 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   // particle gathers its own, in the same order. Small scenes that record
   // pair forces take the stored path on one thread (same sums, no barriers).
   const bool direct = !s.record_pair_forces && (omp_get_max_threads() == 1 || n < kMinParallelItems);
-  thread_local std::vector<double> j_sums;  // per particle: fx, fy, fz, tx, ty, tz, 2 unused (one cache line)
+  thread_local std::vector<double> j_sums;
   if (direct) j_sums.assign(std::size_t(n) * 8, 0.0);
-  double* __restrict js = j_sums.data();
+  const ForceSink out{p.fx.data(),        p.fy.data(),   p.fz.data(),
+                      p.tx.data(),        p.ty.data(),   p.tz.data(),
+                      j_sums.data(),      pc.load.data(), pc.owner_offsets.data(),
+                      static_cast<std::uint32_t>(pc.size()), direct};
+  constexpr bool batchable = !Capillary && !Hertz;  // what the four-pair kernel implements
+  const bool four_pairs = batchable && model.kernel_simd && cpu_has_avx2();
   const std::uint32_t* __restrict owner_offsets = pc.owner_offsets.data();
-  PairLoad* __restrict loads = pc.load.data();
-  const std::uint32_t total_pairs = static_cast<std::uint32_t>(pc.size());
   double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
   double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
+  const PairLoad* __restrict loads = pc.load.data();
+  const double* __restrict js = j_sums.data();
 #pragma omp parallel if (!direct && n >= kMinParallelItems)
   {
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;  // i side, ascending pairs
-      for (std::uint32_t k = owner_offsets[i]; k < owner_offsets[i + 1]; ++k) {
-        // The partner's records are the loads that miss: ask for those of a
-        // pair a few ahead (the list is in memory order; no effect on results).
-        if (k + kPrefetchAhead < total_pairs) {
-          const Index ahead = cols.j[k + kPrefetchAhead];
-          __builtin_prefetch(v.pos + kPosStride * ahead);
-          __builtin_prefetch(v.vel + kVelStride * ahead);
-        }
-        PairResult r;
-        const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, cols, k, r);
-        cols.touching[k] = state;
-        if (state == kApart) continue;
-        sfx -= r.fx, sfy -= r.fy, sfz -= r.fz;
-        stx += r.tix, sty += r.tiy, stz += r.tiz;
-        if (direct) {
-          double* sj = js + 8 * std::size_t(cols.j[k]);
-          sj[0] += r.fx, sj[1] += r.fy, sj[2] += r.fz;
-          sj[3] += r.tjx, sj[4] += r.tjy, sj[5] += r.tjz;
-        } else {
-          PairLoad& load = loads[k];
-          load.force_N[0] = r.fx, load.force_N[1] = r.fy, load.force_N[2] = r.fz;
-          load.torque_j_Nm[0] = r.tjx, load.torque_j_Nm[1] = r.tjy, load.torque_j_Nm[2] = r.tjz;
-        }
-      }
-      fx[i] = sfx, fy[i] = sfy, fz[i] = sfz;
-      tx[i] = stx, ty[i] = sty, tz[i] = stz;
+    const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+    const std::ptrdiff_t i_begin = first_owner_of(owner_offsets, n, t, threads);
+    const std::ptrdiff_t i_end = first_owner_of(owner_offsets, n, t + 1, threads);
+#ifdef SOILUNIT_HAVE_AVX2_KERNEL
+    if constexpr (batchable) {
+      if (four_pairs) owner_range_avx2<Rolling, Affine>(v, cols, out, i_begin, i_end);
+      else owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
+    } else {
+      owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
     }
-    // (implicit barrier: every pair is evaluated before any gather)
+#else
+    (void)four_pairs;
+    owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
+#endif
+#pragma omp barrier
+    // (every pair is evaluated before any gather)
 #pragma omp for schedule(static)
     for (std::ptrdiff_t q = 0; q < n; ++q) {
       double gx = 0, gy = 0, gz = 0, gtx = 0, gty = 0, gtz = 0;  // j side, ascending pairs
@@ -422,6 +257,8 @@ void wall_forces(const SimModel& model, SimState& s, double dt) {
 }
 
 }  // namespace
+
+bool simd_pair_kernel_available() { return cpu_has_avx2(); }
 
 void compute_forces(const SimModel& model, SimState& s, double dt_s) {
   // Every particle's force and torque is assigned by the pair stage (a sum

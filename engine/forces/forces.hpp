@@ -8,7 +8,8 @@
 // stored per pair and gathered by each particle (on one thread they are
 // summed directly, in the same order). No atomics, no write conflicts, and
 // the same additions in the same order on any number of threads: results are
-// bit-identical whatever OMP_NUM_THREADS is.
+// bit-identical whatever OMP_NUM_THREADS is. Threads take runs of whole
+// owners of about equal pair counts.
 #pragma once
 
 #include "core/simulation.hpp"
@@ -18,5 +19,10 @@ namespace soilunit {
 /// Computes contact forces and torques into state.particles.{f,t}* and the
 /// walls' force readouts; updates contact history by one step of dt_s.
 void compute_forces(const SimModel& model, SimState& state, double dt_s);
+
+/// Whether this build and processor have the four-pair AVX2 kernel
+/// (pair_batch_avx2.hpp), which the linear law without capillary bridges
+/// uses unless SimModel::kernel_simd is off. Same bits as the scalar kernel.
+bool simd_pair_kernel_available();
 
 }  // namespace soilunit

@@ -75,14 +75,36 @@ struct Grid {
   std::array<int, 3> bins{1, 1, 1};
   double cell_size_m = 0;  // the pair cutoff this grid serves (largest radius of the level)
   std::size_t first_bin = 0;  // offset of this grid's bins in the global bin numbering
+  std::vector<std::uint32_t> rank;  // row-major bin -> its place on the Z-order curve
   std::size_t bin_count() const { return std::size_t(bins[0]) * bins[1] * bins[2]; }
-  /// Global number of bin (bx, by, bz), row-major. A Z-order numbering keeps
-  /// neighbours closer in memory for wide domains (measured 1.75x on an
-  /// 80,000-sphere bed, BENCHMARKS.md) but changes the pair order and so the
-  /// rounding of every result; it waits for the membrane validation to be
-  /// made robust to that (see BENCHMARKS.md, "Engine speed").
+  /// Global number of bin (bx, by, bz): bins are numbered along a Z-order
+  /// (Morton) curve, so the particles, sorted by bin, keep their neighbours
+  /// close in memory at any domain size. Row-major numbering put the bins of
+  /// the layer below a whole layer away, which stops fitting the cache as the
+  /// domain widens (cost per particle-step fell with N; BENCHMARKS.md).
   std::size_t bin(int bx, int by, int bz) const {
-    return first_bin + (std::size_t(bz) * bins[1] + by) * bins[0] + bx;
+    return first_bin + rank[(std::size_t(bz) * bins[1] + by) * bins[0] + bx];
+  }
+  void number_bins_along_z_order() {
+    auto spread = [](std::uint64_t v) {  // bit k of v to bit 3k (v < 2^21)
+      v &= 0x1fffff;
+      v = (v | v << 32) & 0x1f00000000ffffULL;
+      v = (v | v << 16) & 0x1f0000ff0000ffULL;
+      v = (v | v << 8) & 0x100f00f00f00f00fULL;
+      v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+      v = (v | v << 2) & 0x1249249249249249ULL;
+      return v;
+    };
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> code(bin_count());
+    for (int z = 0; z < bins[2]; ++z)
+      for (int y = 0; y < bins[1]; ++y)
+        for (int x = 0; x < bins[0]; ++x) {
+          const std::uint32_t row_major = static_cast<std::uint32_t>((std::size_t(z) * bins[1] + y) * bins[0] + x);
+          code[row_major] = {spread(x) | spread(y) << 1 | spread(z) << 2, row_major};
+        }
+    std::sort(code.begin(), code.end());
+    rank.resize(code.size());
+    for (std::size_t r = 0; r < code.size(); ++r) rank[code[r].second] = static_cast<std::uint32_t>(r);
   }
   int coordinate(double s, int axis) const {
     int c = static_cast<int>(std::floor(s * bins[axis]));
@@ -181,6 +203,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
     }
     g.first_bin = total_bins;
     total_bins += g.bin_count();
+    g.number_bins_along_z_order();
   }
 
   // 4. Counting sort by (level, bin): spatial locality and cell ranges at once.

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "core/measure.hpp"
+#include "forces/forces.hpp"
 #include "scenes/bed_scene.hpp"
 
 namespace soilunit {
@@ -25,12 +26,14 @@ std::vector<double> snapshot(const SimState& s) {
 }
 
 std::vector<double> run_with_threads(const BedScene& scene, int threads, std::uint64_t steps,
-                                     const Mat3& velocity_gradient = Mat3::Zero()) {
+                                     const Mat3& velocity_gradient = Mat3::Zero(), bool simd_kernel = true) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
   SimState state = scene.state;
   state.domain.velocity_gradient_1_s = velocity_gradient;
-  Simulation sim(scene.model, state);
+  SimModel model = scene.model;
+  model.kernel_simd = simd_kernel;
+  Simulation sim(model, state);
   sim.run(steps);
   omp_set_num_threads(saved);
   std::vector<double> snap = snapshot(sim.state());
@@ -78,6 +81,30 @@ TEST(Determinism, DeformingPeriodicCellSameBitsOn1To3Threads) {
   const auto one = run_with_threads(scene, 1, 4000, shear);
   expect_bit_identical(one, run_with_threads(scene, 2, 4000, shear), "2 threads");
   expect_bit_identical(one, run_with_threads(scene, 3, 4000, shear), "3 threads");
+}
+
+// The four-pair AVX2 kernel (forces/pair_batch_avx2.hpp) must give the scalar
+// kernel's bits: the same operations per lane, the same summation order. The
+// scenes cover its branches turned into selects: sliding and sticking,
+// rolling slip, contacts opening and closing, the affine term of a deforming
+// cell, the clamp, and pairs of two fixed particles. (On a processor without
+// AVX2 there is nothing to compare: skipped.)
+TEST(Determinism, SimdKernelSameBitsAsScalar) {
+  if (!simd_pair_kernel_available()) GTEST_SKIP() << "this processor has no AVX2";
+  BedScene scene = small_bed(0.1);
+  // Fix one particle in 40 (1/m = 0), so some pairs have both ends fixed.
+  ParticleArrays& p = scene.state.particles;
+  for (std::size_t i = 0; i < p.size(); i += 40) p.inv_mass_1_kg[i] = p.inv_inertia_1_kgm2[i] = 0.0;
+  for (int threads : {1, 2}) {
+    const auto simd = run_with_threads(scene, threads, 4000, Mat3::Zero(), true);
+    expect_bit_identical(simd, run_with_threads(scene, threads, 4000, Mat3::Zero(), false),
+                         threads == 1 ? "settling bed, 1 thread" : "settling bed, 2 threads");
+  }
+  Mat3 shear = Mat3::Zero();
+  shear(0, 2) = 0.5, shear(1, 1) = -0.2;  // simple shear plus a lateral squeeze, 1/s
+  scene.model.law.clamp_normal_force = true;
+  expect_bit_identical(run_with_threads(scene, 1, 4000, shear, true), run_with_threads(scene, 1, 4000, shear, false),
+                       "deforming cell, clamped");
 }
 
 // The check above must be able to fail: a different seed changes the bits.
