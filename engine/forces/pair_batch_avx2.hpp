@@ -280,6 +280,7 @@ template <bool Rolling, bool Affine>
         const Index ahead = pc.j[k + kPrefetchAhead];
         __builtin_prefetch(v.pos + kPosStride * ahead);
         __builtin_prefetch(v.vel + kVelStride * ahead);
+        if (out.direct) __builtin_prefetch(out.j_sums + 8 * std::size_t(ahead), 1);  // its j-side sums, to write
       }
       const Index i = pc.i[k], j = pc.j[k];
       const Vec3& sh = v.shift[pc.image[k]];

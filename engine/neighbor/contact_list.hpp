@@ -45,7 +45,9 @@ struct PairContacts {
   // radii and masses do not change): k_N [N/m], c_N and c_T [N s/m]. They
   // save two divisions and one or two square roots per contact per step.
   std::vector<double> stiffness_N_m, normal_damping_Ns_m, tangential_damping_Ns_m;
-  /// Per-pair results for the j side; valid where touching != 0.
+  /// Per-pair results for the j side; valid where touching != 0 after a force
+  /// stage that stores them (several threads, or SimState::record_pair_forces).
+  /// At least as long as the pair list (grown by rebuilds, never shrunk).
   std::vector<PairLoad> load;
   /// Pairs are sorted by owner i: owner i's pairs are [owner_offsets[i], owner_offsets[i+1]).
   std::vector<std::uint32_t> owner_offsets;

@@ -70,12 +70,48 @@ const SavedHistory* find_saved(const std::vector<SavedHistory>& saved, std::uint
   return (it != saved.end() && it->key == key) ? &*it : nullptr;
 }
 
+/// The Z-order rank of every bin of a grid of the given dimensions. It
+/// depends on the dimensions alone and a sort of every bin is costly (a
+/// settling bed rebuilds every few steps), so each thread keeps the last
+/// table per level and recomputes it only when the dimensions change.
+const std::vector<std::uint32_t>& z_order_rank(int level, const std::array<int, 3>& bins) {
+  struct Table {
+    std::array<int, 3> bins{0, 0, 0};
+    std::vector<std::uint32_t> rank;
+  };
+  thread_local std::array<Table, kMaxLevels> tables;
+  Table& t = tables[level];
+  if (t.bins == bins && !t.rank.empty()) return t.rank;
+  auto spread = [](std::uint64_t v) {  // bit k of v to bit 3k (v < 2^21)
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  const std::size_t count = std::size_t(bins[0]) * bins[1] * bins[2];
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> code(count);
+  for (int z = 0; z < bins[2]; ++z)
+    for (int y = 0; y < bins[1]; ++y)
+      for (int x = 0; x < bins[0]; ++x) {
+        const std::uint32_t row_major = static_cast<std::uint32_t>((std::size_t(z) * bins[1] + y) * bins[0] + x);
+        code[row_major] = {spread(x) | spread(y) << 1 | spread(z) << 2, row_major};
+      }
+  std::sort(code.begin(), code.end());
+  t.rank.resize(count);
+  for (std::size_t r = 0; r < count; ++r) t.rank[code[r].second] = static_cast<std::uint32_t>(r);
+  t.bins = bins;
+  return t.rank;
+}
+
 /// One level's grid in fractional coordinates.
 struct Grid {
   std::array<int, 3> bins{1, 1, 1};
   double cell_size_m = 0;  // the pair cutoff this grid serves (largest radius of the level)
   std::size_t first_bin = 0;  // offset of this grid's bins in the global bin numbering
-  std::vector<std::uint32_t> rank;  // row-major bin -> its place on the Z-order curve
+  const std::vector<std::uint32_t>* rank = nullptr;  // row-major bin -> its place on the Z-order curve
   std::size_t bin_count() const { return std::size_t(bins[0]) * bins[1] * bins[2]; }
   /// Global number of bin (bx, by, bz): bins are numbered along a Z-order
   /// (Morton) curve, so the particles, sorted by bin, keep their neighbours
@@ -83,28 +119,7 @@ struct Grid {
   /// the layer below a whole layer away, which stops fitting the cache as the
   /// domain widens (cost per particle-step fell with N; BENCHMARKS.md).
   std::size_t bin(int bx, int by, int bz) const {
-    return first_bin + rank[(std::size_t(bz) * bins[1] + by) * bins[0] + bx];
-  }
-  void number_bins_along_z_order() {
-    auto spread = [](std::uint64_t v) {  // bit k of v to bit 3k (v < 2^21)
-      v &= 0x1fffff;
-      v = (v | v << 32) & 0x1f00000000ffffULL;
-      v = (v | v << 16) & 0x1f0000ff0000ffULL;
-      v = (v | v << 8) & 0x100f00f00f00f00fULL;
-      v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-      v = (v | v << 2) & 0x1249249249249249ULL;
-      return v;
-    };
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> code(bin_count());
-    for (int z = 0; z < bins[2]; ++z)
-      for (int y = 0; y < bins[1]; ++y)
-        for (int x = 0; x < bins[0]; ++x) {
-          const std::uint32_t row_major = static_cast<std::uint32_t>((std::size_t(z) * bins[1] + y) * bins[0] + x);
-          code[row_major] = {spread(x) | spread(y) << 1 | spread(z) << 2, row_major};
-        }
-    std::sort(code.begin(), code.end());
-    rank.resize(code.size());
-    for (std::size_t r = 0; r < code.size(); ++r) rank[code[r].second] = static_cast<std::uint32_t>(r);
+    return first_bin + (*rank)[(std::size_t(bz) * bins[1] + by) * bins[0] + bx];
   }
   int coordinate(double s, int axis) const {
     int c = static_cast<int>(std::floor(s * bins[axis]));
@@ -203,7 +218,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
     }
     g.first_bin = total_bins;
     total_bins += g.bin_count();
-    g.number_bins_along_z_order();
+    g.rank = &z_order_rank(l, g.bins);
   }
 
   // 4. Counting sort by (level, bin): spatial locality and cell ranges at once.
@@ -318,7 +333,10 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   const bool rolling = model.features.rolling;
   const bool capillary = model.features.capillary;
   for (auto* column : {&pc.shear_x, &pc.shear_y, &pc.shear_z}) column->assign(total, 0.0);
-  pc.load.assign(total, PairLoad{});
+  // Only grown, never refilled: the force stage writes every touching pair's
+  // load before anything reads it, and a refill cost 64 bytes per pair per
+  // rebuild (8% of a settling bed's run, most of it page faults).
+  if (pc.load.size() < total) pc.load.resize(total);
   for (auto* column : {&pc.roll_x, &pc.roll_y, &pc.roll_z}) column->assign(rolling ? total : 0, 0.0);
   pc.bridge.assign(capillary ? total : 0, 0);
   pc.touching.assign(total, 0);
