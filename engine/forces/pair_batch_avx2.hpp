@@ -89,6 +89,20 @@ SOILUNIT_AVX2_INLINE void rotate_into_plane(V4& hx, V4& hy, V4& hz, V4 nx, V4 ny
   hz = select(unchanged, hz, select(unscaled, pz, pz * scale));
 }
 
+/// Scales (x, y, z) down to length `limit` where it is longer (the Coulomb
+/// cap of contact::tangential_force and contact::rolling_torque, same
+/// operations); returns the lanes that were capped.
+SOILUNIT_AVX2_INLINE V4 cap_length(V4 limit, V4& x, V4& y, V4& z) {
+  const V4 zero = splat(0.0);
+  const V4 length2 = x * x + y * y + z * z;
+  const V4 capped = greater(length2, limit * limit);
+  const V4 scale = select(greater(length2, zero), limit / vsqrt(length2), zero);
+  x = select(capped, x * scale, x);
+  y = select(capped, y * scale, y);
+  z = select(capped, z * scale, z);
+  return capped;
+}
+
 /// contact::tangential_force, four lanes.
 SOILUNIT_AVX2_INLINE void tangential_force(V4 k_T, V4 c_T, V4 limit_N, V4& sx, V4& sy, V4& sz, V4 vtx, V4 vty,
                                            V4 vtz, V4& fx, V4& fy, V4& fz) {
@@ -96,12 +110,7 @@ SOILUNIT_AVX2_INLINE void tangential_force(V4 k_T, V4 c_T, V4 limit_N, V4& sx, V
   fx = -k_T * sx - c_T * vtx;
   fy = -k_T * sy - c_T * vty;
   fz = -k_T * sz - c_T * vtz;
-  const V4 f2 = fx * fx + fy * fy + fz * fz;
-  const V4 sliding = greater(f2, limit_N * limit_N);
-  const V4 scale = select(greater(f2, zero), limit_N / vsqrt(f2), zero);
-  fx = select(sliding, fx * scale, fx);
-  fy = select(sliding, fy * scale, fy);
-  fz = select(sliding, fz * scale, fz);
+  const V4 sliding = cap_length(limit_N, fx, fy, fz);
   const V4 reset = both(sliding, greater(k_T, zero));
   sx = select(reset, -(fx + c_T * vtx) / k_T, sx);
   sy = select(reset, -(fy + c_T * vty) / k_T, sy);
@@ -116,12 +125,7 @@ SOILUNIT_AVX2_INLINE void rolling_torque(V4 k_T, V4 r_eff_m, V4 limit_Nm, V4& ax
   mx = -k_roll * ax;
   my = -k_roll * ay;
   mz = -k_roll * az;
-  const V4 m2 = mx * mx + my * my + mz * mz;
-  const V4 slipping = greater(m2, limit_Nm * limit_Nm);
-  const V4 scale = select(greater(m2, zero), limit_Nm / vsqrt(m2), zero);
-  mx = select(slipping, mx * scale, mx);
-  my = select(slipping, my * scale, my);
-  mz = select(slipping, mz * scale, mz);
+  const V4 slipping = cap_length(limit_Nm, mx, my, mz);
   const V4 reset = both(slipping, greater(k_roll, zero));
   ax = select(reset, -mx / k_roll, ax);
   ay = select(reset, -my / k_roll, ay);
@@ -282,12 +286,7 @@ template <bool Rolling, bool Affine>
         __builtin_prefetch(v.vel + kVelStride * ahead);
         if (out.direct) __builtin_prefetch(out.j_sums + 8 * std::size_t(ahead), 1);  // its j-side sums, to write
       }
-      const Index i = pc.i[k], j = pc.j[k];
-      const Vec3& sh = v.shift[pc.image[k]];
-      const double dx = v.pos[kPosStride * j + 0] - v.pos[kPosStride * i + 0] + sh.x();
-      const double dy = v.pos[kPosStride * j + 1] - v.pos[kPosStride * i + 1] + sh.y();
-      const double dz = v.pos[kPosStride * j + 2] - v.pos[kPosStride * i + 2] + sh.z();
-      const double r2 = dx * dx + dy * dy + dz * dz;
+      const auto [i, j, dx, dy, dz, r2] = separation_of(v, pc, k);
       const double sum = v.pos[kPosStride * i + 3] + v.pos[kPosStride * j + 3];
       const bool touching = !(r2 >= sum * sum);
       b.k[count] = k, b.i[count] = i, b.j[count] = j;

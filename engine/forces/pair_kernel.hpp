@@ -98,14 +98,24 @@ inline std::uint8_t apart_kernel(const PairView& v, const PairColumns& pc, std::
   return kApart;
 }
 
-template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
-inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::size_t k, PairResult& out) {
+/// Branch vector from i to j's image and its squared length, from the
+/// position records alone.
+struct Separation {
+  Index i, j;
+  double dx, dy, dz, r2;
+};
+inline Separation separation_of(const PairView& v, const PairColumns& pc, std::size_t k) {
   const Index i = pc.i[k], j = pc.j[k];
   const Vec3& sh = v.shift[pc.image[k]];
   const double dx = v.pos[kPosStride * j + 0] - v.pos[kPosStride * i + 0] + sh.x();
   const double dy = v.pos[kPosStride * j + 1] - v.pos[kPosStride * i + 1] + sh.y();
   const double dz = v.pos[kPosStride * j + 2] - v.pos[kPosStride * i + 2] + sh.z();
-  const double r2 = dx * dx + dy * dy + dz * dz;
+  return {i, j, dx, dy, dz, dx * dx + dy * dy + dz * dz};
+}
+
+template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
+inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::size_t k, PairResult& out) {
+  const auto [i, j, dx, dy, dz, r2] = separation_of(v, pc, k);
   const double ri = v.pos[kPosStride * i + 3], rj = v.pos[kPosStride * j + 3];
   const double sum = ri + rj;
   // Most candidates are apart: decide that from the position records alone,
