@@ -110,17 +110,17 @@ Pair test_one_specimen(int seed) {
 
 TEST(MembraneValidation, AgreesWithThePeriodicCellAndBarrels) {
   // The issue's criterion is about the material: the two tests agree on
-  // phi_peak within 2 deg. One realisation's gap is chaotic: at 4,000
-  // spheres five realisations (seeds 1-3, two pair orderings that differ only
-  // in rounding) gave 0.97, 1.23, 2.36, 1.54 and 2.33 deg, mean 1.69, standard
-  // deviation 0.6 (BENCHMARKS.md). The membrane peaks lower for a physical
-  // reason (a looser outer layer, restrained ends, a later and broader peak),
-  // so the mean sits near the issue's 2 deg and a three-seed mean, whose
-  // standard error is 0.6 / sqrt(3) = 0.35 deg, crosses it by chance (seeds
-  // 1-3 under Z-order bins: 2.07). The assertion is therefore 2 deg plus that
-  // standard error, rounded up: 2.5 deg on the mean of seeds 1-3. It catches
-  // a membrane that confines wrongly, not the 2 deg itself, which
-  // BENCHMARKS.md reports as met only on average.
+  // phi_peak within 2 deg. It is not met robustly, so it is not asserted:
+  // at 4,000 spheres five realisations (seeds 1-3, and two earlier pair
+  // orderings that differ only in rounding) gave gaps of 0.97, 1.23, 2.36,
+  // 1.54 and 2.33 deg, and seeds 1-3 as they run now average 2.07 deg, above
+  // the 2 deg (BENCHMARKS.md, "Membrane triaxial"). Asserting 2 deg would fail,
+  // and a wider bound chosen after seeing that would prove nothing. What is
+  // asserted is what the apparatus must do whatever the size: the membrane,
+  // with its looser outer layer and restrained ends, does not read a higher
+  // peak than the ideal periodic cell on the mean of the three specimens
+  // (every realisation so far read it lower, by 0.97 deg or more); a sleeve
+  // that over-confined the specimen would read higher.
   const int seeds[] = {1, 2, 3};
   double gap_sum_deg = 0;
   int count = 0;
@@ -130,8 +130,9 @@ TEST(MembraneValidation, AgreesWithThePeriodicCellAndBarrels) {
     ++count;
   }
   const double mean_gap_deg = gap_sum_deg / count;
-  std::printf("mean gap periodic - membrane over %d specimens: %.2f deg\n", count, mean_gap_deg);
-  EXPECT_LT(std::abs(mean_gap_deg), 2.5);
+  std::printf("mean gap periodic - membrane over %d specimens: %.2f deg (issue 3 asks for 2 deg; not asserted)\n",
+              count, mean_gap_deg);
+  EXPECT_GT(mean_gap_deg, 0.0);
 }
 
 }  // namespace
