@@ -45,14 +45,38 @@ PairView make_view(const SimModel& model, SimState& s, double dt) {
   return v;
 }
 
-/// First owner of thread t of T: the owners are split so that each thread
-/// gets about the same number of candidate pairs (the cost), not of owners.
-/// The split moves no result: each owner's sums are its own, in pair order.
-std::ptrdiff_t first_owner_of(const std::uint32_t* owner_offsets, std::ptrdiff_t n, int t, int threads) {
-  if (t <= 0) return 0;
-  if (t >= threads) return n;
-  const std::uint64_t share = std::uint64_t(owner_offsets[n]) * std::uint64_t(t) / std::uint64_t(threads);
-  return std::lower_bound(owner_offsets, owner_offsets + n, std::uint32_t(share)) - owner_offsets;
+/// Relative cost of a touching candidate against an apart one (the split is
+/// a few loads and a compare, a contact the whole law). Chosen from profiles
+/// of the settling bed on two threads: 1 left the first thread 33% more
+/// kernel time than the second, 3 the second 23% more than the first.
+constexpr std::uint64_t kTouchingCost = 2;
+
+/// Plans the force stage's split for `threads` threads (ForcePlan): runs of
+/// whole owners of about equal cost, the touching state of the last step
+/// (or the history a rebuild carried over) standing in for this one's; then
+/// marks the particles that receive a pair from another thread's owners.
+void plan_force_stage(PairContacts& pc, std::size_t n, int threads) {
+  ForcePlan& plan = pc.plan;
+  std::vector<std::uint64_t> cost(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t c = 0;
+    for (std::uint32_t k = pc.owner_offsets[i]; k < pc.owner_offsets[i + 1]; ++k)
+      c += pc.touching[k] != 0 ? kTouchingCost : 1;
+    cost[i + 1] = cost[i] + c;
+  }
+  plan.first_owner.assign(std::size_t(threads) + 1, std::uint32_t(n));
+  plan.first_owner[0] = 0;
+  for (int t = 1; t < threads; ++t) {
+    const std::uint64_t share = cost[n] * std::uint64_t(t) / std::uint64_t(threads);
+    plan.first_owner[t] = std::uint32_t(std::lower_bound(cost.begin(), cost.end() - 1, share) - cost.begin());
+  }
+  plan.gathered.assign(n, 0);
+  for (int t = 0; t < threads; ++t) {
+    const std::uint32_t begin = plan.first_owner[t], end = plan.first_owner[t + 1];
+    for (std::uint32_t k = pc.owner_offsets[begin]; k < pc.owner_offsets[end]; ++k)
+      if (pc.j[k] < begin || pc.j[k] >= end) plan.gathered[pc.j[k]] = 1;
+  }
+  plan.threads = threads;
 }
 
 /// Whether this processor runs the four-pair kernel (pair_batch_avx2.hpp).
@@ -72,29 +96,23 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   const PairColumns cols = columns_of(pc);
   ParticleArrays& p = s.particles;
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
-  // One thread adds the j-side contributions straight into these sums, in
-  // ascending pair order; several threads store them per pair and each
-  // particle gathers its own, in the same order. Small scenes that record
-  // pair forces take the stored path on one thread (same sums, no barriers).
-  const bool direct = !s.record_pair_forces && (omp_get_max_threads() == 1 || n < kMinParallelItems);
-  thread_local std::vector<double> j_sums;
-  if (direct) j_sums.assign(std::size_t(n) * 8, 0.0);
-  const ForceSink out{p.fx.data(),        p.fy.data(),   p.fz.data(),
-                      p.tx.data(),        p.ty.data(),   p.tz.data(),
-                      j_sums.data(),      pc.load.data(), pc.owner_offsets.data(),
-                      static_cast<std::uint32_t>(pc.size()), direct};
+  if (pc.j_sums.size() != std::size_t(n) * 8) pc.j_sums.assign(std::size_t(n) * 8, 0.0);
   constexpr bool batchable = !Capillary && !Hertz;  // what the four-pair kernel implements
   const bool four_pairs = batchable && model.kernel_simd && cpu_has_avx2();
-  const std::uint32_t* __restrict owner_offsets = pc.owner_offsets.data();
   double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
   double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
   const PairLoad* __restrict loads = pc.load.data();
-  const double* __restrict js = j_sums.data();
-#pragma omp parallel if (!direct && n >= kMinParallelItems)
+  double* __restrict js = pc.j_sums.data();
+#pragma omp parallel if (n >= kMinParallelItems)
   {
     const int t = omp_get_thread_num(), threads = omp_get_num_threads();
-    const std::ptrdiff_t i_begin = first_owner_of(owner_offsets, n, t, threads);
-    const std::ptrdiff_t i_end = first_owner_of(owner_offsets, n, t + 1, threads);
+#pragma omp single
+    if (pc.plan.threads != threads || pc.plan.gathered.size() != std::size_t(n))
+      plan_force_stage(pc, std::size_t(n), threads);
+    // (the implicit barrier of single publishes the plan)
+    const ForceSink out{fx,  fy, fz, tx, ty, tz, js, pc.load.data(), pc.plan.gathered.data(), pc.owner_offsets.data(),
+                        static_cast<std::uint32_t>(pc.size()), s.record_pair_forces};
+    const std::ptrdiff_t i_begin = pc.plan.first_owner[t], i_end = pc.plan.first_owner[t + 1];
 #ifdef SOILUNIT_HAVE_AVX2_KERNEL
     if constexpr (batchable) {
       if (four_pairs) owner_range_avx2<Rolling, Affine>(v, cols, out, i_begin, i_end);
@@ -106,14 +124,19 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
     (void)four_pairs;
     owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
 #endif
+    if (threads > 1) {
 #pragma omp barrier
-    // (every pair is evaluated before any gather)
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t q = 0; q < n; ++q) {
+    }
+    // (every stored load is written before any gather). Each thread finishes
+    // its own owners, whose summed j sides only it wrote; the sums are reset
+    // as they are read, so they are zero for the next stage.
+    const std::uint8_t* __restrict gathered = pc.plan.gathered.data();
+    for (std::ptrdiff_t q = i_begin; q < i_end; ++q) {
       double gx = 0, gy = 0, gz = 0, gtx = 0, gty = 0, gtz = 0;  // j side, ascending pairs
-      if (direct) {
-        const double* sq = js + 8 * std::size_t(q);
+      if (!gathered[q]) {
+        double* sq = js + 8 * std::size_t(q);
         gx = sq[0], gy = sq[1], gz = sq[2], gtx = sq[3], gty = sq[4], gtz = sq[5];
+        sq[0] = sq[1] = sq[2] = sq[3] = sq[4] = sq[5] = 0.0;
       } else {
         for (std::uint32_t e = pc.j_offsets[q]; e < pc.j_offsets[q + 1]; ++e) {
           const std::uint32_t k = pc.j_pairs[e];

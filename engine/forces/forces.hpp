@@ -4,12 +4,14 @@
 // of its contacts as owner i (ascending pair order, from zero), plus the sum of
 // its contacts as partner j (ascending pair order, from zero), plus its wall
 // contacts in list order. Pairs are sorted by owner, so threads that take
-// whole owners never write the same particle; the j-side contributions are
-// stored per pair and gathered by each particle (on one thread they are
-// summed directly, in the same order). No atomics, no write conflicts, and
-// the same additions in the same order on any number of threads: results are
-// bit-identical whatever OMP_NUM_THREADS is. Threads take runs of whole
-// owners of about equal pair counts.
+// whole owners never write the same particle's i side. A particle whose
+// j-side pairs all come from its own thread's owners has them summed as they
+// are evaluated; the few near a thread boundary have theirs stored per pair
+// and gathered after a barrier, in the same order (ForcePlan). No atomics, no
+// write conflicts, and the same additions in the same order on any number of
+// threads: results are bit-identical whatever OMP_NUM_THREADS is. Threads
+// take runs of whole owners of about equal cost (candidates, touching ones
+// weighted more).
 #pragma once
 
 #include "core/simulation.hpp"

@@ -284,7 +284,7 @@ template <bool Rolling, bool Affine>
         const Index ahead = pc.j[k + kPrefetchAhead];
         __builtin_prefetch(v.pos + kPosStride * ahead);
         __builtin_prefetch(v.vel + kVelStride * ahead);
-        if (out.direct) __builtin_prefetch(out.j_sums + 8 * std::size_t(ahead), 1);  // its j-side sums, to write
+        __builtin_prefetch(out.j_sums + 8 * std::size_t(ahead), 1);  // its j-side sums, to write
       }
       const auto [i, j, dx, dy, dz, r2] = separation_of(v, pc, k);
       const double sum = v.pos[kPosStride * i + 3] + v.pos[kPosStride * j + 3];
@@ -319,15 +319,7 @@ template <bool Rolling, bool Affine>
       }
       sfx -= b.fx[t], sfy -= b.fy[t], sfz -= b.fz[t];
       stx += b.tix[t], sty += b.tiy[t], stz += b.tiz[t];
-      if (out.direct) {
-        double* sj = out.j_sums + 8 * std::size_t(b.j[t]);
-        sj[0] += b.fx[t], sj[1] += b.fy[t], sj[2] += b.fz[t];
-        sj[3] += b.tjx[t], sj[4] += b.tjy[t], sj[5] += b.tjz[t];
-      } else {
-        PairLoad& load = out.loads[b.k[t]];
-        load.force_N[0] = b.fx[t], load.force_N[1] = b.fy[t], load.force_N[2] = b.fz[t];
-        load.torque_j_Nm[0] = b.tjx[t], load.torque_j_Nm[1] = b.tjy[t], load.torque_j_Nm[2] = b.tjz[t];
-      }
+      put_j_side(out, b.k[t], b.j[t], b.fx[t], b.fy[t], b.fz[t], b.tjx[t], b.tjy[t], b.tjz[t]);
     }
   }
   out.fx[owner] = sfx, out.fy[owner] = sfy, out.fz[owner] = sfz;

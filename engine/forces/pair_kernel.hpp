@@ -208,8 +208,9 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
 inline constexpr std::uint32_t kPrefetchAhead = 8;
 
 /// Where the pair stage puts its results: each owner's i-side sums are
-/// assigned; the j-side results are added in ascending pair order into
-/// j_sums (one thread, `direct`), or stored per pair in loads for the gather.
+/// assigned; each touching pair's j-side result is added, in ascending pair
+/// order, into j_sums, or, for a particle gathered after the barrier
+/// (ForcePlan), stored per pair in loads; store_all stores every pair's.
 struct ForceSink {
   double* __restrict fx;
   double* __restrict fy;
@@ -219,10 +220,27 @@ struct ForceSink {
   double* __restrict tz;
   double* __restrict j_sums;  ///< per particle: fx, fy, fz, tx, ty, tz, 2 unused (one cache line)
   PairLoad* __restrict loads;
+  const std::uint8_t* __restrict gathered;  ///< per particle (ForcePlan)
   const std::uint32_t* __restrict owner_offsets;
   std::uint32_t total_pairs;
-  bool direct;
+  bool store_all;  ///< SimState::record_pair_forces
 };
+
+/// The j side of touching pair k: force and torque on j.
+inline void put_j_side(const ForceSink& out, std::uint32_t k, Index j, double fx, double fy, double fz, double tjx,
+                       double tjy, double tjz) {
+  const bool gathered = out.gathered[j];
+  if (out.store_all || gathered) {
+    PairLoad& load = out.loads[k];
+    load.force_N[0] = fx, load.force_N[1] = fy, load.force_N[2] = fz;
+    load.torque_j_Nm[0] = tjx, load.torque_j_Nm[1] = tjy, load.torque_j_Nm[2] = tjz;
+  }
+  if (!gathered) {
+    double* sj = out.j_sums + 8 * std::size_t(j);
+    sj[0] += fx, sj[1] += fy, sj[2] += fz;
+    sj[3] += tjx, sj[4] += tjy, sj[5] += tjz;
+  }
+}
 
 /// The pairs of owners [i_begin, i_end), one at a time.
 template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
@@ -244,15 +262,7 @@ void owner_range_scalar(const PairView& v, const PairColumns& cols, const ForceS
       if (state == kApart) continue;
       sfx -= r.fx, sfy -= r.fy, sfz -= r.fz;
       stx += r.tix, sty += r.tiy, stz += r.tiz;
-      if (out.direct) {
-        double* sj = out.j_sums + 8 * std::size_t(cols.j[k]);
-        sj[0] += r.fx, sj[1] += r.fy, sj[2] += r.fz;
-        sj[3] += r.tjx, sj[4] += r.tjy, sj[5] += r.tjz;
-      } else {
-        PairLoad& load = out.loads[k];
-        load.force_N[0] = r.fx, load.force_N[1] = r.fy, load.force_N[2] = r.fz;
-        load.torque_j_Nm[0] = r.tjx, load.torque_j_Nm[1] = r.tjy, load.torque_j_Nm[2] = r.tjz;
-      }
+      put_j_side(out, k, cols.j[k], r.fx, r.fy, r.fz, r.tjx, r.tjy, r.tjz);
     }
     out.fx[i] = sfx, out.fy[i] = sfy, out.fz[i] = sfz;
     out.tx[i] = stx, out.ty[i] = sty, out.tz[i] = stz;

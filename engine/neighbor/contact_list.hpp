@@ -33,6 +33,19 @@ struct alignas(64) PairLoad {
   Vec3 force() const { return Vec3(force_N[0], force_N[1], force_N[2]); }
 };
 
+/// The threaded force stage's split of the owners. Thread t evaluates the
+/// pairs of owners [first_owner[t], first_owner[t+1]) and then finishes the
+/// particles of that same range. A particle whose j-side pairs all belong to
+/// its own thread has them summed as they are evaluated; one that receives a
+/// pair from another thread (`gathered`) has its j side stored per pair and
+/// gathered after a barrier. Either way the j side is summed in ascending
+/// pair order, so the split moves no result.
+struct ForcePlan {
+  int threads = 0;
+  std::vector<std::uint32_t> first_owner;  ///< threads + 1 entries
+  std::vector<std::uint8_t> gathered;      ///< per particle: 1 = j side gathered from stored loads
+};
+
 struct PairContacts {
   std::vector<Index> i, j;
   std::vector<std::uint8_t> image;  ///< j is taken at x_j + shift(image)
@@ -46,7 +59,8 @@ struct PairContacts {
   // save two divisions and one or two square roots per contact per step.
   std::vector<double> stiffness_N_m, normal_damping_Ns_m, tangential_damping_Ns_m;
   /// Per-pair results for the j side; valid where touching != 0 after a force
-  /// stage that stores them (several threads, or SimState::record_pair_forces).
+  /// stage that stores them (SimState::record_pair_forces; otherwise only the
+  /// pairs whose j side is gathered, ForcePlan).
   /// At least as long as the pair list (grown by rebuilds, never shrunk).
   std::vector<PairLoad> load;
   /// Pairs are sorted by owner i: owner i's pairs are [owner_offsets[i], owner_offsets[i+1]).
@@ -54,6 +68,12 @@ struct PairContacts {
   /// Pairs in which particle p is the j side, ascending:
   /// j_pairs[j_offsets[p] .. j_offsets[p+1]).
   std::vector<std::uint32_t> j_offsets, j_pairs;
+  /// How the force stage splits the owners among `threads` threads, for the
+  /// current list (threads == 0: not yet planned; a rebuild resets it).
+  ForcePlan plan;
+  /// The force stage's j-side sums, per particle: fx, fy, fz, tx, ty, tz and
+  /// two unused (one cache line). All zero between force stages.
+  std::vector<double> j_sums;
 
   std::size_t size() const { return i.size(); }
 };

@@ -365,7 +365,9 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
     for (auto* column : {&pc.stiffness_N_m, &pc.normal_damping_Ns_m, &pc.tangential_damping_Ns_m})
       column->resize(total);
     const std::size_t species_count = model.species.size();
-    for (std::size_t k = 0; k < total; ++k) {
+#pragma omp parallel for schedule(static) if (std::ptrdiff_t(total) >= kMinParallelItems)
+    for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(total); ++kk) {
+      const std::size_t k = std::size_t(kk);
       const Index i = pc.i[k], j = pc.j[k];
       const PairConstants& c = model.pair_table[p.species[i] * species_count + p.species[j]];
       const double inv_mass_sum = p.inv_mass_1_kg[i] + p.inv_mass_1_kg[j];
@@ -384,6 +386,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
     pc.owner_offsets[i + 1] += pc.owner_offsets[i];
     pc.j_offsets[i + 1] += pc.j_offsets[i];
   }
+  pc.plan.threads = 0;  // the force stage plans its split for this list
   pc.j_pairs.resize(total);
   {
     std::vector<std::uint32_t> fill(pc.j_offsets.begin(), pc.j_offsets.end() - 1);
