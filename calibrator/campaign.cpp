@@ -215,7 +215,7 @@ class Campaign {
       // same, the objective being deterministic).
       if (auto hit = lib_.find_evaluation(record_.id, stage, library::canonical(point))) {
         std::int64_t particles = 0, steps = 0;
-        compute(particles, steps);
+        if (hit->status == "ok") compute(particles, steps);  // an unstable one has no curves to give
         ++served_;
         return *hit;
       }
@@ -313,6 +313,8 @@ class Campaign {
       const library::EvaluationRecord d = density_evaluation(density_values_, seed, "verify");
       library::EvaluationRecord s =
           strength_evaluation(strength_values_, seed, "verify", k == 0 ? &first_tests : nullptr);
+      if (d.status != "ok") fail_verification(seed, "packing", d);
+      if (s.status != "ok") fail_verification(seed, "triaxial", s);
       json merged = d.results;
       for (const auto& [key, v] : s.results.items()) merged[key] = v;
       runs.push_back(merged);
@@ -341,6 +343,19 @@ class Campaign {
     unit.row = r.row;
     r.soil_unit_id = lib_.store_soil_unit(unit, curves);
     return r;
+  }
+
+  /// A soil unit is stored only from stable verification runs: an unstable
+  /// one ends the campaign ("failed") with the engine's message, the
+  /// evaluations stored as they are, no soil unit.
+  [[noreturn]] void fail_verification(std::uint64_t seed, const char* test, const library::EvaluationRecord& e) {
+    lib_.set_campaign_status(record_.id, "failed");
+    const std::string why = e.results.value("error", std::string("no error recorded"));
+    log_ << "  verify seed " << seed << ": " << test << " unstable (" << why << ")\n";
+    throw SimulationError("campaign " + std::to_string(record_.id) + " \"" + t_.name + "\" (target " + t_.source +
+                          "): the " + test + " run of verification seed " + std::to_string(seed) +
+                          " with the calibrated parameters became unstable: " + why +
+                          "; no soil unit stored (campaign status \"failed\")");
   }
 
   /// Mean and sample standard deviation of a numeric field over the runs.

@@ -30,7 +30,7 @@ struct CampaignRecord {
   std::string name;
   std::string target_hash;  ///< of the canonical target JSON: the same target resumes the same campaign
   json target;
-  std::string status;  ///< "running", "done"
+  std::string status;  ///< "running", "done", "failed" (a verification run became unstable)
   std::string created_at;
 };
 

@@ -147,7 +147,8 @@ TEST(Target, ShippedTargetsParseAndMatchTable3431) {
   EXPECT_NO_THROW(calibrator::load_target(dir / "quickstart.json"));
 }
 
-class Resume : public ::testing::Test {
+/// Runs the `calibrate` command on targets written into a scratch folder.
+class CampaignCli : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("soilunit_resume_" + std::to_string(::getpid()));
@@ -157,12 +158,12 @@ class Resume : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  std::string command(const std::string& db) const {
-    return std::string("OMP_NUM_THREADS=1 \"") + SOILUNIT_BINARY + "\" calibrate \"" + (dir_ / "tiny.json").string() +
+  std::string command(const std::string& db, const std::string& target = "tiny.json") const {
+    return std::string("OMP_NUM_THREADS=1 \"") + SOILUNIT_BINARY + "\" calibrate \"" + (dir_ / target).string() +
            "\" --db \"" + (dir_ / db).string() + "\"";
   }
-  int run(const std::string& db, const std::string& log) const {
-    const int status = std::system((command(db) + " > \"" + (dir_ / log).string() + "\" 2>&1").c_str());
+  int run(const std::string& db, const std::string& log, const std::string& target = "tiny.json") const {
+    const int status = std::system((command(db, target) + " > \"" + (dir_ / log).string() + "\" 2>&1").c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
   std::string read(const std::string& name) const {
@@ -174,7 +175,7 @@ class Resume : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(Resume, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
+TEST_F(CampaignCli, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
   // The reference: one uninterrupted campaign.
   ASSERT_EQ(run("whole.db", "whole.log"), 0) << read("whole.log");
   std::vector<library::EvaluationRecord> whole;
@@ -248,6 +249,61 @@ TEST_F(Resume, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
   ASSERT_EQ(lib.soil_units().size(), 1u);
   json a = lib.soil_units()[0].row, b = ref.soil_units()[0].row;
   EXPECT_EQ(a, b);
+}
+
+// The penalty path end to end, with a failure the engine raises mid-run (no
+// input within the allowed bounds makes the integrator produce a NaN: dt
+// follows the stiffest spring and dashpot): 40 spheres sheared to 50% axial
+// strain shorten the periodic cell below twice the interaction range at about
+// 33%, and the neighbour search stops the run with a SimulationError. Every
+// strength evaluation is then unstable: each must be stored whole with the
+// engine's message and scored the finite penalty, the optimizer must go on to
+// its budget, and the verification must end the campaign with a clear error,
+// status "failed" and no soil unit.
+TEST_F(CampaignCli, UnstableRunsArePenalisedAndNoSoilUnitIsStoredFromThem) {
+  json t = json::parse(R"({
+    "name": "too-small",
+    "density_state": "loose",
+    "lab": {
+      "specimen": {"particles": 40, "grains": [{"name": "a", "radius_m": 0.0025}]},
+      "packing": {"pressure_Pa": 20000, "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3}},
+      "triaxial": {"confining_Pa": [60000], "max_axial_strain": 0.5, "record_every_strain": 0.01,
+                   "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.5}}
+    },
+    "free": [{"name": "packing.mu_sliding", "bounds": [0.0, 1.0]}, {"name": "test.mu_sliding", "bounds": [0.1, 1.0]}],
+    "goals": {"D_rel_pct": {"value": 20, "tolerance": 5}, "phi_peak_deg": {"value": 30, "tolerance": 2}},
+    "budget": {"density_evaluations": 2, "strength_evaluations": 3},
+    "seeds": {"calibration": [1], "verification": [2]}
+  })");
+  std::ofstream(dir_ / "small.json") << t.dump();
+  const int code = run("small.db", "small.log", "small.json");
+  const std::string log = read("small.log");
+  EXPECT_EQ(code, 3) << "the exit code of a simulation error (commands.hpp)\n" << log;
+  EXPECT_NE(log.find("[unstable: penalty]"), std::string::npos) << log;
+  EXPECT_NE(log.find("verification seed 2"), std::string::npos) << log;
+  EXPECT_NE(log.find("no soil unit stored"), std::string::npos) << log;
+
+  library::Library lib((dir_ / "small.db").string());
+  ASSERT_EQ(lib.campaigns().size(), 1u);
+  EXPECT_EQ(lib.campaigns()[0].status, "failed");
+  EXPECT_TRUE(lib.soil_units().empty()) << "no soil unit from unstable runs";
+  std::size_t density = 0, strength = 0;
+  for (const library::EvaluationRecord& e : lib.evaluations(lib.campaigns()[0].id)) {
+    if (e.results.contains("D_rel_pct")) {  // packings of 40 spheres are stable
+      EXPECT_EQ(e.status, "ok") << e.params_key;
+      ++density;
+      continue;
+    }
+    ++strength;
+    EXPECT_EQ(e.status, "unstable") << e.params_key;
+    EXPECT_NE(e.results.value("error", std::string()).find("periodic cell width"), std::string::npos)
+        << "the engine's own message is stored: " << e.results.dump();
+    EXPECT_FALSE(e.results.contains("phi_peak_deg")) << "no half-measured properties";
+  }
+  EXPECT_GE(density, 2u) << "density evaluations and the verification packing";
+  EXPECT_GE(strength, 2u) << "strength evaluations and the verification test";
+  EXPECT_NE(log.find("strength 3/3"), std::string::npos) << "the finite penalty keeps the optimizer going to its budget\n"
+                                                         << log;
 }
 
 }  // namespace
