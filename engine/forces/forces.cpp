@@ -46,9 +46,9 @@ PairView make_view(const SimModel& model, SimState& s, double dt) {
 }
 
 /// Relative cost of a touching candidate against an apart one (the split is
-/// a few loads and a compare, a contact the whole law). Chosen from profiles
-/// of the settling bed on two threads: 1 left the first thread 33% more
-/// kernel time than the second, 3 the second 23% more than the first.
+/// a few loads and a compare, a contact the whole law). From profiles of the
+/// settling bed on two threads: 1 left the first thread 33% more kernel time
+/// than the second, 3 the second 23% more than the first; 2 lies between.
 constexpr std::uint64_t kTouchingCost = 2;
 
 /// Plans the force stage's split for `threads` threads (ForcePlan): runs of
