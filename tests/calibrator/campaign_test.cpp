@@ -261,20 +261,15 @@ TEST_F(CampaignCli, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
 // its budget, and the verification must end the campaign with a clear error,
 // status "failed" and no soil unit.
 TEST_F(CampaignCli, UnstableRunsArePenalisedAndNoSoilUnitIsStoredFromThem) {
-  json t = json::parse(R"({
-    "name": "too-small",
-    "density_state": "loose",
-    "lab": {
-      "specimen": {"particles": 40, "grains": [{"name": "a", "radius_m": 0.0025}]},
-      "packing": {"pressure_Pa": 20000, "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3}},
-      "triaxial": {"confining_Pa": [60000], "max_axial_strain": 0.5, "record_every_strain": 0.01,
-                   "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.5}}
-    },
-    "free": [{"name": "packing.mu_sliding", "bounds": [0.0, 1.0]}, {"name": "test.mu_sliding", "bounds": [0.1, 1.0]}],
-    "goals": {"D_rel_pct": {"value": 20, "tolerance": 5}, "phi_peak_deg": {"value": 30, "tolerance": 2}},
-    "budget": {"density_evaluations": 2, "strength_evaluations": 3},
-    "seeds": {"calibration": [1], "verification": [2]}
-  })");
+  json t = tiny_target();
+  t["name"] = "too-small";
+  t["lab"]["specimen"] = {{"particles", 40}, {"grains", json::array({{{"name", "a"}, {"radius_m", 0.0025}}})}};
+  t["lab"]["triaxial"]["max_axial_strain"] = 0.5;
+  t["lab"]["triaxial"]["record_every_strain"] = 0.01;
+  t["goals"]["D_rel_pct"]["tolerance"] = 5;
+  t["goals"]["phi_peak_deg"]["tolerance"] = 2;
+  t["budget"] = {{"density_evaluations", 2}, {"strength_evaluations", 3}};
+  t["seeds"]["verification"] = json::array({2});
   std::ofstream(dir_ / "small.json") << t.dump();
   const int code = run("small.db", "small.log", "small.json");
   const std::string log = read("small.log");
