@@ -29,6 +29,12 @@ add_library(soilunit_engine
   lab/membrane_triaxial.cpp
 )
 target_include_directories(soilunit_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# GCC 12 warns "may be used uninitialized" inside its own AVX-512 intrinsics
+# (the undefined pass-through operand of the unmasked forms; GCC PR 105593,
+# fixed in GCC 12.3). The AVX-512 pair kernel lives in forces.cpp.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3)
+  set_source_files_properties(forces/forces.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 target_link_libraries(soilunit_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json soilunit_version)
 
 # The one command-line binary.

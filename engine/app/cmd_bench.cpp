@@ -16,6 +16,7 @@
 #include "app/commands.hpp"
 #include "contact/relations.hpp"
 #include "core/types.hpp"
+#include "forces/forces.hpp"
 #include "scenes/bed_scene.hpp"
 
 namespace soilunit {
@@ -30,7 +31,9 @@ struct BedBenchArgs {
   std::uint64_t seed = 12345;
   bool clamp = false;
   std::vector<std::string> compile_in;  ///< kernel features compiled in unused
-  bool scalar_kernel = false;           ///< the one-pair kernel even where AVX2 is there
+  bool scalar_kernel = false;           ///< the one-pair kernel even where a batched one runs
+  int kernel_lanes = 8;                 ///< widest batched kernel allowed (SimModel::kernel_max_lanes)
+  int versus_lanes = 0;                 ///< > 0: timed blocks alternate with this width (interleaved A/B)
 };
 
 /// High-water mark of the resident set (VmHWM of /proc/self/status) [bytes]; 0 if unknown.
@@ -48,6 +51,32 @@ double peak_resident_bytes() {
   return 0;
 }
 
+/// Interleaved A/B of two kernel widths on the settled bed: `steps` more
+/// steps in blocks of 50, alternating the width (same bits at any width, so
+/// the bed evolves as in one run), with the seconds summed per width. Both
+/// widths see the same contacts and the same neighbours on this shared
+/// machine, which separate runs minutes apart do not.
+nlohmann::json interleaved_widths(Simulation& sim, int lanes_a, int lanes_b, std::uint64_t steps) {
+  using clock = std::chrono::steady_clock;
+  constexpr std::uint64_t kBlock = 50;
+  double seconds[2] = {0, 0};
+  std::uint64_t done[2] = {0, 0};
+  for (std::uint64_t k = 0; k * kBlock < steps; ++k) {
+    const int w = int(k % 2);
+    const std::uint64_t now = std::min(kBlock, steps - k * kBlock);
+    sim.set_kernel_max_lanes(w == 0 ? lanes_a : lanes_b);
+    const auto b0 = clock::now();
+    sim.run(now);
+    seconds[w] += std::chrono::duration<double>(clock::now() - b0).count();
+    done[w] += now;
+  }
+  sim.set_kernel_max_lanes(lanes_a);
+  const double n = double(sim.state().particles.size());
+  return {{"lanes", {lanes_a, lanes_b}},
+          {"particle_steps_per_s", {n * double(done[0]) / seconds[0], n * double(done[1]) / seconds[1]}},
+          {"ratio", (double(done[0]) / seconds[0]) / (double(done[1]) / seconds[1])}};
+}
+
 void run_bed_bench(const BedBenchArgs& args) {
   if (args.threads > 0) omp_set_num_threads(args.threads);
   BedSceneOptions options;
@@ -61,7 +90,8 @@ void run_bed_bench(const BedBenchArgs& args) {
     else if (feature == "capillary") scene.model.kernel_compiled_in.capillary = true;
     else if (feature == "affine") scene.model.kernel_affine_compiled_in = true;
   }
-  scene.model.kernel_simd = !args.scalar_kernel;
+  const int lanes = args.scalar_kernel ? 1 : std::min(args.kernel_lanes, simd_pair_kernel_lanes());
+  scene.model.kernel_max_lanes = lanes;
   using clock = std::chrono::steady_clock;
   Simulation sim(std::move(scene.model), std::move(scene.state));
   const auto t0 = clock::now();
@@ -82,6 +112,8 @@ void run_bed_bench(const BedBenchArgs& args) {
     done += now;
   }
   const auto t2 = clock::now();
+  const nlohmann::json versus = args.versus_lanes > 0 ? interleaved_widths(sim, lanes, args.versus_lanes, args.steps)
+                                                      : nlohmann::json();
   const double settle_s = std::chrono::duration<double>(t1 - t0).count();
   const double seconds = std::chrono::duration<double>(t2 - t1).count();
   const BedMeasurement bed = measure_bed(sim.state(), scene.box_side_m);
@@ -93,7 +125,7 @@ void run_bed_bench(const BedBenchArgs& args) {
       {"mu_rolling", args.mu_rolling},
       {"clamp_normal_force", args.clamp},
       {"kernel_compiled_in", args.compile_in},
-      {"kernel", args.scalar_kernel ? "scalar" : "simd where available"},
+      {"kernel", lanes >= 8 ? "avx512, 8 pairs per vector" : lanes >= 4 ? "avx2, 4 pairs per vector" : "scalar"},
       {"dt_s", sim.dt_s()},
       {"settle_steps", args.settle_steps},
       {"settle_seconds", settle_s},
@@ -110,6 +142,7 @@ void run_bed_bench(const BedBenchArgs& args) {
       {"porosity_bed", bed.porosity_bed},
       {"coordination", bed.coordination},
   };
+  if (!versus.is_null()) out["versus"] = versus;
   std::cout << out.dump() << std::endl;
 
 }
@@ -191,7 +224,15 @@ void register_bench_command(CLI::App& app) {
       ->delimiter(',')
       ->check(CLI::IsMember({"rolling", "capillary", "affine"}));
   bed->add_flag("--scalar-kernel", args->scalar_kernel,
-                "use the one-pair kernel even where the four-pair AVX2 kernel runs (same results; for A/B timing)");
+                "use the one-pair kernel even where a batched kernel runs (same results; for A/B timing)");
+  bed->add_option("--kernel-lanes", args->kernel_lanes,
+                  "widest batched kernel to use: 8 (AVX-512), 4 (AVX2), 1 (scalar); capped by the processor "
+                  "(same results; for A/B timing)")
+      ->check(CLI::IsMember({1, 4, 8}));
+  bed->add_option("--versus-lanes", args->versus_lanes,
+                  "after the timed phase, as many steps again in blocks of 50 alternating --kernel-lanes with this "
+                  "width (1, 4, 8): an interleaved A/B whose ratio the noise of a shared machine spoils less")
+      ->check(CLI::IsMember({1, 4, 8}));
   bed->callback([args]() { run_bed_bench(*args); });
 
   auto impact = std::make_shared<ImpactBenchArgs>();

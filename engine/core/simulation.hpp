@@ -60,10 +60,11 @@ struct SimModel {
   /// specialisation saves. Results are unchanged; only the cost moves.
   Features kernel_compiled_in;
   bool kernel_affine_compiled_in = false;
-  /// Use the four-pair AVX2 kernel where the processor has it and the scene's
-  /// law is one it implements (forces/pair_batch_avx2.hpp); false forces the
-  /// scalar kernel. Same bits either way; a knob for tests and benchmarks.
-  bool kernel_simd = true;
+  /// Widest batched pair kernel to use where the processor has it and the
+  /// scene's law is one it implements (forces/pair_batch_simd.hpp): 8 pairs
+  /// per vector (AVX-512), 4 (AVX2), 1 the scalar kernel. Same bits at any
+  /// width; a knob for tests and benchmarks.
+  int kernel_max_lanes = 8;
 
   // Derived by Simulation::Simulation, read-only afterwards.
   std::vector<PairConstants> pair_table;
@@ -128,6 +129,10 @@ class Simulation {
   void set_step_hook(std::function<void(Simulation&)> hook) { hook_ = std::move(hook); }
 
   const SimModel& model() const { return model_; }
+  /// Switches the pair kernel's width mid-run (SimModel::kernel_max_lanes):
+  /// the same bits at any width, so benchmarks can interleave two widths
+  /// in one run and compare them on the same bed at the same moment.
+  void set_kernel_max_lanes(int lanes) { model_.kernel_max_lanes = lanes; }
   const SimState& state() const { return state_; }
   SimState& mutable_state() { return state_; }
   /// Moves the state out, e.g. to continue it under another model (the

@@ -8,7 +8,7 @@
 
 #include "contact/kernels.hpp"
 #include "forces/bond_forces.hpp"
-#include "forces/pair_batch_avx2.hpp"
+#include "forces/pair_batch_simd.hpp"
 #include "forces/pair_kernel.hpp"
 
 namespace soilunit {
@@ -79,13 +79,14 @@ void plan_force_stage(PairContacts& pc, std::size_t n, int threads) {
   plan.threads = threads;
 }
 
-/// Whether this processor runs the four-pair kernel (pair_batch_avx2.hpp).
-bool cpu_has_avx2() {
-#ifdef SOILUNIT_HAVE_AVX2_KERNEL
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
+/// The widest batched kernel (pair_batch_simd.hpp) this build runs on this
+/// processor: 8 pairs per vector (AVX-512), 4 (AVX2), or 1 (scalar only).
+int processor_kernel_lanes() {
+#ifdef SOILUNIT_HAVE_SIMD_KERNEL
+  static const int lanes = __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 1;
+  return lanes;
 #else
-  return false;
+  return 1;
 #endif
 }
 
@@ -97,8 +98,8 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   ParticleArrays& p = s.particles;
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
   if (pc.j_sums.size() != std::size_t(n) * 8) pc.j_sums.assign(std::size_t(n) * 8, 0.0);
-  constexpr bool batchable = !Capillary && !Hertz;  // what the four-pair kernel implements
-  const bool four_pairs = batchable && model.kernel_simd && cpu_has_avx2();
+  constexpr bool batchable = !Capillary && !Hertz;  // what the batched kernel implements
+  const int lanes = batchable ? std::min(model.kernel_max_lanes, processor_kernel_lanes()) : 1;
   double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
   double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
   const PairLoad* __restrict loads = pc.load.data();
@@ -113,15 +114,16 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
     const ForceSink out{fx,  fy, fz, tx, ty, tz, js, pc.load.data(), pc.plan.gathered.data(), pc.owner_offsets.data(),
                         static_cast<std::uint32_t>(pc.size()), s.record_pair_forces};
     const std::ptrdiff_t i_begin = pc.plan.first_owner[t], i_end = pc.plan.first_owner[t + 1];
-#ifdef SOILUNIT_HAVE_AVX2_KERNEL
+#ifdef SOILUNIT_HAVE_SIMD_KERNEL
     if constexpr (batchable) {
-      if (four_pairs) owner_range_avx2<Rolling, Affine>(v, cols, out, i_begin, i_end);
+      if (lanes >= 8) avx512::owner_range<Rolling, Affine>(v, cols, out, i_begin, i_end);
+      else if (lanes >= 4) avx2::owner_range<Rolling, Affine>(v, cols, out, i_begin, i_end);
       else owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
     } else {
       owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
     }
 #else
-    (void)four_pairs;
+    (void)lanes;
     owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
 #endif
     if (threads > 1) {
@@ -281,7 +283,7 @@ void wall_forces(const SimModel& model, SimState& s, double dt) {
 
 }  // namespace
 
-bool simd_pair_kernel_available() { return cpu_has_avx2(); }
+int simd_pair_kernel_lanes() { return processor_kernel_lanes(); }
 
 void compute_forces(const SimModel& model, SimState& s, double dt_s) {
   // Every particle's force and torque is assigned by the pair stage (a sum

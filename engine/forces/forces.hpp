@@ -22,9 +22,10 @@ namespace soilunit {
 /// walls' force readouts; updates contact history by one step of dt_s.
 void compute_forces(const SimModel& model, SimState& state, double dt_s);
 
-/// Whether this build and processor have the four-pair AVX2 kernel
-/// (pair_batch_avx2.hpp), which the linear law without capillary bridges
-/// uses unless SimModel::kernel_simd is off. Same bits as the scalar kernel.
-bool simd_pair_kernel_available();
+/// How many pairs per vector the widest batched kernel of this build runs on
+/// this processor (pair_batch_simd.hpp): 8 (AVX-512), 4 (AVX2) or 1 (none,
+/// scalar only). The linear law without capillary bridges uses it, capped by
+/// SimModel::kernel_max_lanes. Same bits as the scalar kernel at any width.
+int simd_pair_kernel_lanes();
 
 }  // namespace soilunit

@@ -1,8 +1,8 @@
 // The scalar pair kernel: one candidate pair per call, every contact law the
 // engine has, specialised at compile time for the features a scene uses.
-// Internal to forces.cpp (and the batched kernel, pair_batch_avx2.hpp, which
-// repeats this arithmetic four pairs at a time and must stay bit-identical
-// to it).
+// Internal to forces.cpp (and the batched kernel, pair_batch_simd.hpp, which
+// repeats this arithmetic four or eight pairs at a time and must stay
+// bit-identical to it).
 #pragma once
 
 #include <array>

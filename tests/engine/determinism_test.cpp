@@ -26,13 +26,13 @@ std::vector<double> snapshot(const SimState& s) {
 }
 
 std::vector<double> run_with_threads(const BedScene& scene, int threads, std::uint64_t steps,
-                                     const Mat3& velocity_gradient = Mat3::Zero(), bool simd_kernel = true) {
+                                     const Mat3& velocity_gradient = Mat3::Zero(), int kernel_lanes = 8) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
   SimState state = scene.state;
   state.domain.velocity_gradient_1_s = velocity_gradient;
   SimModel model = scene.model;
-  model.kernel_simd = simd_kernel;
+  model.kernel_max_lanes = kernel_lanes;
   Simulation sim(model, state);
   sim.run(steps);
   omp_set_num_threads(saved);
@@ -83,28 +83,33 @@ TEST(Determinism, DeformingPeriodicCellSameBitsOn1To3Threads) {
   expect_bit_identical(one, run_with_threads(scene, 3, 4000, shear), "3 threads");
 }
 
-// The four-pair AVX2 kernel (forces/pair_batch_avx2.hpp) must give the scalar
-// kernel's bits: the same operations per lane, the same summation order. The
-// scenes cover its branches turned into selects: sliding and sticking,
-// rolling slip, contacts opening and closing, the affine term of a deforming
-// cell, the clamp, and pairs of two fixed particles. (On a processor without
-// AVX2 there is nothing to compare: skipped.)
+// The batched kernels (forces/pair_batch_simd.hpp: four pairs per vector
+// with AVX2, eight with AVX-512) must give the scalar kernel's bits: the same
+// operations per lane, the same summation order. The scenes cover their
+// branches turned into selects: sliding and sticking, rolling slip, contacts
+// opening and closing, the affine term of a deforming cell, the clamp, and
+// pairs of two fixed particles. Each width this processor runs is checked;
+// without AVX2 there is nothing to compare (skipped).
 TEST(Determinism, SimdKernelSameBitsAsScalar) {
-  if (!simd_pair_kernel_available()) GTEST_SKIP() << "this processor has no AVX2";
+  if (simd_pair_kernel_lanes() < 4) GTEST_SKIP() << "this processor has no AVX2";
   BedScene scene = small_bed(0.1);
   // Fix one particle in 40 (1/m = 0), so some pairs have both ends fixed.
   ParticleArrays& p = scene.state.particles;
   for (std::size_t i = 0; i < p.size(); i += 40) p.inv_mass_1_kg[i] = p.inv_inertia_1_kgm2[i] = 0.0;
-  for (int threads : {1, 2}) {
-    const auto simd = run_with_threads(scene, threads, 4000, Mat3::Zero(), true);
-    expect_bit_identical(simd, run_with_threads(scene, threads, 4000, Mat3::Zero(), false),
-                         threads == 1 ? "settling bed, 1 thread" : "settling bed, 2 threads");
-  }
   Mat3 shear = Mat3::Zero();
   shear(0, 2) = 0.5, shear(1, 1) = -0.2;  // simple shear plus a lateral squeeze, 1/s
-  scene.model.law.clamp_normal_force = true;
-  expect_bit_identical(run_with_threads(scene, 1, 4000, shear, true), run_with_threads(scene, 1, 4000, shear, false),
-                       "deforming cell, clamped");
+  BedScene clamped = scene;
+  clamped.model.law.clamp_normal_force = true;
+  const auto scalar_1 = run_with_threads(scene, 1, 4000, Mat3::Zero(), 1);
+  const auto scalar_2 = run_with_threads(scene, 2, 4000, Mat3::Zero(), 1);
+  const auto scalar_sheared = run_with_threads(clamped, 1, 4000, shear, 1);
+  for (int lanes : {4, 8}) {
+    if (lanes > simd_pair_kernel_lanes()) continue;
+    SCOPED_TRACE(testing::Message() << lanes << " pairs per vector");
+    expect_bit_identical(run_with_threads(scene, 1, 4000, Mat3::Zero(), lanes), scalar_1, "settling bed, 1 thread");
+    expect_bit_identical(run_with_threads(scene, 2, 4000, Mat3::Zero(), lanes), scalar_2, "settling bed, 2 threads");
+    expect_bit_identical(run_with_threads(clamped, 1, 4000, shear, lanes), scalar_sheared, "deforming cell, clamped");
+  }
 }
 
 // The check above must be able to fail: a different seed changes the bits.
