@@ -27,7 +27,9 @@ namespace {
 template <class T>
 void apply_order(std::vector<T>& column, const std::vector<Index>& order, std::vector<T>& scratch) {
   scratch.resize(column.size());
-  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = column[order[k]];
+  const std::ptrdiff_t n = std::ptrdiff_t(order.size());
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+  for (std::ptrdiff_t k = 0; k < n; ++k) scratch[k] = column[order[k]];
   column.swap(scratch);
 }
 }  // namespace

@@ -3,10 +3,13 @@
 // Design: one entry per candidate pair (i, j) found within cutoff + skin at the
 // last rebuild, in a deterministic order (owner i ascending, then j ascending).
 // The history columns (tangential spring, rolling angle, capillary bridge) sit
-// beside the pair columns and survive rebuilds: before a rebuild they are
-// saved under the pair's stable particle ids, after it they are looked up
-// again (transfer_history in neighbor_list.cpp), with the sign flipped when
-// the pair's orientation changed. A pair that separates keeps zero history.
+// beside the pair columns and survive rebuilds (neighbor_list.cpp), with the
+// sign flipped when the pair's orientation changed. When the particles are
+// the ones of the last rebuild, a new pair finds its old entry through the
+// rebuild's permutation of the particles, among the few pairs of its old
+// owner; otherwise (particles added, removed or reordered in between) the
+// history is saved under the pair's stable particle ids and looked up again.
+// Both give the same history. A pair that separates keeps zero history.
 //
 // Rejected alternative: history in a hash map keyed by ids, looked up every
 // step: simpler to keep, but a hash probe per contact per step costs more than
@@ -74,6 +77,10 @@ struct PairContacts {
   /// The force stage's j-side sums, per particle: fx, fy, fz, tx, ty, tz and
   /// two unused (one cache line). All zero between force stages.
   std::vector<double> j_sums;
+  /// Particle ids at the last rebuild, index by index. While the particle
+  /// arrays still hold exactly these, the next rebuild carries the history
+  /// through its permutation of the particles; otherwise by id.
+  std::vector<ParticleId> ids_at_build;
 
   std::size_t size() const { return i.size(); }
 };

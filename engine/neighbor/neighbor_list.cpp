@@ -70,6 +70,33 @@ const SavedHistory* find_saved(const std::vector<SavedHistory>& saved, std::uint
   return (it != saved.end() && it->key == key) ? &*it : nullptr;
 }
 
+/// The last list's pairs and history, moved aside by a rebuild whose
+/// particles are the ones of the last rebuild (PairContacts::ids_at_build).
+struct OldPairs {
+  std::vector<Index> j;
+  std::vector<std::uint32_t> owner_offsets;
+  std::vector<double> shear_x, shear_y, shear_z, roll_x, roll_y, roll_z;
+  std::vector<std::uint8_t> bridge;
+
+  explicit OldPairs(PairContacts& pc)
+      : j(std::move(pc.j)), owner_offsets(std::move(pc.owner_offsets)), shear_x(std::move(pc.shear_x)),
+        shear_y(std::move(pc.shear_y)), shear_z(std::move(pc.shear_z)), roll_x(std::move(pc.roll_x)),
+        roll_y(std::move(pc.roll_y)), roll_z(std::move(pc.roll_z)), bridge(std::move(pc.bridge)) {
+    pc.j.clear(), pc.owner_offsets.clear(), pc.bridge.clear();
+    for (auto* column : {&pc.shear_x, &pc.shear_y, &pc.shear_z, &pc.roll_x, &pc.roll_y, &pc.roll_z}) column->clear();
+  }
+
+  /// The old entry of the pair of old particles (a, b) and +1, or (b, a)
+  /// and -1; {size, 0} if the pair was no candidate.
+  std::pair<std::size_t, double> find(Index a, Index b) const {
+    for (std::uint32_t e = owner_offsets[a]; e < owner_offsets[a + 1]; ++e)
+      if (j[e] == b) return {e, 1.0};
+    for (std::uint32_t e = owner_offsets[b]; e < owner_offsets[b + 1]; ++e)
+      if (j[e] == a) return {e, -1.0};
+    return {j.size(), 0.0};
+  }
+};
+
 /// The Z-order rank of every bin of a grid of the given dimensions. It
 /// depends on the dimensions alone and a sort of every bin is costly (a
 /// settling bed rebuilds every few steps), so each thread keeps the last
@@ -151,8 +178,13 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   const double skin = model.skin_m;
   const double margin = model.capillary_margin_m;
 
-  // 1. History keyed by stable ids, before indices change.
-  const std::vector<SavedHistory> saved_pairs = save_pair_history(s);
+  // 1. History, before indices change: the old list itself where the
+  //    particles are those of the last rebuild, else keyed by stable ids.
+  PairContacts& pc = s.pairs;
+  const bool same_particles = pc.ids_at_build.size() == n && pc.owner_offsets.size() == n + 1 &&
+                              std::equal(pc.ids_at_build.begin(), pc.ids_at_build.end(), p.id.begin());
+  const std::vector<SavedHistory> saved_pairs = same_particles ? std::vector<SavedHistory>() : save_pair_history(s);
+  const OldPairs old_pairs(pc);
   const std::vector<SavedHistory> saved_walls = save_wall_history(s);
 
   // 2. Wrap into the periodic cell; refuse spheres outside a non-periodic box.
@@ -182,12 +214,16 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   for (double r : p.radius_m) r_min = std::min(r_min, r), r_max = std::max(r_max, r);
   if (n == 0) r_min = r_max = 1;
   const int levels = std::min(kMaxLevels, 1 + static_cast<int>(std::floor(std::log2(r_max / r_min))));
-  std::vector<std::uint8_t> level(n);
+  std::vector<std::uint8_t> level(n, 0);
   std::array<double, kMaxLevels> level_radius{};
-  for (std::size_t i = 0; i < n; ++i) {
-    const int l = std::min(levels - 1, static_cast<int>(std::floor(std::log2(r_max / p.radius_m[i]))));
-    level[i] = static_cast<std::uint8_t>(l);
-    level_radius[l] = std::max(level_radius[l], p.radius_m[i]);
+  if (levels == 1) {
+    level_radius[0] = r_max;  // (a logarithm per sphere would say the same)
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const int l = std::min(levels - 1, static_cast<int>(std::floor(std::log2(r_max / p.radius_m[i]))));
+      level[i] = static_cast<std::uint8_t>(l);
+      level_radius[l] = std::max(level_radius[l], p.radius_m[i]);
+    }
   }
   const double largest_cutoff = 2 * r_max + margin + skin;
   for (int k = 0; k < 3; ++k) {
@@ -224,6 +260,8 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   // 4. Counting sort by (level, bin): spatial locality and cell ranges at once.
   std::vector<double> frac(3 * n);
   std::vector<std::uint32_t> bin_of(n);
+  const bool parallel_particles = std::ptrdiff_t(n) >= kMinParallelItems;
+#pragma omp parallel for schedule(static) if (parallel_particles)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 f = h_inv * (Vec3(p.x[i], p.y[i], p.z[i]) - d.origin_m);
     const Grid& g = grids[level[i]];
@@ -244,6 +282,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
     for (std::size_t k = 0; k < n; ++k) sorted_level[k] = level[order[k]];
     level.swap(sorted_level);
   }
+#pragma omp parallel for schedule(static) if (parallel_particles)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 f = h_inv * (Vec3(p.x[i], p.y[i], p.z[i]) - d.origin_m);
     frac[3 * i] = f.x(), frac[3 * i + 1] = f.y(), frac[3 * i + 2] = f.z();
@@ -321,7 +360,6 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   }
 
   // 6. Concatenate, carry history over, build the gather index.
-  PairContacts& pc = s.pairs;
   std::size_t total = 0;
   for (int t = 0; t < threads; ++t) total += part_i[t].size();
   pc.i.clear(), pc.j.clear(), pc.image.clear();
@@ -340,6 +378,26 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   for (auto* column : {&pc.roll_x, &pc.roll_y, &pc.roll_z}) column->assign(rolling ? total : 0, 0.0);
   pc.bridge.assign(capillary ? total : 0, 0);
   pc.touching.assign(total, 0);
+  if (same_particles && !old_pairs.j.empty()) {
+    // order[new index] = old index. What the id path below carries, and
+    // nothing else: an old entry whose history is all zero (either sign) and
+    // has no bridge is left out.
+    const bool old_rolling = !old_pairs.roll_x.empty(), old_bridges = !old_pairs.bridge.empty();
+#pragma omp parallel for schedule(static) if (std::ptrdiff_t(total) >= kMinParallelItems)
+    for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(total); ++kk) {
+      const std::size_t k = std::size_t(kk);
+      const auto [e, sign] = old_pairs.find(order[pc.i[k]], order[pc.j[k]]);
+      if (sign == 0.0) continue;
+      std::array<double, 6> v{old_pairs.shear_x[e], old_pairs.shear_y[e], old_pairs.shear_z[e], 0, 0, 0};
+      if (old_rolling) v[3] = old_pairs.roll_x[e], v[4] = old_pairs.roll_y[e], v[5] = old_pairs.roll_z[e];
+      const std::uint8_t bridge = old_bridges ? old_pairs.bridge[e] : 0;
+      if (!bridge && v == std::array<double, 6>{}) continue;
+      pc.touching[k] = 1;  // "history may be non-zero": the force kernel clears it on separation
+      pc.shear_x[k] = sign * v[0], pc.shear_y[k] = sign * v[1], pc.shear_z[k] = sign * v[2];
+      if (rolling) pc.roll_x[k] = sign * v[3], pc.roll_y[k] = sign * v[4], pc.roll_z[k] = sign * v[5];
+      if (capillary) pc.bridge[k] = bridge;
+    }
+  }
   if (!saved_pairs.empty()) {
 #pragma omp parallel for schedule(static) if (std::ptrdiff_t(total) >= kMinParallelItems)
     for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(total); ++kk) {
@@ -415,6 +473,8 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
     wc.shear_x[k] = h_old->values[0], wc.shear_y[k] = h_old->values[1], wc.shear_z[k] = h_old->values[2];
     if (rolling) wc.roll_x[k] = h_old->values[3], wc.roll_y[k] = h_old->values[4], wc.roll_z[k] = h_old->values[5];
   }
+
+  pc.ids_at_build = p.id;
 
   // 8. Reference for the staleness test.
   s.reference.x = p.x, s.reference.y = p.y, s.reference.z = p.z;

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "core/measure.hpp"
+#include "scenes/bed_scene.hpp"
 
 namespace soilunit {
 namespace {
@@ -127,6 +129,42 @@ TEST(ContactHistory, SurvivesForcedRebuilds) {
   // And the sphere is held: it moves along the slope only by the elastic
   // deflection of its springs, far less than a radius (0.002 m).
   EXPECT_LT(std::abs(normal.x()), 1e-5);
+}
+
+// A rebuild carries history in one of two ways: through its permutation of
+// the particles when they are those of the last rebuild, or by particle id
+// (after particles were added, removed or reordered). Both must carry the
+// same springs, rolling angles and bridges, with the same signs: a settling
+// bed with rolling resistance and capillary bridges, run once as it comes
+// (the permutation path at every rebuild) and once with the record of the
+// last rebuild's particles erased before every step (the id path), must give
+// the same bits.
+TEST(ContactHistory, PermutationAndIdPathsCarryTheSameHistory) {
+  BedSceneOptions o;
+  o.particles = 1500;
+  o.mu_rolling = 0.1;
+  BedScene scene = make_bed_scene(o);
+  scene.model.pair_coefficients[0].capillary_gamma_N_m = 0.072;
+  scene.model.pair_coefficients[0].capillary_vol = 0.1;
+  scene.model.pair_coefficients[0].capillary_angle_deg = 10;
+  auto run = [&](bool by_id) {
+    Simulation sim(scene.model, scene.state);
+    if (by_id) sim.set_step_hook([](Simulation& s) { s.mutable_state().pairs.ids_at_build.clear(); });
+    sim.run(3000);
+    const ParticleArrays& p = sim.state().particles;
+    std::vector<double> out;
+    for (ParticleId id = 0; id < p.size(); ++id) {
+      const Index i = p.index_of(id);
+      for (const auto* c : {&p.x, &p.y, &p.z, &p.wx, &p.wy, &p.wz}) out.push_back((*c)[i]);
+    }
+    return std::make_pair(out, sim.state().rebuilds);
+  };
+  const auto [by_permutation, rebuilds] = run(false);
+  const auto [by_id, rebuilds_by_id] = run(true);
+  EXPECT_GT(rebuilds, 10u);  // the bed collapses: many rebuilds, with contacts to carry
+  EXPECT_EQ(rebuilds, rebuilds_by_id);
+  ASSERT_EQ(by_permutation.size(), by_id.size());
+  EXPECT_EQ(0, std::memcmp(by_permutation.data(), by_id.data(), by_id.size() * sizeof(double)));
 }
 
 // A contact across a periodic face, loaded tangentially while both spheres
