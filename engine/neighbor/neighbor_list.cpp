@@ -184,7 +184,6 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   const bool same_particles = pc.ids_at_build.size() == n && pc.owner_offsets.size() == n + 1 &&
                               std::equal(pc.ids_at_build.begin(), pc.ids_at_build.end(), p.id.begin());
   const std::vector<SavedHistory> saved_pairs = same_particles ? std::vector<SavedHistory>() : save_pair_history(s);
-  const OldPairs old_pairs(pc);
   const std::vector<SavedHistory> saved_walls = save_wall_history(s);
 
   // 2. Wrap into the periodic cell; refuse spheres outside a non-periodic box.
@@ -256,6 +255,11 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
     total_bins += g.bin_count();
     g.rank = &z_order_rank(l, g.bins);
   }
+
+  // The old list moves aside past the checks that can throw, so a failed
+  // rebuild leaves it whole. (Its memory is freed with it: glibc hands the
+  // same pages to the new columns, fewer page faults than keeping two lists.)
+  const OldPairs old_pairs(pc);
 
   // 4. Counting sort by (level, bin): spatial locality and cell ranges at once.
   std::vector<double> frac(3 * n);
