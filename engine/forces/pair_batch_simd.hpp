@@ -10,7 +10,9 @@
 // without a branch on the outcome, then the touching ones are evaluated a
 // vector at a time with the branches turned into selects, then the results
 // are summed in pair order. Eight lanes carry twice the contacts through the
-// same chain of instructions as four.
+// same chain of instructions as four; on this project's machine that is only
+// 4-9% faster than four (the loads of the partners' records bound both
+// widths; BENCHMARKS.md), against 1.5-1.7x for four lanes over one.
 //
 // Same bits as the scalar kernel (pair_kernel.hpp) at either width: every
 // lane performs the scalar kernel's operations in its order (IEEE add,
