@@ -382,6 +382,13 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   for (auto* column : {&pc.roll_x, &pc.roll_y, &pc.roll_z}) column->assign(rolling ? total : 0, 0.0);
   pc.bridge.assign(capillary ? total : 0, 0);
   pc.touching.assign(total, 0);
+  // Old history into new pair k, times sign (-1: the pair's orientation flipped).
+  auto carry = [&](std::size_t k, double sign, const std::array<double, 6>& v, std::uint8_t bridge) {
+    pc.touching[k] = 1;  // "history may be non-zero": the force kernel clears it on separation
+    pc.shear_x[k] = sign * v[0], pc.shear_y[k] = sign * v[1], pc.shear_z[k] = sign * v[2];
+    if (rolling) pc.roll_x[k] = sign * v[3], pc.roll_y[k] = sign * v[4], pc.roll_z[k] = sign * v[5];
+    if (capillary) pc.bridge[k] = bridge;
+  };
   if (same_particles && !old_pairs.j.empty()) {
     // order[new index] = old index. What the id path below carries, and
     // nothing else: an old entry whose history is all zero (either sign) and
@@ -396,10 +403,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
       if (old_rolling) v[3] = old_pairs.roll_x[e], v[4] = old_pairs.roll_y[e], v[5] = old_pairs.roll_z[e];
       const std::uint8_t bridge = old_bridges ? old_pairs.bridge[e] : 0;
       if (!bridge && v == std::array<double, 6>{}) continue;
-      pc.touching[k] = 1;  // "history may be non-zero": the force kernel clears it on separation
-      pc.shear_x[k] = sign * v[0], pc.shear_y[k] = sign * v[1], pc.shear_z[k] = sign * v[2];
-      if (rolling) pc.roll_x[k] = sign * v[3], pc.roll_y[k] = sign * v[4], pc.roll_z[k] = sign * v[5];
-      if (capillary) pc.bridge[k] = bridge;
+      carry(k, sign, v, bridge);
     }
   }
   if (!saved_pairs.empty()) {
@@ -409,17 +413,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
       const ParticleId a = p.id[pc.i[k]], b = p.id[pc.j[k]];
       const SavedHistory* h_old = find_saved(saved_pairs, pair_key(a, b));
       if (!h_old) continue;
-      pc.touching[k] = 1;  // "history may be non-zero": the force kernel clears it on separation
-      const double sign = a < b ? 1.0 : -1.0;
-      pc.shear_x[k] = sign * h_old->values[0];
-      pc.shear_y[k] = sign * h_old->values[1];
-      pc.shear_z[k] = sign * h_old->values[2];
-      if (rolling) {
-        pc.roll_x[k] = sign * h_old->values[3];
-        pc.roll_y[k] = sign * h_old->values[4];
-        pc.roll_z[k] = sign * h_old->values[5];
-      }
-      if (capillary) pc.bridge[k] = h_old->bridge;
+      carry(k, a < b ? 1.0 : -1.0, h_old->values, h_old->bridge);
     }
   }
   if (!model.features.hertz) {
