@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -34,6 +35,8 @@ struct BedBenchArgs {
   bool scalar_kernel = false;           ///< the one-pair kernel even where a batched one runs
   int kernel_lanes = 8;                 ///< widest batched kernel allowed (SimModel::kernel_max_lanes)
   int versus_lanes = 0;                 ///< > 0: timed blocks alternate with this width (interleaved A/B)
+  int tile = 0;                         ///< > 0: the settled bed tiled tile x tile before the timed phase
+  std::uint64_t reequilibrate_steps = 2000;  ///< untimed steps after tiling (the history restarts at zero)
 };
 
 /// High-water mark of the resident set (VmHWM of /proc/self/status) [bytes]; 0 if unknown.
@@ -93,11 +96,26 @@ void run_bed_bench(const BedBenchArgs& args) {
   const int lanes = args.scalar_kernel ? 1 : std::min(args.kernel_lanes, simd_pair_kernel_lanes());
   scene.model.kernel_max_lanes = lanes;
   using clock = std::chrono::steady_clock;
-  Simulation sim(std::move(scene.model), std::move(scene.state));
+  const SimModel model = scene.model;
+  auto sim = std::make_unique<Simulation>(std::move(scene.model), std::move(scene.state));
   const auto t0 = clock::now();
-  sim.run(args.settle_steps);
+  sim->run(args.settle_steps);
   const auto t1 = clock::now();
-  const std::uint64_t rebuilds_before = sim.state().rebuilds;
+  double side_m = scene.box_side_m;
+  double reequilibrate_s = 0;
+  if (args.tile > 0) {
+    // The settled bed tiled, its history dropped, then re-equilibrated
+    // untimed: the timed phase runs on a settled bed of tile^2 times as many
+    // spheres (bench_peers_tiled.sh does the same in LAMMPS).
+    SimState tiled = tile_bed(sim->state(), model, side_m, args.tile);
+    side_m *= args.tile;
+    sim = std::make_unique<Simulation>(model, std::move(tiled));
+    const auto r0 = clock::now();
+    sim->run(args.reequilibrate_steps);
+    reequilibrate_s = std::chrono::duration<double>(clock::now() - r0).count();
+  }
+  const auto t_timed = clock::now();
+  const std::uint64_t rebuilds_before = sim->state().rebuilds;
   // Timed in ten blocks as well: the best block is the figure least spoiled by
   // a neighbour on this shared machine (A/B comparisons of one code); the
   // whole phase is what compares with the peers' loop time.
@@ -106,37 +124,41 @@ void run_bed_bench(const BedBenchArgs& args) {
   for (std::uint64_t done = 0; done < args.steps;) {
     const std::uint64_t now = std::min(block, args.steps - done);
     const auto b0 = clock::now();
-    sim.run(now);
+    sim->run(now);
     const double s = std::chrono::duration<double>(clock::now() - b0).count() / double(now);
     best_block_s = done == 0 ? s : std::min(best_block_s, s);
     done += now;
   }
   const auto t2 = clock::now();
-  const nlohmann::json versus = args.versus_lanes > 0 ? interleaved_widths(sim, lanes, args.versus_lanes, args.steps)
+  const nlohmann::json versus = args.versus_lanes > 0 ? interleaved_widths(*sim, lanes, args.versus_lanes, args.steps)
                                                       : nlohmann::json();
   const double settle_s = std::chrono::duration<double>(t1 - t0).count();
-  const double seconds = std::chrono::duration<double>(t2 - t1).count();
-  const BedMeasurement bed = measure_bed(sim.state(), scene.box_side_m);
-  const double n = double(args.particles);
+  const double seconds = std::chrono::duration<double>(t2 - t_timed).count();
+  const BedMeasurement bed = measure_bed(sim->state(), side_m);
+  const double n_settle = double(args.particles);
+  const double n = double(sim->state().particles.size());
   nlohmann::json out = {
       {"scene", "bed"},
-      {"particles", args.particles},
+      {"particles", sim->state().particles.size()},
+      {"tile", args.tile},
       {"threads", omp_get_max_threads()},
       {"mu_rolling", args.mu_rolling},
       {"clamp_normal_force", args.clamp},
       {"kernel_compiled_in", args.compile_in},
       {"kernel", lanes >= 8 ? "avx512, 8 pairs per vector" : lanes >= 4 ? "avx2, 4 pairs per vector" : "scalar"},
-      {"dt_s", sim.dt_s()},
+      {"dt_s", sim->dt_s()},
       {"settle_steps", args.settle_steps},
       {"settle_seconds", settle_s},
-      {"settle_particle_steps_per_s", settle_s > 0 ? n * double(args.settle_steps) / settle_s : 0.0},
+      {"settle_particle_steps_per_s", settle_s > 0 ? n_settle * double(args.settle_steps) / settle_s : 0.0},
+      {"reequilibrate_steps", args.tile > 0 ? args.reequilibrate_steps : 0},
+      {"reequilibrate_seconds", reequilibrate_s},
       {"steps", args.steps},
       {"seconds", seconds},
       {"particle_steps_per_s", seconds > 0 ? n * double(args.steps) / seconds : 0.0},
       {"best_block_particle_steps_per_s", best_block_s > 0 ? n / best_block_s : 0.0},
-      {"candidate_pairs_per_particle", double(sim.state().pairs.size()) / n},
+      {"candidate_pairs_per_particle", double(sim->state().pairs.size()) / n},
       {"peak_rss_bytes", peak_resident_bytes()},
-      {"rebuilds_timed", sim.state().rebuilds - rebuilds_before},
+      {"rebuilds_timed", sim->state().rebuilds - rebuilds_before},
       {"surface_height_m", bed.surface_height_m},
       {"porosity", bed.porosity_bulk},
       {"porosity_bed", bed.porosity_bed},
@@ -233,6 +255,12 @@ void register_bench_command(CLI::App& app) {
                   "after the timed phase, as many steps again in blocks of 50 alternating --kernel-lanes with this "
                   "width (1, 4, 8): an interleaved A/B whose ratio the noise of a shared machine spoils less")
       ->check(CLI::IsMember({1, 4, 8}));
+  bed->add_option("--tile", args->tile,
+                  "tile the settled bed K x K in the periodic plane (history dropped), re-equilibrate, then time: "
+                  "a settled bed of K^2 N spheres without settling it")
+      ->check(CLI::Range(1, 16));
+  bed->add_option("--reequilibrate-steps", args->reequilibrate_steps,
+                  "untimed steps after --tile before the timed phase (default 2000)");
   bed->callback([args]() { run_bed_bench(*args); });
 
   auto impact = std::make_shared<ImpactBenchArgs>();

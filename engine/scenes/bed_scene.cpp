@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
+#include "core/error.hpp"
 #include "core/measure.hpp"
 
 namespace soilunit {
@@ -101,6 +103,30 @@ BedMeasurement measure_bed(const SimState& s, double side) {
   out.porosity_bed = 1.0 - solid / (side * side * h);
   out.coordination = coordination_number(s);
   return out;
+}
+
+SimState tile_bed(const SimState& bed, const SimModel& model, double side, int tiles) {
+  if (tiles < 1) throw InputError("", "tiles", "tile_bed: " + std::to_string(tiles) + " is not allowed (1 or more)");
+  const ParticleArrays& p = bed.particles;
+  SimState s;
+  s.domain = bed.domain;
+  s.domain.cell_m(0, 0) = side * tiles;
+  s.domain.cell_m(1, 1) = side * tiles;
+  auto wrap = [side](double c) { return c - side * std::floor(c / side); };
+  ParticleId id = 0;
+  for (int ty = 0; ty < tiles; ++ty)
+    for (int tx = 0; tx < tiles; ++tx)
+      for (std::size_t i = 0; i < p.size(); ++i, ++id) {
+        const Vec3 at(wrap(p.x[i]) + side * tx, wrap(p.y[i]) + side * ty, p.z[i]);
+        const double r = p.radius_m[i];
+        const Species& sp = model.species[p.species[i]];
+        s.particles.add(id, p.species[i], at, r, sp.density_kg_m3, sp.bulk_modulus_Pa(), p.fixed[i] != 0);
+        const Index k = Index(s.particles.size() - 1);
+        s.particles.set_velocity(k, p.velocity(Index(i)));
+        s.particles.set_angular_velocity(k, p.angular_velocity(Index(i)));
+      }
+  s.time_s = bed.time_s;
+  return s;
 }
 
 }  // namespace soilunit

@@ -40,4 +40,12 @@ struct BedMeasurement {
 };
 BedMeasurement measure_bed(const SimState& state, double box_side_m);
 
+/// The bed repeated tiles x tiles times side by side in the periodic plane
+/// (what `replicate tiles tiles 1` does in LAMMPS): positions wrapped into
+/// each tile, velocities and spins copied, ids renumbered tile by tile, and
+/// no contact history (it restarts at zero, as in the peers after
+/// replicate). A settled bed of any size without settling it: the settle
+/// time grows with N, the bed's depth and physics per particle do not.
+SimState tile_bed(const SimState& bed, const SimModel& model, double box_side_m, int tiles);
+
 }  // namespace soilunit
