@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -35,7 +36,9 @@ struct BedBenchArgs {
   bool scalar_kernel = false;           ///< the one-pair kernel even where a batched one runs
   int kernel_lanes = 8;                 ///< widest batched kernel allowed (SimModel::kernel_max_lanes)
   int versus_lanes = 0;                 ///< > 0: timed blocks alternate with this width (interleaved A/B)
+  int versus_threads = 0;               ///< > 0: timed blocks alternate with this thread count (interleaved A/B)
   int tile = 0;                         ///< > 0: the settled bed tiled tile x tile before the timed phase
+  int versus_tile = 0;                  ///< > 0: a second bed tiled so, interleaved with the first (needs tile)
   std::uint64_t reequilibrate_steps = 2000;  ///< untimed steps after tiling (the history restarts at zero)
 };
 
@@ -54,12 +57,14 @@ double peak_resident_bytes() {
   return 0;
 }
 
-/// Interleaved A/B of two kernel widths on the settled bed: `steps` more
-/// steps in blocks of 50, alternating the width (same bits at any width, so
-/// the bed evolves as in one run), with the seconds summed per width. Both
-/// widths see the same contacts and the same neighbours on this shared
-/// machine, which separate runs minutes apart do not.
-nlohmann::json interleaved_widths(Simulation& sim, int lanes_a, int lanes_b, std::uint64_t steps) {
+/// Interleaved A/B on the settled bed: `steps` more steps in blocks of 50,
+/// alternating two settings that give the same bits (so the bed evolves as in
+/// one run), with the seconds summed per setting. Both settings see the same
+/// contacts and the same neighbours on this shared machine, which separate
+/// runs minutes apart do not. `use(0 or 1)` switches to setting A or B;
+/// returns particle-steps/s of A and of B.
+template <class Use>
+std::array<double, 2> interleaved_rates(Simulation& sim, std::uint64_t steps, Use use) {
   using clock = std::chrono::steady_clock;
   constexpr std::uint64_t kBlock = 50;
   double seconds[2] = {0, 0};
@@ -67,17 +72,58 @@ nlohmann::json interleaved_widths(Simulation& sim, int lanes_a, int lanes_b, std
   for (std::uint64_t k = 0; k * kBlock < steps; ++k) {
     const int w = int(k % 2);
     const std::uint64_t now = std::min(kBlock, steps - k * kBlock);
-    sim.set_kernel_max_lanes(w == 0 ? lanes_a : lanes_b);
+    use(w);
     const auto b0 = clock::now();
     sim.run(now);
     seconds[w] += std::chrono::duration<double>(clock::now() - b0).count();
     done[w] += now;
   }
-  sim.set_kernel_max_lanes(lanes_a);
+  use(0);
   const double n = double(sim.state().particles.size());
-  return {{"lanes", {lanes_a, lanes_b}},
-          {"particle_steps_per_s", {n * double(done[0]) / seconds[0], n * double(done[1]) / seconds[1]}},
-          {"ratio", (double(done[0]) / seconds[0]) / (double(done[1]) / seconds[1])}};
+  return {n * double(done[0]) / seconds[0], n * double(done[1]) / seconds[1]};
+}
+
+/// Two kernel widths interleaved (`--versus-lanes`).
+nlohmann::json interleaved_widths(Simulation& sim, int lanes_a, int lanes_b, std::uint64_t steps) {
+  const auto rate = interleaved_rates(sim, steps, [&](int w) { sim.set_kernel_max_lanes(w == 0 ? lanes_a : lanes_b); });
+  return {{"lanes", {lanes_a, lanes_b}}, {"particle_steps_per_s", rate}, {"ratio", rate[0] / rate[1]}};
+}
+
+/// Two thread counts interleaved (`--versus-threads`): same bits on any
+/// thread count, so a fair A/B of the parallel speed-up. The force stage
+/// re-plans its split at each switch (once per 50 steps, both sides alike).
+nlohmann::json interleaved_threads(Simulation& sim, int threads_a, int threads_b, std::uint64_t steps) {
+  const auto rate = interleaved_rates(sim, steps, [&](int w) { omp_set_num_threads(w == 0 ? threads_a : threads_b); });
+  return {{"threads", {threads_a, threads_b}}, {"particle_steps_per_s", rate}, {"ratio", rate[0] / rate[1]}};
+}
+
+/// Two sizes of the settled bed interleaved (`--versus-tile`): blocks of 50
+/// steps of the larger bed `a` alternate with blocks of as many particle-steps
+/// of the smaller bed `b`, so drift of this shared machine falls on both sizes
+/// alike; the ratio is the cost per particle-step of b over that of a.
+nlohmann::json interleaved_sizes(Simulation& a, Simulation& b, std::uint64_t steps_a) {
+  using clock = std::chrono::steady_clock;
+  constexpr std::uint64_t kBlock = 50;
+  const double na = double(a.state().particles.size()), nb = double(b.state().particles.size());
+  const std::uint64_t block_b = std::max<std::uint64_t>(1, std::uint64_t(std::llround(double(kBlock) * na / nb)));
+  double seconds[2] = {0, 0};
+  std::uint64_t done[2] = {0, 0};
+  while (done[0] < steps_a) {
+    const std::uint64_t now = std::min(kBlock, steps_a - done[0]);
+    for (int w = 0; w < 2; ++w) {
+      Simulation& sim = w == 0 ? a : b;
+      const std::uint64_t steps = w == 0 ? now : block_b;
+      const auto b0 = clock::now();
+      sim.run(steps);
+      seconds[w] += std::chrono::duration<double>(clock::now() - b0).count();
+      done[w] += steps;
+    }
+  }
+  const double rate_a = na * double(done[0]) / seconds[0], rate_b = nb * double(done[1]) / seconds[1];
+  return {{"particles", {a.state().particles.size(), b.state().particles.size()}},
+          {"steps", {done[0], done[1]}},
+          {"particle_steps_per_s", {rate_a, rate_b}},
+          {"ratio", rate_a / rate_b}};
 }
 
 void run_bed_bench(const BedBenchArgs& args) {
@@ -103,10 +149,15 @@ void run_bed_bench(const BedBenchArgs& args) {
   const auto t1 = clock::now();
   double side_m = scene.box_side_m;
   double reequilibrate_s = 0;
+  std::unique_ptr<Simulation> other;  // --versus-tile: the same settled bed, tiled otherwise
+  if (args.versus_tile > 0) {
+    other = std::make_unique<Simulation>(model, tile_bed(sim->state(), model, side_m, args.versus_tile));
+    other->run(args.reequilibrate_steps);
+  }
   if (args.tile > 0) {
     // The settled bed tiled, its history dropped, then re-equilibrated
     // untimed: the timed phase runs on a settled bed of tile^2 times as many
-    // spheres (bench_peers_tiled.sh does the same in LAMMPS).
+    // spheres (scripts/bench_scaling.sh does the same in LAMMPS).
     SimState tiled = tile_bed(sim->state(), model, side_m, args.tile);
     side_m *= args.tile;
     sim = std::make_unique<Simulation>(model, std::move(tiled));
@@ -130,8 +181,12 @@ void run_bed_bench(const BedBenchArgs& args) {
     done += now;
   }
   const auto t2 = clock::now();
+  const int threads = omp_get_max_threads();
   const nlohmann::json versus = args.versus_lanes > 0 ? interleaved_widths(*sim, lanes, args.versus_lanes, args.steps)
                                                       : nlohmann::json();
+  const nlohmann::json versus_threads =
+      args.versus_threads > 0 ? interleaved_threads(*sim, threads, args.versus_threads, args.steps) : nlohmann::json();
+  const nlohmann::json versus_tile = other ? interleaved_sizes(*sim, *other, args.steps) : nlohmann::json();
   const double settle_s = std::chrono::duration<double>(t1 - t0).count();
   const double seconds = std::chrono::duration<double>(t2 - t_timed).count();
   const BedMeasurement bed = measure_bed(sim->state(), side_m);
@@ -141,7 +196,7 @@ void run_bed_bench(const BedBenchArgs& args) {
       {"scene", "bed"},
       {"particles", sim->state().particles.size()},
       {"tile", args.tile},
-      {"threads", omp_get_max_threads()},
+      {"threads", threads},
       {"mu_rolling", args.mu_rolling},
       {"clamp_normal_force", args.clamp},
       {"kernel_compiled_in", args.compile_in},
@@ -165,6 +220,8 @@ void run_bed_bench(const BedBenchArgs& args) {
       {"coordination", bed.coordination},
   };
   if (!versus.is_null()) out["versus"] = versus;
+  if (!versus_threads.is_null()) out["versus_threads"] = versus_threads;
+  if (!versus_tile.is_null()) out["versus_tile"] = versus_tile;
   std::cout << out.dump() << std::endl;
 
 }
@@ -255,10 +312,20 @@ void register_bench_command(CLI::App& app) {
                   "after the timed phase, as many steps again in blocks of 50 alternating --kernel-lanes with this "
                   "width (1, 4, 8): an interleaved A/B whose ratio the noise of a shared machine spoils less")
       ->check(CLI::IsMember({1, 4, 8}));
-  bed->add_option("--tile", args->tile,
+  bed->add_option("--versus-threads", args->versus_threads,
+                  "after the timed phase, as many steps again in blocks of 50 alternating --threads with this thread "
+                  "count: an interleaved A/B of the parallel speed-up (same bits on any thread count)")
+      ->check(CLI::Range(1, 1024));
+  CLI::Option* tile = bed->add_option("--tile", args->tile,
                   "tile the settled bed K x K in the periodic plane (history dropped), re-equilibrate, then time: "
                   "a settled bed of K^2 N spheres without settling it")
       ->check(CLI::Range(1, 16));
+  bed->add_option("--versus-tile", args->versus_tile,
+                  "after the timed phase, as many steps again of the --tile bed in blocks of 50, alternating with as "
+                  "many particle-steps of the same settled bed tiled this many times: cost per particle-step "
+                  "against N, interleaved so the machine's drift falls on both sizes")
+      ->check(CLI::Range(1, 16))
+      ->needs(tile);
   bed->add_option("--reequilibrate-steps", args->reequilibrate_steps,
                   "untimed steps after --tile before the timed phase (default 2000)");
   bed->callback([args]() { run_bed_bench(*args); });

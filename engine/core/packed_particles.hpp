@@ -7,10 +7,11 @@
 // kick-drift pass writes them (simulation.cpp), so the force stage need not
 // read the columns again; a neighbor rebuild (which re-sorts the particles)
 // and the end of every force stage clear it, and the force stage packs them
-// itself when they are not current.
+// itself when they are not current. Both start on a cache line, so a record
+// never straddles two (cache_aligned.hpp).
 #pragma once
 
-#include <vector>
+#include "core/cache_aligned.hpp"
 
 namespace soilunit {
 
@@ -18,8 +19,8 @@ inline constexpr int kPosStride = 4;  ///< x, y, z [m], radius [m]
 inline constexpr int kVelStride = 8;  ///< vx, vy, vz [m/s], wx, wy, wz [rad/s], 1/m [1/kg], unused
 
 struct PackedParticles {
-  std::vector<double> pos;  ///< kPosStride per particle
-  std::vector<double> vel;  ///< kVelStride per particle
+  CacheAlignedVector<double> pos;  ///< kPosStride per particle
+  CacheAlignedVector<double> vel;  ///< kVelStride per particle
   bool current = false;
 };
 

@@ -68,11 +68,14 @@ SOILUNIT_LANES_INLINE void rolling_torque(V k_T, V r_eff_m, V limit_Nm, V& ax, V
   az = select(reset, -mz / k_roll, az);
 }
 
-/// Pair constants of kLanes lanes from the species table.
+/// Pair constants of kLanes lanes from the species table. One species: the
+/// same entry for every pair, without loading the partners' species (one
+/// cache line less per partner).
 struct ConstantLanes {
   V shear_k, mu, mu_rolling;
 };
 SOILUNIT_LANES_INLINE ConstantLanes constant_lanes(const PairView& v, const Index* i, const Index* j) {
+  if (v.species_count == 1) return {splat(v.table->shear_k), splat(v.table->mu), splat(v.table->mu_rolling)};
   const PairConstants* c[kLanes];
   for (int l = 0; l < kLanes; ++l) c[l] = &v.table[v.species[i[l]] * v.species_count + v.species[j[l]]];
   return {field_lanes(c, &PairConstants::shear_k), field_lanes(c, &PairConstants::mu),

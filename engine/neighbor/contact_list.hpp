@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/cache_aligned.hpp"
 #include "core/types.hpp"
 
 namespace soilunit {
@@ -75,8 +76,8 @@ struct PairContacts {
   /// current list (threads == 0: not yet planned; a rebuild resets it).
   ForcePlan plan;
   /// The force stage's j-side sums, per particle: fx, fy, fz, tx, ty, tz and
-  /// two unused (one cache line). All zero between force stages.
-  std::vector<double> j_sums;
+  /// two unused (one cache line, aligned to one). All zero between force stages.
+  CacheAlignedVector<double> j_sums;
   /// Particle ids at the last rebuild, index by index. While the particle
   /// arrays still hold exactly these, the next rebuild carries the history
   /// through its permutation of the particles; otherwise by id.
