@@ -24,6 +24,7 @@ out="$(pwd)/bench_out/scaling"
 mkdir -p "$out"
 cd "$out"
 python3 "$shared/bench/gen_bed.py" "$n" > /dev/null
+rm -f "settled_lammps_hh_N${n}.data"  # LAMMPS settles once per invocation, with this invocation's SETTLE
 results="$out/results.tsv"
 [[ -f $results ]] || printf "round\tcode\tN\ttimed_steps\tparticle_steps_per_s\tseconds\tnote\n" > "$results"
 
