@@ -57,35 +57,46 @@ double peak_resident_bytes() {
   return 0;
 }
 
-/// Interleaved A/B on the settled bed: `steps` more steps in blocks of 50,
-/// alternating two settings that give the same bits (so the bed evolves as in
-/// one run), with the seconds summed per setting. Both settings see the same
-/// contacts and the same neighbours on this shared machine, which separate
-/// runs minutes apart do not. `use(0 or 1)` switches to setting A or B;
-/// returns particle-steps/s of A and of B.
-template <class Use>
-std::array<double, 2> interleaved_rates(Simulation& sim, std::uint64_t steps, Use use) {
+constexpr std::uint64_t kInterleaveBlock = 50;  ///< steps per block of an interleaved A/B
+
+/// Interleaved A/B: `blocks` blocks, even ones side A, odd ones side B, timed
+/// per side, so drift of this shared machine falls on both sides alike.
+/// run_block(k, w) runs block k of side w and returns its particle-steps;
+/// returns the particle-steps/s of A and of B.
+template <class RunBlock>
+std::array<double, 2> interleaved_rates(std::uint64_t blocks, RunBlock run_block) {
   using clock = std::chrono::steady_clock;
-  constexpr std::uint64_t kBlock = 50;
-  double seconds[2] = {0, 0};
-  std::uint64_t done[2] = {0, 0};
-  for (std::uint64_t k = 0; k * kBlock < steps; ++k) {
+  double seconds[2] = {0, 0}, done[2] = {0, 0};
+  for (std::uint64_t k = 0; k < blocks; ++k) {
     const int w = int(k % 2);
-    const std::uint64_t now = std::min(kBlock, steps - k * kBlock);
-    use(w);
     const auto b0 = clock::now();
-    sim.run(now);
+    done[w] += double(run_block(k, w));
     seconds[w] += std::chrono::duration<double>(clock::now() - b0).count();
-    done[w] += now;
   }
-  use(0);
+  return {done[0] / seconds[0], done[1] / seconds[1]};
+}
+
+/// Two settings of one bed that give the same bits (so the bed evolves as in
+/// one run), `steps` more steps in blocks of 50 alternating them; `use(w)`
+/// switches to setting A (0) or B (1).
+template <class Use>
+std::array<double, 2> interleaved_settings(Simulation& sim, std::uint64_t steps, Use use) {
   const double n = double(sim.state().particles.size());
-  return {n * double(done[0]) / seconds[0], n * double(done[1]) / seconds[1]};
+  const std::uint64_t blocks = (steps + kInterleaveBlock - 1) / kInterleaveBlock;
+  const auto rate = interleaved_rates(blocks, [&](std::uint64_t k, int w) {
+    const std::uint64_t now = std::min(kInterleaveBlock, steps - k * kInterleaveBlock);
+    use(w);
+    sim.run(now);
+    return n * double(now);
+  });
+  use(0);
+  return rate;
 }
 
 /// Two kernel widths interleaved (`--versus-lanes`).
 nlohmann::json interleaved_widths(Simulation& sim, int lanes_a, int lanes_b, std::uint64_t steps) {
-  const auto rate = interleaved_rates(sim, steps, [&](int w) { sim.set_kernel_max_lanes(w == 0 ? lanes_a : lanes_b); });
+  const auto rate =
+      interleaved_settings(sim, steps, [&](int w) { sim.set_kernel_max_lanes(w == 0 ? lanes_a : lanes_b); });
   return {{"lanes", {lanes_a, lanes_b}}, {"particle_steps_per_s", rate}, {"ratio", rate[0] / rate[1]}};
 }
 
@@ -93,37 +104,31 @@ nlohmann::json interleaved_widths(Simulation& sim, int lanes_a, int lanes_b, std
 /// thread count, so a fair A/B of the parallel speed-up. The force stage
 /// re-plans its split at each switch (once per 50 steps, both sides alike).
 nlohmann::json interleaved_threads(Simulation& sim, int threads_a, int threads_b, std::uint64_t steps) {
-  const auto rate = interleaved_rates(sim, steps, [&](int w) { omp_set_num_threads(w == 0 ? threads_a : threads_b); });
+  const auto rate =
+      interleaved_settings(sim, steps, [&](int w) { omp_set_num_threads(w == 0 ? threads_a : threads_b); });
   return {{"threads", {threads_a, threads_b}}, {"particle_steps_per_s", rate}, {"ratio", rate[0] / rate[1]}};
 }
 
 /// Two sizes of the settled bed interleaved (`--versus-tile`): blocks of 50
 /// steps of the larger bed `a` alternate with blocks of as many particle-steps
-/// of the smaller bed `b`, so drift of this shared machine falls on both sizes
-/// alike; the ratio is the cost per particle-step of b over that of a.
+/// of the smaller bed `b`; the ratio is the cost per particle-step of b over
+/// that of a.
 nlohmann::json interleaved_sizes(Simulation& a, Simulation& b, std::uint64_t steps_a) {
-  using clock = std::chrono::steady_clock;
-  constexpr std::uint64_t kBlock = 50;
   const double na = double(a.state().particles.size()), nb = double(b.state().particles.size());
-  const std::uint64_t block_b = std::max<std::uint64_t>(1, std::uint64_t(std::llround(double(kBlock) * na / nb)));
-  double seconds[2] = {0, 0};
+  const std::uint64_t block_b =
+      std::max<std::uint64_t>(1, std::uint64_t(std::llround(double(kInterleaveBlock) * na / nb)));
+  const std::uint64_t blocks = 2 * ((steps_a + kInterleaveBlock - 1) / kInterleaveBlock);
   std::uint64_t done[2] = {0, 0};
-  while (done[0] < steps_a) {
-    const std::uint64_t now = std::min(kBlock, steps_a - done[0]);
-    for (int w = 0; w < 2; ++w) {
-      Simulation& sim = w == 0 ? a : b;
-      const std::uint64_t steps = w == 0 ? now : block_b;
-      const auto b0 = clock::now();
-      sim.run(steps);
-      seconds[w] += std::chrono::duration<double>(clock::now() - b0).count();
-      done[w] += steps;
-    }
-  }
-  const double rate_a = na * double(done[0]) / seconds[0], rate_b = nb * double(done[1]) / seconds[1];
+  const auto rate = interleaved_rates(blocks, [&](std::uint64_t, int w) {
+    const std::uint64_t now = w == 0 ? std::min(kInterleaveBlock, steps_a - done[0]) : block_b;
+    (w == 0 ? a : b).run(now);
+    done[w] += now;
+    return (w == 0 ? na : nb) * double(now);
+  });
   return {{"particles", {a.state().particles.size(), b.state().particles.size()}},
           {"steps", {done[0], done[1]}},
-          {"particle_steps_per_s", {rate_a, rate_b}},
-          {"ratio", rate_a / rate_b}};
+          {"particle_steps_per_s", rate},
+          {"ratio", rate[0] / rate[1]}};
 }
 
 void run_bed_bench(const BedBenchArgs& args) {
