@@ -142,10 +142,9 @@ StressReport average_stress(const SimState& s, double volume_m3) {
       o[4] += 0.5 * (f.x() * l.z() + f.z() * l.x());
       o[5] += 0.5 * (f.y() * l.z() + f.z() * l.y());
       if (pc.touching[k] == 1) {
-        const bool linear = !pc.stiffness_N_m.empty();
         const double inv_l2 = 1.0 / l.squaredNorm();
-        const double k_over_l2 = (linear ? pc.stiffness_N_m[k] : 0.0) * inv_l2;
-        const double c_over_l2 = (linear ? pc.normal_damping_Ns_m[k] : 0.0) * inv_l2;
+        const double k_over_l2 = pc.load[k].stiffness_N_m * inv_l2;  // 0 under Hertz
+        const double c_over_l2 = pc.load[k].normal_damping_Ns_m * inv_l2;
         const double lx4 = l.x() * l.x() * l.x() * l.x(), ly4 = l.y() * l.y() * l.y() * l.y(),
                      lz4 = l.z() * l.z() * l.z() * l.z();
         o[6] += k_over_l2 * lx4, o[7] += k_over_l2 * ly4, o[8] += k_over_l2 * lz4;

@@ -1,7 +1,8 @@
 // The pair kernel's per-particle inputs, packed per particle: position and
-// radius in one 32-byte record, velocities and inverse mass in one 64-byte
-// record, so a contact loads its partner from two cache lines instead of
-// eleven. The particle arrays stay structure-of-arrays for every other stage.
+// radius in one 32-byte record, velocities, inverse mass and bulk radius
+// K R (Eqn 2.4.1.1) in one 64-byte record, so a contact loads its partner
+// from two cache lines instead of twelve. The particle arrays stay
+// structure-of-arrays for every other stage.
 //
 // The records are a copy, valid only while `current` is set: the step's fused
 // kick-drift pass writes them (simulation.cpp), so the force stage need not
@@ -16,7 +17,7 @@
 namespace soilunit {
 
 inline constexpr int kPosStride = 4;  ///< x, y, z [m], radius [m]
-inline constexpr int kVelStride = 8;  ///< vx, vy, vz [m/s], wx, wy, wz [rad/s], 1/m [1/kg], unused
+inline constexpr int kVelStride = 8;  ///< vx, vy, vz [m/s], wx, wy, wz [rad/s], 1/m [1/kg], K R [N/m]
 
 struct PackedParticles {
   CacheAlignedVector<double> pos;  ///< kPosStride per particle

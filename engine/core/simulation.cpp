@@ -334,6 +334,7 @@ void kick_drift_pack(const SimModel& m, SimState& s, double dt) {
   const std::uint8_t* __restrict fixed = p.fixed.data();
   const double* __restrict im = p.inv_mass_1_kg.data();
   const double* __restrict radius = p.radius_m.data();
+  const double* __restrict bulk_radius = p.bulk_radius_N_m.data();
   double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
   double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
   double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
@@ -355,7 +356,7 @@ void kick_drift_pack(const SimModel& m, SimState& s, double dt) {
     double* rec = pp + kPosStride * i;
     rec[0] = px, rec[1] = py, rec[2] = pz, rec[3] = radius[i];
     double* vel = vv + kVelStride * i;
-    vel[0] = ux, vel[1] = uy, vel[2] = uz, vel[3] = qx, vel[4] = qy, vel[5] = qz, vel[6] = im[i], vel[7] = 0.0;
+    vel[0] = ux, vel[1] = uy, vel[2] = uz, vel[3] = qx, vel[4] = qy, vel[5] = qz, vel[6] = im[i], vel[7] = bulk_radius[i];
   }
   if constexpr (Deforming) s.domain.cell_m = (Mat3::Identity() + l * dt) * s.domain.cell_m;
   packed.current = true;

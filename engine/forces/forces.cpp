@@ -33,7 +33,7 @@ PairView make_view(const SimModel& model, SimState& s, double dt) {
       pp[kPosStride * i + 3] = p.radius_m[i];
       vv[kVelStride * i + 0] = p.vx[i], vv[kVelStride * i + 1] = p.vy[i], vv[kVelStride * i + 2] = p.vz[i];
       vv[kVelStride * i + 3] = p.wx[i], vv[kVelStride * i + 4] = p.wy[i], vv[kVelStride * i + 5] = p.wz[i];
-      vv[kVelStride * i + 6] = p.inv_mass_1_kg[i], vv[kVelStride * i + 7] = 0.0;
+      vv[kVelStride * i + 6] = p.inv_mass_1_kg[i], vv[kVelStride * i + 7] = p.bulk_radius_N_m[i];
     }
   }
   packed.current = false;  // the caller may change the particles before the next force stage

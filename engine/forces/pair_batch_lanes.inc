@@ -72,14 +72,28 @@ SOILUNIT_LANES_INLINE void rolling_torque(V k_T, V r_eff_m, V limit_Nm, V& ax, V
 /// same entry for every pair, without loading the partners' species (one
 /// cache line less per partner).
 struct ConstantLanes {
-  V shear_k, mu, mu_rolling;
+  V norm_k_factor, absolute_kn, shear_k, two_ndamp, two_tdamp, mu, mu_rolling;
 };
 SOILUNIT_LANES_INLINE ConstantLanes constant_lanes(const PairView& v, const Index* i, const Index* j) {
-  if (v.species_count == 1) return {splat(v.table->shear_k), splat(v.table->mu), splat(v.table->mu_rolling)};
+  if (v.species_count == 1) {
+    const PairConstants& c = *v.table;
+    return {splat(c.norm_k_factor), splat(c.absolute_kn_N_m), splat(c.shear_k), splat(c.two_ndamp),
+            splat(c.two_tdamp),     splat(c.mu),              splat(c.mu_rolling)};
+  }
   const PairConstants* c[kLanes];
   for (int l = 0; l < kLanes; ++l) c[l] = &v.table[v.species[i[l]] * v.species_count + v.species[j[l]]];
-  return {field_lanes(c, &PairConstants::shear_k), field_lanes(c, &PairConstants::mu),
+  return {field_lanes(c, &PairConstants::norm_k_factor), field_lanes(c, &PairConstants::absolute_kn_N_m),
+          field_lanes(c, &PairConstants::shear_k),       field_lanes(c, &PairConstants::two_ndamp),
+          field_lanes(c, &PairConstants::two_tdamp),     field_lanes(c, &PairConstants::mu),
           field_lanes(c, &PairConstants::mu_rolling)};
+}
+
+/// contact::dashpot, kLanes lanes: two_damp sqrt(m_eff k). Lanes without
+/// damping skip nothing, but a vector whose lanes all have none skips the
+/// square root (0 times a finite root is the same +0).
+SOILUNIT_LANES_INLINE V dashpot(V two_damp, V m_eff, V stiffness) {
+  if (lane_bits(not_equal(two_damp, splat(0.0))) == 0) return splat(0.0);
+  return two_damp * vsqrt(m_eff * stiffness);
 }
 
 /// Evaluates the touching candidates b[t .. t+kLanes) (the scalar
@@ -123,11 +137,18 @@ SOILUNIT_LANES_INLINE void touching_lanes(const PairView& v, const PairColumns& 
   const V vn = vrx * nx + vry * ny + vrz * nz;
   const V vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
 
-  const V k_n = lanes_of(pc.stiffness, k);
-  V f_n = k_n * delta + lanes_of(pc.normal_damping, k) * -vn;
+  // The linear law's constants (the scalar kernel's, same operations): k_N
+  // from the bulk radii K R, m_eff where a particle moves (dead lanes are
+  // computed and discarded).
+  const V k_n = select(greater(pair.norm_k_factor, zero),
+                       pair.norm_k_factor * a.bulk_radius * c.bulk_radius / (a.bulk_radius + c.bulk_radius),
+                       pair.absolute_kn);
+  const V m_eff = select(greater(inv_mass_sum, zero), splat(1.0) / inv_mass_sum, zero);
+  const V c_n = dashpot(pair.two_ndamp, m_eff, k_n);
+  V f_n = k_n * delta + c_n * -vn;
   if (v.clamp) f_n = select(less(f_n, zero), zero, f_n);
   const V k_t = pair.shear_k * k_n;
-  const V c_t = lanes_of(pc.tangential_damping, k);
+  const V c_t = dashpot(pair.two_tdamp, m_eff, k_t);
 
   V shx = lanes_of(pc.shear_x, k), shy = lanes_of(pc.shear_y, k), shz = lanes_of(pc.shear_z, k);
   rotate_into_plane(shx, shy, shz, nx, ny, nz);
@@ -162,6 +183,7 @@ SOILUNIT_LANES_INLINE void touching_lanes(const PairView& v, const PairColumns& 
   store(b.fx + t, fx), store(b.fy + t, fy), store(b.fz + t, fz);
   store(b.tix + t, tix), store(b.tiy + t, tiy), store(b.tiz + t, tiz);
   store(b.tjx + t, tjx), store(b.tjy + t, tjy), store(b.tjz + t, tjz);
+  store(b.k_n + t, k_n), store(b.c_n + t, c_n);
 
   // History and state, lane by lane; a pair of two fixed particles is apart
   // (the scalar kernel's apart_kernel: history cleared if it touched).
@@ -220,7 +242,7 @@ SOILUNIT_LANES_TARGET void owner_range(const PairView& v, const PairColumns& pc,
       }
       sfx -= b.fx[t], sfy -= b.fy[t], sfz -= b.fz[t];
       stx += b.tix[t], sty += b.tiy[t], stz += b.tiz[t];
-      put_j_side(out, b.k[t], b.j[t], b.fx[t], b.fy[t], b.fz[t], b.tjx[t], b.tjy[t], b.tjz[t]);
+      put_j_side(out, b.k[t], b.j[t], b.fx[t], b.fy[t], b.fz[t], b.tjx[t], b.tjy[t], b.tjz[t], b.k_n[t], b.c_n[t]);
     }
   }
   out.fx[owner] = sfx, out.fy[owner] = sfy, out.fz[owner] = sfz;

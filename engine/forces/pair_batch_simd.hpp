@@ -53,6 +53,7 @@ struct alignas(64) BatchOf {
   double dx[kCapacity], dy[kCapacity], dz[kCapacity], r2[kCapacity];
   double fx[kCapacity], fy[kCapacity], fz[kCapacity];
   double tix[kCapacity], tiy[kCapacity], tiz[kCapacity], tjx[kCapacity], tjy[kCapacity], tjz[kCapacity];
+  double k_n[kCapacity], c_n[kCapacity];  ///< for a recorded load (ForceSink)
   std::uint8_t live[kCapacity];  ///< 0: both particles fixed, no contact force
 };
 
@@ -99,16 +100,15 @@ template <bool Rolling, int Lanes>
 }
 
 /// The velocity records (packed_particles.hpp) of four particles as columns:
-/// vx, vy, vz, wx, wy, wz, 1/m.
+/// vx, vy, vz, wx, wy, wz, 1/m, K R.
 [[gnu::target("avx2"), gnu::always_inline]] inline void velocity_columns4(const double* vel, const Index* p,
-                                                                          __m256d (&out)[7]) {
-  __m256d unused;
+                                                                          __m256d (&out)[8]) {
   transpose4(_mm256_loadu_pd(vel + kVelStride * p[0]), _mm256_loadu_pd(vel + kVelStride * p[1]),
              _mm256_loadu_pd(vel + kVelStride * p[2]), _mm256_loadu_pd(vel + kVelStride * p[3]), out[0], out[1],
              out[2], out[3]);
   transpose4(_mm256_loadu_pd(vel + kVelStride * p[0] + 4), _mm256_loadu_pd(vel + kVelStride * p[1] + 4),
              _mm256_loadu_pd(vel + kVelStride * p[2] + 4), _mm256_loadu_pd(vel + kVelStride * p[3] + 4), out[4],
-             out[5], out[6], unused);
+             out[5], out[6], out[7]);
 }
 
 namespace avx2 {
@@ -143,12 +143,12 @@ SOILUNIT_LANES_INLINE V field_lanes(const PairConstants* const* c, double PairCo
   return V{c[0]->*field, c[1]->*field, c[2]->*field, c[3]->*field};
 }
 struct VelocityLanes {
-  V vx, vy, vz, wx, wy, wz, inv_mass;
+  V vx, vy, vz, wx, wy, wz, inv_mass, bulk_radius;
 };
 SOILUNIT_LANES_INLINE VelocityLanes velocity_lanes(const double* vel, const Index* p) {
-  V col[7];
+  V col[8];
   velocity_columns4(vel, p, col);
-  return {col[0], col[1], col[2], col[3], col[4], col[5], col[6]};
+  return {col[0], col[1], col[2], col[3], col[4], col[5], col[6], col[7]};
 }
 
 using Batch = BatchOf<kLanes>;
@@ -205,16 +205,16 @@ SOILUNIT_LANES_INLINE V field_lanes(const PairConstants* const* c, double PairCo
            c[4]->*field, c[5]->*field, c[6]->*field, c[7]->*field};
 }
 struct VelocityLanes {
-  V vx, vy, vz, wx, wy, wz, inv_mass;
+  V vx, vy, vz, wx, wy, wz, inv_mass, bulk_radius;
 };
 /// Two four-particle transposes, joined into eight-lane columns.
 SOILUNIT_LANES_INLINE VelocityLanes velocity_lanes(const double* vel, const Index* p) {
-  __m256d low[7], high[7];
+  __m256d low[8], high[8];
   velocity_columns4(vel, p, low);
   velocity_columns4(vel, p + 4, high);
-  V col[7];
-  for (int f = 0; f < 7; ++f) col[f] = _mm512_insertf64x4(_mm512_castpd256_pd512(low[f]), high[f], 1);
-  return {col[0], col[1], col[2], col[3], col[4], col[5], col[6]};
+  V col[8];
+  for (int f = 0; f < 8; ++f) col[f] = _mm512_insertf64x4(_mm512_castpd256_pd512(low[f]), high[f], 1);
+  return {col[0], col[1], col[2], col[3], col[4], col[5], col[6], col[7]};
 }
 
 using Batch = BatchOf<kLanes>;

@@ -45,21 +45,18 @@ struct PairColumns {
   double* __restrict roll_y;
   double* __restrict roll_z;
   std::uint8_t* __restrict bridge;
-  const double* __restrict stiffness;
-  const double* __restrict normal_damping;
-  const double* __restrict tangential_damping;
 };
 
 PairColumns columns_of(PairContacts& pc) {
   return {pc.i.data(),       pc.j.data(),       pc.image.data(),  pc.touching.data(),
           pc.shear_x.data(), pc.shear_y.data(), pc.shear_z.data(), pc.roll_x.data(),
-          pc.roll_y.data(),  pc.roll_z.data(),  pc.bridge.data(),  pc.stiffness_N_m.data(),
-          pc.normal_damping_Ns_m.data(), pc.tangential_damping_Ns_m.data()};
+          pc.roll_y.data(),  pc.roll_z.data(),  pc.bridge.data()};
 }
 
-/// Result of one contact: force on j, torques on i and j.
+/// Result of one contact: force on j, torques on i and j, and the linear
+/// law's k_N [N/m] and c_N [N s/m] for a recorded load (0 under Hertz).
 struct PairResult {
-  double fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz;
+  double fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, k_n, c_n;
 };
 
 /// Contact state of a contact after the kernel: 0 no force, 1 mechanical
@@ -89,7 +86,7 @@ inline std::uint8_t apart_kernel(const PairView& v, const PairColumns& pc, std::
       if (separation < contact::capillary_rupture_distance(c.capillary_rupture_factor, volume)) {
         const double r_harm = 2.0 * ri * rj / sum;
         const double f = -contact::capillary_attraction(c.capillary_force_N_m, volume, r_harm, separation) / r;
-        out = {f * dx, f * dy, f * dz, 0, 0, 0, 0, 0, 0};
+        out = {f * dx, f * dy, f * dz, 0, 0, 0, 0, 0, 0, 0, 0};
         return kBridgeOnly;
       }
       pc.bridge[k] = 0;
@@ -146,7 +143,7 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
   const double vn = vrx * nx + vry * ny + vrz * nz;  // > 0: separating
   const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
 
-  double f_n, k_t, c_t;
+  double f_n, k_t, c_t, k_n_out = 0.0, c_n_out = 0.0;
   if constexpr (Hertz) {
     const double m_eff = 1.0 / inv_mass_sum;
     const double r_star = ri * rj / sum;
@@ -157,10 +154,16 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
     k_t = hm.tangential_N_m;
     c_t = c.two_tdamp > 0.0 ? contact::dashpot(c.two_tdamp, m_eff, k_t) : 0.0;
   } else {
-    const double k_n = pc.stiffness[k];
-    f_n = contact::normal_force(k_n, pc.normal_damping[k], delta, -vn, v.clamp);
+    // Eqns 2.4.1.1, 2.4.1.2, 2.4.1.14, from the bulk radii K R of the
+    // velocity records (inv_mass_sum > 0 here).
+    const double m_eff = 1.0 / inv_mass_sum;
+    const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m, v.vel[kVelStride * i + 7],
+                                                        v.vel[kVelStride * j + 7]);
+    const double c_n = contact::dashpot(c.two_ndamp, m_eff, k_n);
+    f_n = contact::normal_force(k_n, c_n, delta, -vn, v.clamp);
     k_t = c.shear_k * k_n;
-    c_t = pc.tangential_damping[k];
+    c_t = contact::dashpot(c.two_tdamp, m_eff, k_t);
+    k_n_out = k_n, c_n_out = c_n;
   }
 
   double shx = pc.shear_x[k], shy = pc.shear_y[k], shz = pc.shear_z[k];
@@ -184,6 +187,7 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
   const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
   out.tix = -arm_i * cx, out.tiy = -arm_i * cy, out.tiz = -arm_i * cz;
   out.tjx = -arm_j * cx, out.tjy = -arm_j * cy, out.tjz = -arm_j * cz;
+  out.k_n = k_n_out, out.c_n = c_n_out;
 
   if constexpr (Rolling) {
     if (c.mu_rolling > 0.0) {
@@ -226,14 +230,16 @@ struct ForceSink {
   bool store_all;  ///< SimState::record_pair_forces
 };
 
-/// The j side of touching pair k: force and torque on j.
+/// The j side of touching pair k: force and torque on j (and, where the
+/// load is stored, the contact's k_N and c_N).
 inline void put_j_side(const ForceSink& out, std::uint32_t k, Index j, double fx, double fy, double fz, double tjx,
-                       double tjy, double tjz) {
+                       double tjy, double tjz, double k_n, double c_n) {
   const bool gathered = out.gathered[j];
   if (out.store_all || gathered) {
     PairLoad& load = out.loads[k];
     load.force_N[0] = fx, load.force_N[1] = fy, load.force_N[2] = fz;
     load.torque_j_Nm[0] = tjx, load.torque_j_Nm[1] = tjy, load.torque_j_Nm[2] = tjz;
+    load.stiffness_N_m = k_n, load.normal_damping_Ns_m = c_n;
   }
   if (!gathered) {
     double* sj = out.j_sums + 8 * std::size_t(j);
@@ -262,7 +268,7 @@ void owner_range_scalar(const PairView& v, const PairColumns& cols, const ForceS
       if (state == kApart) continue;
       sfx -= r.fx, sfy -= r.fy, sfz -= r.fz;
       stx += r.tix, sty += r.tiy, stz += r.tiz;
-      put_j_side(out, k, cols.j[k], r.fx, r.fy, r.fz, r.tjx, r.tjy, r.tjz);
+      put_j_side(out, k, cols.j[k], r.fx, r.fy, r.fz, r.tjx, r.tjy, r.tjz, r.k_n, r.c_n);
     }
     out.fx[i] = sfx, out.fy[i] = sfy, out.fz[i] = sfz;
     out.tx[i] = stx, out.ty[i] = sty, out.tz[i] = stz;

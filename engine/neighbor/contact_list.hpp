@@ -29,10 +29,14 @@ inline constexpr std::uint8_t kNoImage = 13;
 
 /// Force on j and torque on j of one contact, in one cache line so that the
 /// j-side gather of the threaded force stage loads one line per contact
-/// (six separate columns cost six).
+/// (six separate columns cost six). The line's last two doubles carry the
+/// contact's linear-law constants for the stress report's stiffness
+/// estimates (measure.cpp); 0 under Hertz.
 struct alignas(64) PairLoad {
   double force_N[3];      ///< force on j [N]
   double torque_j_Nm[3];  ///< torque on j [N m]
+  double stiffness_N_m;        ///< k_N [N/m]
+  double normal_damping_Ns_m;  ///< c_N [N s/m]
 
   Vec3 force() const { return Vec3(force_N[0], force_N[1], force_N[2]); }
 };
@@ -58,10 +62,11 @@ struct PairContacts {
   std::vector<double> roll_x, roll_y, roll_z;     ///< rolling angle [rad]; empty without rolling
   std::vector<std::uint8_t> bridge;               ///< 1: capillary bridge alive; empty without capillarity
   std::vector<std::uint8_t> touching;             ///< 1: overlapping at the last force evaluation
-  // Constants of the linear law for this pair, computed once per rebuild (the
-  // radii and masses do not change): k_N [N/m], c_N and c_T [N s/m]. They
-  // save two divisions and one or two square roots per contact per step.
-  std::vector<double> stiffness_N_m, normal_damping_Ns_m, tangential_damping_Ns_m;
+  // No per-pair constants of the linear law (k_N, c_N, c_T): the kernel
+  // computes them for each touching pair from the partners' velocity records
+  // (packed_particles.hpp). Three columns streamed for every candidate cost
+  // more than the two divisions and two square roots eight lanes at a time
+  // (BENCHMARKS.md, "Per-pair constants computed, not streamed").
   /// Per-pair results for the j side; valid where touching != 0 after a force
   /// stage that stores them (SimState::record_pair_forces; otherwise only the
   /// pairs whose j side is gathered, ForcePlan).

@@ -416,25 +416,6 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
       carry(k, a < b ? 1.0 : -1.0, h_old->values, h_old->bridge);
     }
   }
-  if (!model.features.hertz) {
-    // Per-pair constants of the linear law (Eqns 2.4.1.1, 2.4.1.2, 2.4.1.14).
-    for (auto* column : {&pc.stiffness_N_m, &pc.normal_damping_Ns_m, &pc.tangential_damping_Ns_m})
-      column->resize(total);
-    const std::size_t species_count = model.species.size();
-#pragma omp parallel for schedule(static) if (std::ptrdiff_t(total) >= kMinParallelItems)
-    for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(total); ++kk) {
-      const std::size_t k = std::size_t(kk);
-      const Index i = pc.i[k], j = pc.j[k];
-      const PairConstants& c = model.pair_table[p.species[i] * species_count + p.species[j]];
-      const double inv_mass_sum = p.inv_mass_1_kg[i] + p.inv_mass_1_kg[j];
-      const double m_eff = inv_mass_sum > 0 ? 1.0 / inv_mass_sum : 0.0;
-      const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m, p.bulk_radius_N_m[i],
-                                                          p.bulk_radius_N_m[j]);
-      pc.stiffness_N_m[k] = k_n;
-      pc.normal_damping_Ns_m[k] = contact::dashpot(c.two_ndamp, m_eff, k_n);
-      pc.tangential_damping_Ns_m[k] = contact::dashpot(c.two_tdamp, m_eff, c.shear_k * k_n);
-    }
-  }
   pc.owner_offsets.assign(n + 1, 0);
   pc.j_offsets.assign(n + 1, 0);
   for (std::size_t k = 0; k < total; ++k) ++pc.owner_offsets[pc.i[k] + 1], ++pc.j_offsets[pc.j[k] + 1];

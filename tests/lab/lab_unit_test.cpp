@@ -117,7 +117,8 @@ TEST(AverageStress, SimpleCubicLatticeMatchesClosedForm) {
   model.species = {s};
   model.pair_coefficients = {PairCoefficients{}};
   Simulation sim(std::move(model), std::move(state));
-  const double k_n = sim.state().pairs.stiffness_N_m.at(0);
+  // Eqn 2.4.1.1 for two equal spheres, NormK = 1: k_N = K R K R / (2 K R) = K R / 2.
+  const double k_n = s.bulk_modulus_Pa() * r / 2;
   const StressReport rep = average_stress(sim.state(), sim.state().domain.volume_m3());
   const double expected = k_n * delta / (spacing * spacing);
   // Exact up to rounding: 27 spheres, 81 contacts, all at rest.
