@@ -356,7 +356,8 @@ void kick_drift_pack(const SimModel& m, SimState& s, double dt) {
     double* rec = pp + kPosStride * i;
     rec[0] = px, rec[1] = py, rec[2] = pz, rec[3] = radius[i];
     double* vel = vv + kVelStride * i;
-    vel[0] = ux, vel[1] = uy, vel[2] = uz, vel[3] = qx, vel[4] = qy, vel[5] = qz, vel[6] = im[i], vel[7] = bulk_radius[i];
+    vel[0] = ux, vel[1] = uy, vel[2] = uz, vel[3] = qx, vel[4] = qy, vel[5] = qz;
+    vel[6] = im[i], vel[7] = bulk_radius[i];
   }
   if constexpr (Deforming) s.domain.cell_m = (Mat3::Identity() + l * dt) * s.domain.cell_m;
   packed.current = true;
