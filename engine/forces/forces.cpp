@@ -54,7 +54,9 @@ constexpr std::uint64_t kTouchingCost = 2;
 /// Plans the force stage's split for `threads` threads (ForcePlan): runs of
 /// whole owners of about equal cost, the touching state of the last step
 /// (or the history a rebuild carried over) standing in for this one's; then
-/// marks the particles that receive a pair from another thread's owners.
+/// marks how each particle's j side arrives (JSide): gathered where a pair
+/// comes from another thread's owners, late where one comes from an owner
+/// above the particle (across size levels), inline otherwise.
 void plan_force_stage(PairContacts& pc, std::size_t n, int threads) {
   ForcePlan& plan = pc.plan;
   std::vector<std::uint64_t> cost(n + 1, 0);
@@ -70,11 +72,14 @@ void plan_force_stage(PairContacts& pc, std::size_t n, int threads) {
     const std::uint64_t share = cost[n] * std::uint64_t(t) / std::uint64_t(threads);
     plan.first_owner[t] = std::uint32_t(std::lower_bound(cost.begin(), cost.end() - 1, share) - cost.begin());
   }
-  plan.gathered.assign(n, 0);
+  plan.j_side.assign(n, kJSideInline);
   for (int t = 0; t < threads; ++t) {
     const std::uint32_t begin = plan.first_owner[t], end = plan.first_owner[t + 1];
-    for (std::uint32_t k = pc.owner_offsets[begin]; k < pc.owner_offsets[end]; ++k)
-      if (pc.j[k] < begin || pc.j[k] >= end) plan.gathered[pc.j[k]] = 1;
+    for (std::uint32_t k = pc.owner_offsets[begin]; k < pc.owner_offsets[end]; ++k) {
+      const Index j = pc.j[k];
+      const std::uint8_t side = j < begin || j >= end ? kJSideGathered : pc.i[k] > j ? kJSideLate : kJSideInline;
+      plan.j_side[j] = std::max(plan.j_side[j], side);
+    }
   }
   plan.threads = threads;
 }
@@ -108,10 +113,10 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   {
     const int t = omp_get_thread_num(), threads = omp_get_num_threads();
 #pragma omp single
-    if (pc.plan.threads != threads || pc.plan.gathered.size() != std::size_t(n))
+    if (pc.plan.threads != threads || pc.plan.j_side.size() != std::size_t(n))
       plan_force_stage(pc, std::size_t(n), threads);
     // (the implicit barrier of single publishes the plan)
-    const ForceSink out{fx,  fy, fz, tx, ty, tz, js, pc.load.data(), pc.plan.gathered.data(), pc.owner_offsets.data(),
+    const ForceSink out{fx,  fy, fz, tx, ty, tz, js, pc.load.data(), pc.plan.j_side.data(), pc.owner_offsets.data(),
                         static_cast<std::uint32_t>(pc.size()), s.record_pair_forces};
     const std::ptrdiff_t i_begin = pc.plan.first_owner[t], i_end = pc.plan.first_owner[t + 1];
 #ifdef SOILUNIT_HAVE_SIMD_KERNEL
@@ -129,13 +134,15 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
     if (threads > 1) {
 #pragma omp barrier
     }
-    // (every stored load is written before any gather). Each thread finishes
-    // its own owners, whose summed j sides only it wrote; the sums are reset
-    // as they are read, so they are zero for the next stage.
-    const std::uint8_t* __restrict gathered = pc.plan.gathered.data();
+    // (every stored load is written before any gather). The owner loop has
+    // finished its inline particles; each thread adds the j sides of its
+    // others, whose summed j sides only it wrote; the sums are reset as they
+    // are read, so they are zero for the next stage.
+    const std::uint8_t* __restrict j_side = pc.plan.j_side.data();
     for (std::ptrdiff_t q = i_begin; q < i_end; ++q) {
+      if (j_side[q] == kJSideInline) continue;
       double gx = 0, gy = 0, gz = 0, gtx = 0, gty = 0, gtz = 0;  // j side, ascending pairs
-      if (!gathered[q]) {
+      if (j_side[q] == kJSideLate) {
         double* sq = js + 8 * std::size_t(q);
         gx = sq[0], gy = sq[1], gz = sq[2], gtx = sq[3], gty = sq[4], gtz = sq[5];
         sq[0] = sq[1] = sq[2] = sq[3] = sq[4] = sq[5] = 0.0;

@@ -207,19 +207,41 @@ SOILUNIT_LANES_INLINE void touching_lanes(const PairView& v, const PairColumns& 
   }
 }
 
-/// The pairs of owners [i_begin, i_end): assigns their i-side sums and adds
-/// or stores the j-side results (ForceSink), as the scalar owner loop does.
+/// Asks for the cache lines of the candidates [k_begin, k_end) (the next
+/// block): their pair columns and, to write, their history. The partners'
+/// records are prefetched candidate by candidate in the split; these columns
+/// are streams the hardware prefetcher should cover, yet a profile at 80,000
+/// spheres put a fifth of the kernel's extra time over 20,000 on their loads
+/// (BENCHMARKS.md, "Next block's columns prefetched").
+template <bool Rolling>
+SOILUNIT_LANES_INLINE void prefetch_block_columns(const PairColumns& pc, std::uint32_t k_begin, std::uint32_t k_end) {
+  constexpr std::uint32_t kDoublesPerLine = 8, kIndicesPerLine = 16, kBytesPerLine = 64;
+  for (std::uint32_t k = k_begin; k < k_end; k += kDoublesPerLine) {
+    __builtin_prefetch(pc.shear_x + k, 1), __builtin_prefetch(pc.shear_y + k, 1), __builtin_prefetch(pc.shear_z + k, 1);
+    if constexpr (Rolling) {
+      __builtin_prefetch(pc.roll_x + k, 1), __builtin_prefetch(pc.roll_y + k, 1), __builtin_prefetch(pc.roll_z + k, 1);
+    }
+  }
+  for (std::uint32_t k = k_begin; k < k_end; k += kIndicesPerLine) __builtin_prefetch(pc.i + k), __builtin_prefetch(pc.j + k);
+  for (std::uint32_t k = k_begin; k < k_end; k += kBytesPerLine) {
+    __builtin_prefetch(pc.image + k), __builtin_prefetch(pc.touching + k, 1);
+  }
+}
+
+/// The pairs of owners [i_begin, i_end): adds or stores the j-side results
+/// and finishes every particle of the range in ascending order (ForceSink),
+/// as the scalar owner loop does.
 template <bool Rolling, bool Affine>
 SOILUNIT_LANES_TARGET void owner_range(const PairView& v, const PairColumns& pc, const ForceSink& out,
                                        std::ptrdiff_t i_begin, std::ptrdiff_t i_end) {
-  for (std::ptrdiff_t i = i_begin; i < i_end; ++i) out.fx[i] = out.fy[i] = out.fz[i] = out.tx[i] = out.ty[i] = out.tz[i] = 0.0;
   if (i_begin >= i_end) return;
   Batch b;
-  Index owner = Index(i_begin);
+  Index owner = Index(i_begin);  // the first particle not yet finished
   double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;  // owner's i side, ascending pairs
   const std::uint32_t k_end = out.owner_offsets[i_end];
   for (std::uint32_t k_block = out.owner_offsets[i_begin]; k_block < k_end; k_block += kBatchPairs) {
     const std::uint32_t k_stop = std::min(k_end, k_block + kBatchPairs);
+    prefetch_block_columns<Rolling>(pc, k_stop, std::min(k_end, k_stop + kBatchPairs));
     // 1. Apart or touching, from the position records alone.
     const std::uint32_t count = split_block<Rolling>(v, pc, out, b, k_block, k_stop);
     // 2. The touching ones, kLanes at a time; the last vector is padded with
@@ -234,9 +256,9 @@ SOILUNIT_LANES_TARGET void owner_range(const PairView& v, const PairColumns& pc,
     // 3. Sums in ascending pair order, as the scalar loop adds them.
     for (std::uint32_t t = 0; t < count; ++t) {
       if (!b.live[t]) continue;
-      if (b.i[t] != owner) {
-        out.fx[owner] = sfx, out.fy[owner] = sfy, out.fz[owner] = sfz;
-        out.tx[owner] = stx, out.ty[owner] = sty, out.tz[owner] = stz;
+      if (b.i[t] != owner) {  // owner and the particles up to b.i[t] without a live pair are done
+        finish_particle(out, owner, sfx, sfy, sfz, stx, sty, stz);
+        for (Index q = owner + 1; q < b.i[t]; ++q) finish_particle(out, q, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         owner = b.i[t];
         sfx = sfy = sfz = stx = sty = stz = 0;
       }
@@ -245,6 +267,6 @@ SOILUNIT_LANES_TARGET void owner_range(const PairView& v, const PairColumns& pc,
       put_j_side(out, b.k[t], b.j[t], b.fx[t], b.fy[t], b.fz[t], b.tjx[t], b.tjy[t], b.tjz[t], b.k_n[t], b.c_n[t]);
     }
   }
-  out.fx[owner] = sfx, out.fy[owner] = sfy, out.fz[owner] = sfz;
-  out.tx[owner] = stx, out.ty[owner] = sty, out.tz[owner] = stz;
+  finish_particle(out, owner, sfx, sfy, sfz, stx, sty, stz);
+  for (std::ptrdiff_t q = std::ptrdiff_t(owner) + 1; q < i_end; ++q) finish_particle(out, q, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
 }

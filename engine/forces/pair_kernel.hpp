@@ -211,10 +211,11 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
 /// How many pairs ahead the force loop prefetches the partner's records.
 inline constexpr std::uint32_t kPrefetchAhead = 8;
 
-/// Where the pair stage puts its results: each owner's i-side sums are
-/// assigned; each touching pair's j-side result is added, in ascending pair
-/// order, into j_sums, or, for a particle gathered after the barrier
-/// (ForcePlan), stored per pair in loads; store_all stores every pair's.
+/// Where the pair stage puts its results: each touching pair's j-side result
+/// is added, in ascending pair order, into j_sums, or, for a particle
+/// gathered after the barrier (ForcePlan), stored per pair in loads;
+/// store_all stores every pair's. Each particle of the range is finished in
+/// ascending order (finish_particle).
 struct ForceSink {
   double* __restrict fx;
   double* __restrict fy;
@@ -224,7 +225,7 @@ struct ForceSink {
   double* __restrict tz;
   double* __restrict j_sums;  ///< per particle: fx, fy, fz, tx, ty, tz, 2 unused (one cache line)
   PairLoad* __restrict loads;
-  const std::uint8_t* __restrict gathered;  ///< per particle (ForcePlan)
+  const std::uint8_t* __restrict j_side;  ///< per particle: JSide (ForcePlan)
   const std::uint32_t* __restrict owner_offsets;
   std::uint32_t total_pairs;
   bool store_all;  ///< SimState::record_pair_forces
@@ -234,7 +235,7 @@ struct ForceSink {
 /// load is stored, the contact's k_N and c_N).
 inline void put_j_side(const ForceSink& out, std::uint32_t k, Index j, double fx, double fy, double fz, double tjx,
                        double tjy, double tjz, double k_n, double c_n) {
-  const bool gathered = out.gathered[j];
+  const bool gathered = out.j_side[j] == kJSideGathered;
   if (out.store_all || gathered) {
     PairLoad& load = out.loads[k];
     load.force_N[0] = fx, load.force_N[1] = fy, load.force_N[2] = fz;
@@ -246,6 +247,22 @@ inline void put_j_side(const ForceSink& out, std::uint32_t k, Index j, double fx
     sj[0] += fx, sj[1] += fy, sj[2] += fz;
     sj[3] += tjx, sj[4] += tjy, sj[5] += tjz;
   }
+}
+
+/// Particle q's force and torque once the owner loop is past it: its i-side
+/// sums plus, where its j side is complete by now (kJSideInline), its j-side
+/// sums, which are reset for the next stage. Otherwise the i side alone; the
+/// j side is added after the owner loop (forces.cpp). The sum is the one the
+/// two-pass order gave (i side, then + j side), so the same bits.
+inline void finish_particle(const ForceSink& out, std::ptrdiff_t q, double fx, double fy, double fz, double tx,
+                            double ty, double tz) {
+  if (out.j_side[q] == kJSideInline) {
+    double* sq = out.j_sums + 8 * std::size_t(q);
+    fx += sq[0], fy += sq[1], fz += sq[2], tx += sq[3], ty += sq[4], tz += sq[5];
+    sq[0] = sq[1] = sq[2] = sq[3] = sq[4] = sq[5] = 0.0;
+  }
+  out.fx[q] = fx, out.fy[q] = fy, out.fz[q] = fz;
+  out.tx[q] = tx, out.ty[q] = ty, out.tz[q] = tz;
 }
 
 /// The pairs of owners [i_begin, i_end), one at a time.
@@ -270,8 +287,7 @@ void owner_range_scalar(const PairView& v, const PairColumns& cols, const ForceS
       stx += r.tix, sty += r.tiy, stz += r.tiz;
       put_j_side(out, k, cols.j[k], r.fx, r.fy, r.fz, r.tjx, r.tjy, r.tjz, r.k_n, r.c_n);
     }
-    out.fx[i] = sfx, out.fy[i] = sfy, out.fz[i] = sfz;
-    out.tx[i] = stx, out.ty[i] = sty, out.tz[i] = stz;
+    finish_particle(out, i, sfx, sfy, sfz, stx, sty, stz);
   }
 }
 

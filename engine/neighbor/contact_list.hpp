@@ -41,17 +41,27 @@ struct alignas(64) PairLoad {
   Vec3 force() const { return Vec3(force_N[0], force_N[1], force_N[2]); }
 };
 
+/// How a particle's j side reaches its force (ForcePlan::j_side).
+enum JSide : std::uint8_t {
+  kJSideInline = 0,    ///< summed as evaluated; complete when the owner loop reaches the particle, finished there
+  kJSideLate = 1,      ///< summed as evaluated; complete only after the owner loop (an owner above the particle)
+  kJSideGathered = 2,  ///< stored per pair (a pair from another thread), gathered after a barrier
+};
+
 /// The threaded force stage's split of the owners. Thread t evaluates the
-/// pairs of owners [first_owner[t], first_owner[t+1]) and then finishes the
+/// pairs of owners [first_owner[t], first_owner[t+1]) and finishes the
 /// particles of that same range. A particle whose j-side pairs all belong to
 /// its own thread has them summed as they are evaluated; one that receives a
-/// pair from another thread (`gathered`) has its j side stored per pair and
-/// gathered after a barrier. Either way the j side is summed in ascending
-/// pair order, so the split moves no result.
+/// pair from another thread has its j side stored per pair and gathered
+/// after a barrier. Either way the j side is summed in ascending pair order,
+/// so the split moves no result. Pairs point up (j > i) except across size
+/// levels, so most particles' j sides are complete when the owner loop
+/// reaches them, and the loop finishes them there, their lines still in
+/// cache, instead of in a second pass over every particle.
 struct ForcePlan {
   int threads = 0;
   std::vector<std::uint32_t> first_owner;  ///< threads + 1 entries
-  std::vector<std::uint8_t> gathered;      ///< per particle: 1 = j side gathered from stored loads
+  std::vector<std::uint8_t> j_side;        ///< per particle: JSide
 };
 
 struct PairContacts {

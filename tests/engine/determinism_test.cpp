@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 
@@ -81,6 +82,72 @@ TEST(Determinism, DeformingPeriodicCellSameBitsOn1To3Threads) {
   const auto one = run_with_threads(scene, 1, 4000, shear);
   expect_bit_identical(one, run_with_threads(scene, 2, 4000, shear), "2 threads");
   expect_bit_identical(one, run_with_threads(scene, 3, 4000, shear), "3 threads");
+}
+
+/// small_bed with every third sphere shrunk to 0.45 R: two levels of cell
+/// lists, so the small spheres' pairs with big ones point down (j < i) and
+/// the big spheres' j sides complete only after the owner loop (kJSideLate).
+BedScene two_level_bed() {
+  BedScene scene = small_bed(0.05);
+  const ParticleArrays p = scene.state.particles;
+  const Species& sp = scene.model.species[0];
+  ParticleArrays mixed;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double radius_m = i % 3 == 2 ? 0.45 * p.radius_m[i] : p.radius_m[i];
+    mixed.add(p.id[i], p.species[i], Vec3(p.x[i], p.y[i], p.z[i]), radius_m, sp.density_kg_m3, sp.bulk_modulus_Pa(),
+              false);
+    mixed.set_velocity(Index(i), Vec3(p.vx[i], p.vy[i], p.vz[i]));
+  }
+  scene.state.particles = mixed;
+  scene.model.time_step_s = 7e-6;  // below the small spheres' critical step (8.0e-6 s)
+  return scene;
+}
+
+/// Particles whose j side the force stage adds after the owner loop.
+std::size_t late_j_sides(const SimState& s) {
+  return std::size_t(std::count(s.pairs.plan.j_side.begin(), s.pairs.plan.j_side.end(), std::uint8_t(kJSideLate)));
+}
+
+TEST(Determinism, TwoSizeLevelsSameBitsOn1To3Threads) {
+  const BedScene scene = two_level_bed();
+  const auto one = run_with_threads(scene, 1, 3000);
+  expect_bit_identical(one, run_with_threads(scene, 2, 3000), "2 threads");
+  expect_bit_identical(one, run_with_threads(scene, 3, 3000), "3 threads");
+  for (int lanes : {1, 4, 8})
+    if (lanes <= simd_pair_kernel_lanes())
+      expect_bit_identical(one, run_with_threads(scene, 1, 3000, Mat3::Zero(), lanes), "narrower kernel");
+}
+
+// The j sides that arrive after the owner loop (late) or from another
+// thread (gathered) must reach their particles: pair forces cancel in pairs
+// (Newton's third law), so the particles' forces sum to the walls' forces on
+// them, -sum of the walls' readouts. A j side lost or counted twice leaves a
+// contact force (~1e-3 N here) in the balance; rounding leaves ~1e-16 of the
+// summed magnitudes, so 1e-12 of them separates the two by orders of magnitude.
+TEST(Determinism, LateAndGatheredJSidesKeepTheForceBalance) {
+  const BedScene scene = two_level_bed();
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(testing::Message() << threads << " threads");
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Simulation sim(scene.model, scene.state);
+    sim.run(3000);  // the bed has collapsed: thousands of contacts
+    omp_set_num_threads(saved);
+    const SimState& s = sim.state();
+    ASSERT_GT(late_j_sides(s), 0u) << "the scene must exercise the late path";
+    if (threads > 1)
+      ASSERT_GT(std::count(s.pairs.plan.j_side.begin(), s.pairs.plan.j_side.end(), std::uint8_t(kJSideGathered)), 0);
+    const ParticleArrays& p = s.particles;
+    Vec3 total = Vec3::Zero();
+    double magnitude = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3 f(p.fx[i], p.fy[i], p.fz[i]);
+      total += f, magnitude += f.norm();
+    }
+    for (const WallState& w : s.walls) total += w.force_N;
+    ASSERT_GT(magnitude, 0.0);
+    EXPECT_LT(total.norm(), 1e-12 * magnitude) << "sum of forces " << total.transpose() << " N";
+  }
 }
 
 // The batched kernels (forces/pair_batch_simd.hpp: four pairs per vector
