@@ -11,11 +11,13 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/paired_ratios.hpp"
 #include "contact/relations.hpp"
 #include "core/types.hpp"
 #include "forces/forces.hpp"
@@ -40,6 +42,7 @@ struct BedBenchArgs {
   int tile = 0;                         ///< > 0: the settled bed tiled tile x tile before the timed phase
   int versus_tile = 0;                  ///< > 0: a second bed tiled so, interleaved with the first (needs tile)
   std::uint64_t reequilibrate_steps = 2000;  ///< untimed steps after tiling (the history restarts at zero)
+  std::uint64_t interleave_block = 50;       ///< steps per block of an interleaved A/B (--versus-*)
 };
 
 /// High-water mark of the resident set (VmHWM of /proc/self/status) [bytes]; 0 if unknown.
@@ -57,34 +60,49 @@ double peak_resident_bytes() {
   return 0;
 }
 
-constexpr std::uint64_t kInterleaveBlock = 50;  ///< steps per block of an interleaved A/B
+/// What an interleaved A/B measured: each side's particle-steps/s over the
+/// run, and the quartiles of the ratios of adjacent block pairs.
+struct InterleavedRates {
+  std::array<double, 2> rate;
+  PairedRatioQuartiles pairs;
+
+  nlohmann::json to_json() const {
+    return {{"particle_steps_per_s", rate},
+            {"ratio", rate[0] / rate[1]},
+            {"pair_ratio_quartiles", {pairs.q25, pairs.median, pairs.q75}},
+            {"pairs", pairs.pairs}};
+  }
+};
 
 /// Interleaved A/B: `blocks` blocks, even ones side A, odd ones side B, timed
 /// per side, so drift of this shared machine falls on both sides alike.
-/// run_block(k, w) runs block k of side w and returns its particle-steps;
-/// returns the particle-steps/s of A and of B.
+/// run_block(k, w) runs block k of side w and returns its particle-steps.
 template <class RunBlock>
-std::array<double, 2> interleaved_rates(std::uint64_t blocks, RunBlock run_block) {
+InterleavedRates interleaved_rates(std::uint64_t blocks, RunBlock run_block) {
   using clock = std::chrono::steady_clock;
   double seconds[2] = {0, 0}, done[2] = {0, 0};
+  std::vector<double> block_rate[2];
   for (std::uint64_t k = 0; k < blocks; ++k) {
     const int w = int(k % 2);
     const auto b0 = clock::now();
-    done[w] += double(run_block(k, w));
-    seconds[w] += std::chrono::duration<double>(clock::now() - b0).count();
+    const double work = double(run_block(k, w));
+    const double s = std::chrono::duration<double>(clock::now() - b0).count();
+    done[w] += work, seconds[w] += s;
+    block_rate[w].push_back(work / s);
   }
-  return {done[0] / seconds[0], done[1] / seconds[1]};
+  block_rate[0].resize(block_rate[1].size());  // an odd last block of A has no partner
+  return {{done[0] / seconds[0], done[1] / seconds[1]}, paired_ratio_quartiles(block_rate[0], block_rate[1])};
 }
 
 /// Two settings of one bed that give the same bits (so the bed evolves as in
-/// one run), `steps` more steps in blocks of 50 alternating them; `use(w)`
-/// switches to setting A (0) or B (1).
+/// one run), `steps` more steps in blocks of `block` steps alternating them;
+/// `use(w)` switches to setting A (0) or B (1).
 template <class Use>
-std::array<double, 2> interleaved_settings(Simulation& sim, std::uint64_t steps, Use use) {
+InterleavedRates interleaved_settings(Simulation& sim, std::uint64_t steps, std::uint64_t block, Use use) {
   const double n = double(sim.state().particles.size());
-  const std::uint64_t blocks = (steps + kInterleaveBlock - 1) / kInterleaveBlock;
+  const std::uint64_t blocks = (steps + block - 1) / block;
   const auto rate = interleaved_rates(blocks, [&](std::uint64_t k, int w) {
-    const std::uint64_t now = std::min(kInterleaveBlock, steps - k * kInterleaveBlock);
+    const std::uint64_t now = std::min(block, steps - k * block);
     use(w);
     sim.run(now);
     return n * double(now);
@@ -94,41 +112,47 @@ std::array<double, 2> interleaved_settings(Simulation& sim, std::uint64_t steps,
 }
 
 /// Two kernel widths interleaved (`--versus-lanes`).
-nlohmann::json interleaved_widths(Simulation& sim, int lanes_a, int lanes_b, std::uint64_t steps) {
-  const auto rate =
-      interleaved_settings(sim, steps, [&](int w) { sim.set_kernel_max_lanes(w == 0 ? lanes_a : lanes_b); });
-  return {{"lanes", {lanes_a, lanes_b}}, {"particle_steps_per_s", rate}, {"ratio", rate[0] / rate[1]}};
+nlohmann::json interleaved_widths(Simulation& sim, int lanes_a, int lanes_b, std::uint64_t steps,
+                                  std::uint64_t block) {
+  nlohmann::json out =
+      interleaved_settings(sim, steps, block, [&](int w) { sim.set_kernel_max_lanes(w == 0 ? lanes_a : lanes_b); })
+          .to_json();
+  out["lanes"] = {lanes_a, lanes_b};
+  return out;
 }
 
 /// Two thread counts interleaved (`--versus-threads`): same bits on any
 /// thread count, so a fair A/B of the parallel speed-up. The force stage
-/// re-plans its split at each switch (once per 50 steps, both sides alike).
-nlohmann::json interleaved_threads(Simulation& sim, int threads_a, int threads_b, std::uint64_t steps) {
-  const auto rate =
-      interleaved_settings(sim, steps, [&](int w) { omp_set_num_threads(w == 0 ? threads_a : threads_b); });
-  return {{"threads", {threads_a, threads_b}}, {"particle_steps_per_s", rate}, {"ratio", rate[0] / rate[1]}};
+/// re-plans its split at each switch (once per block, both sides alike).
+nlohmann::json interleaved_threads(Simulation& sim, int threads_a, int threads_b, std::uint64_t steps,
+                                   std::uint64_t block) {
+  nlohmann::json out =
+      interleaved_settings(sim, steps, block, [&](int w) { omp_set_num_threads(w == 0 ? threads_a : threads_b); })
+          .to_json();
+  out["threads"] = {threads_a, threads_b};
+  return out;
 }
 
-/// Two sizes of the settled bed interleaved (`--versus-tile`): blocks of 50
-/// steps of the larger bed `a` alternate with blocks of as many particle-steps
-/// of the smaller bed `b`; the ratio is the cost per particle-step of b over
-/// that of a.
-nlohmann::json interleaved_sizes(Simulation& a, Simulation& b, std::uint64_t steps_a) {
+/// Two sizes of the settled bed interleaved (`--versus-tile`): blocks of
+/// `block` steps of the larger bed `a` alternate with blocks of as many
+/// particle-steps of the smaller bed `b`; the ratio is the cost per
+/// particle-step of b over that of a.
+nlohmann::json interleaved_sizes(Simulation& a, Simulation& b, std::uint64_t steps_a, std::uint64_t block) {
   const double na = double(a.state().particles.size()), nb = double(b.state().particles.size());
   const std::uint64_t block_b =
-      std::max<std::uint64_t>(1, std::uint64_t(std::llround(double(kInterleaveBlock) * na / nb)));
-  const std::uint64_t blocks = 2 * ((steps_a + kInterleaveBlock - 1) / kInterleaveBlock);
+      std::max<std::uint64_t>(1, std::uint64_t(std::llround(double(block) * na / nb)));
+  const std::uint64_t blocks = 2 * ((steps_a + block - 1) / block);
   std::uint64_t done[2] = {0, 0};
-  const auto rate = interleaved_rates(blocks, [&](std::uint64_t, int w) {
-    const std::uint64_t now = w == 0 ? std::min(kInterleaveBlock, steps_a - done[0]) : block_b;
+  const InterleavedRates rates = interleaved_rates(blocks, [&](std::uint64_t, int w) {
+    const std::uint64_t now = w == 0 ? std::min(block, steps_a - done[0]) : block_b;
     (w == 0 ? a : b).run(now);
     done[w] += now;
     return (w == 0 ? na : nb) * double(now);
   });
-  return {{"particles", {a.state().particles.size(), b.state().particles.size()}},
-          {"steps", {done[0], done[1]}},
-          {"particle_steps_per_s", rate},
-          {"ratio", rate[0] / rate[1]}};
+  nlohmann::json out = rates.to_json();
+  out["particles"] = {a.state().particles.size(), b.state().particles.size()};
+  out["steps"] = {done[0], done[1]};
+  return out;
 }
 
 void run_bed_bench(const BedBenchArgs& args) {
@@ -187,11 +211,11 @@ void run_bed_bench(const BedBenchArgs& args) {
   }
   const auto t2 = clock::now();
   const int threads = omp_get_max_threads();
-  const nlohmann::json versus = args.versus_lanes > 0 ? interleaved_widths(*sim, lanes, args.versus_lanes, args.steps)
+  const nlohmann::json versus = args.versus_lanes > 0 ? interleaved_widths(*sim, lanes, args.versus_lanes, args.steps, args.interleave_block)
                                                       : nlohmann::json();
   const nlohmann::json versus_threads =
-      args.versus_threads > 0 ? interleaved_threads(*sim, threads, args.versus_threads, args.steps) : nlohmann::json();
-  const nlohmann::json versus_tile = other ? interleaved_sizes(*sim, *other, args.steps) : nlohmann::json();
+      args.versus_threads > 0 ? interleaved_threads(*sim, threads, args.versus_threads, args.steps, args.interleave_block) : nlohmann::json();
+  const nlohmann::json versus_tile = other ? interleaved_sizes(*sim, *other, args.steps, args.interleave_block) : nlohmann::json();
   const double settle_s = std::chrono::duration<double>(t1 - t0).count();
   const double seconds = std::chrono::duration<double>(t2 - t_timed).count();
   const BedMeasurement bed = measure_bed(sim->state(), side_m);
@@ -227,6 +251,8 @@ void run_bed_bench(const BedBenchArgs& args) {
   if (!versus.is_null()) out["versus"] = versus;
   if (!versus_threads.is_null()) out["versus_threads"] = versus_threads;
   if (!versus_tile.is_null()) out["versus_tile"] = versus_tile;
+  if (!versus.is_null() || !versus_threads.is_null() || !versus_tile.is_null())
+    out["interleave_block_steps"] = args.interleave_block;
   std::cout << out.dump() << std::endl;
 
 }
@@ -314,11 +340,11 @@ void register_bench_command(CLI::App& app) {
                   "(same results; for A/B timing)")
       ->check(CLI::IsMember({1, 4, 8}));
   bed->add_option("--versus-lanes", args->versus_lanes,
-                  "after the timed phase, as many steps again in blocks of 50 alternating --kernel-lanes with this "
+                  "after the timed phase, as many steps again in blocks of --interleave-block steps alternating --kernel-lanes with this "
                   "width (1, 4, 8): an interleaved A/B whose ratio the noise of a shared machine spoils less")
       ->check(CLI::IsMember({1, 4, 8}));
   bed->add_option("--versus-threads", args->versus_threads,
-                  "after the timed phase, as many steps again in blocks of 50 alternating --threads with this thread "
+                  "after the timed phase, as many steps again in blocks of --interleave-block steps alternating --threads with this thread "
                   "count: an interleaved A/B of the parallel speed-up (same bits on any thread count)")
       ->check(CLI::Range(1, 1024));
   CLI::Option* tile = bed->add_option("--tile", args->tile,
@@ -326,13 +352,17 @@ void register_bench_command(CLI::App& app) {
                   "a settled bed of K^2 N spheres without settling it")
       ->check(CLI::Range(1, 16));
   bed->add_option("--versus-tile", args->versus_tile,
-                  "after the timed phase, as many steps again of the --tile bed in blocks of 50, alternating with as "
+                  "after the timed phase, as many steps again of the --tile bed in blocks of --interleave-block steps, alternating with as "
                   "many particle-steps of the same settled bed tiled this many times: cost per particle-step "
                   "against N, interleaved so the machine's drift falls on both sizes")
       ->check(CLI::Range(1, 16))
       ->needs(tile);
   bed->add_option("--reequilibrate-steps", args->reequilibrate_steps,
                   "untimed steps after --tile before the timed phase (default 2000)");
+  bed->add_option("--interleave-block", args->interleave_block,
+                  "steps per block of the --versus-* A/Bs (default 50; longer blocks leave less of each switch's "
+                  "cost, such as caches warmed by the other side, in the ratio)")
+      ->check(CLI::Range(1, 1000000));
   bed->callback([args]() { run_bed_bench(*args); });
 
   auto impact = std::make_shared<ImpactBenchArgs>();
