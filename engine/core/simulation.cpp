@@ -290,28 +290,33 @@ struct HalfKick {
 /// The half kick of every free particle. Returns true if any velocity became
 /// non-finite.
 template <bool Damped>
-bool half_kick(const SimModel& m, ParticleArrays& p, double dt) {
+bool half_kick(const SimModel& m, SimState& s, double dt) {
+  ParticleArrays& p = s.particles;
+  const ForcePlan& plan = s.pairs.plan;
   const HalfKick kick(m, p, dt);
-  const std::ptrdiff_t n = std::ptrdiff_t(p.size());
+  const std::size_t n = p.size();
   const std::uint8_t* __restrict fixed = p.fixed.data();
   double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
   double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
   int bad = 0;
-#pragma omp parallel for schedule(static) reduction(| : bad) if (n >= kMinParallelItems)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (fixed[i]) continue;
-    double ux = vx[i], uy = vy[i], uz = vz[i], qx = wx[i], qy = wy[i], qz = wz[i];
-    kick.apply<Damped>(i, ux, uy, uz, qx, qy, qz);
-    vx[i] = ux, vy[i] = uy, vz[i] = uz, wx[i] = qx, wy[i] = qy, wz[i] = qz;
-    // x - x is 0 for finite x and NaN for NaN or Inf: one test for all six.
-    const double probe = (ux - ux) + (uy - uy) + (uz - uz) + (qx - qx) + (qy - qy) + (qz - qz);
-    bad |= probe == 0.0 ? 0 : 1;
+#pragma omp parallel reduction(| : bad) if (std::ptrdiff_t(n) >= kMinParallelItems)
+  {
+    const auto [begin, end] = plan.particles_of(omp_get_thread_num(), omp_get_num_threads(), n);
+    for (std::ptrdiff_t i = std::ptrdiff_t(begin); i < std::ptrdiff_t(end); ++i) {
+      if (fixed[i]) continue;
+      double ux = vx[i], uy = vy[i], uz = vz[i], qx = wx[i], qy = wy[i], qz = wz[i];
+      kick.apply<Damped>(i, ux, uy, uz, qx, qy, qz);
+      vx[i] = ux, vy[i] = uy, vz[i] = uz, wx[i] = qx, wy[i] = qy, wz[i] = qz;
+      // x - x is 0 for finite x and NaN for NaN or Inf: one test for all six.
+      const double probe = (ux - ux) + (uy - uy) + (uz - uz) + (qx - qx) + (qy - qy) + (qz - qz);
+      bad |= probe == 0.0 ? 0 : 1;
+    }
   }
   return bad != 0;
 }
 
-bool half_kick(const SimModel& m, ParticleArrays& p, double dt) {
-  return m.local_damping > 0 ? half_kick<true>(m, p, dt) : half_kick<false>(m, p, dt);
+bool half_kick(const SimModel& m, SimState& s, double dt) {
+  return m.local_damping > 0 ? half_kick<true>(m, s, dt) : half_kick<false>(m, s, dt);
 }
 
 /// The first half kick and the drift in one pass over the particles, which
@@ -338,26 +343,30 @@ void kick_drift_pack(const SimModel& m, SimState& s, double dt) {
   double *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
   double *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
   double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    double ux = vx[i], uy = vy[i], uz = vz[i], qx = wx[i], qy = wy[i], qz = wz[i];
-    double px = x[i], py = y[i], pz = z[i];
-    if (!fixed[i]) {
-      kick.apply<Damped>(i, ux, uy, uz, qx, qy, qz);
-      vx[i] = ux, vy[i] = uy, vz[i] = uz, wx[i] = qx, wy[i] = qy, wz[i] = qz;
-      double sx = ux, sy = uy, sz = uz;
-      if constexpr (Deforming) {
-        const Vec3 affine = l * (Vec3(px, py, pz) - o);
-        sx += affine.x(), sy += affine.y(), sz += affine.z();
+  const ForcePlan& plan = s.pairs.plan;
+#pragma omp parallel if (n >= kMinParallelItems)
+  {
+    const auto [begin, end] = plan.particles_of(omp_get_thread_num(), omp_get_num_threads(), std::size_t(n));
+    for (std::ptrdiff_t i = std::ptrdiff_t(begin); i < std::ptrdiff_t(end); ++i) {
+      double ux = vx[i], uy = vy[i], uz = vz[i], qx = wx[i], qy = wy[i], qz = wz[i];
+      double px = x[i], py = y[i], pz = z[i];
+      if (!fixed[i]) {
+        kick.apply<Damped>(i, ux, uy, uz, qx, qy, qz);
+        vx[i] = ux, vy[i] = uy, vz[i] = uz, wx[i] = qx, wy[i] = qy, wz[i] = qz;
+        double sx = ux, sy = uy, sz = uz;
+        if constexpr (Deforming) {
+          const Vec3 affine = l * (Vec3(px, py, pz) - o);
+          sx += affine.x(), sy += affine.y(), sz += affine.z();
+        }
+        px += sx * dt, py += sy * dt, pz += sz * dt;
+        x[i] = px, y[i] = py, z[i] = pz;
       }
-      px += sx * dt, py += sy * dt, pz += sz * dt;
-      x[i] = px, y[i] = py, z[i] = pz;
+      double* rec = pp + kPosStride * i;
+      rec[0] = px, rec[1] = py, rec[2] = pz, rec[3] = radius[i];
+      double* vel = vv + kVelStride * i;
+      vel[0] = ux, vel[1] = uy, vel[2] = uz, vel[3] = qx, vel[4] = qy, vel[5] = qz;
+      vel[6] = im[i], vel[7] = bulk_radius[i];
     }
-    double* rec = pp + kPosStride * i;
-    rec[0] = px, rec[1] = py, rec[2] = pz, rec[3] = radius[i];
-    double* vel = vv + kVelStride * i;
-    vel[0] = ux, vel[1] = uy, vel[2] = uz, vel[3] = qx, vel[4] = qy, vel[5] = qz;
-    vel[6] = im[i], vel[7] = bulk_radius[i];
   }
   if constexpr (Deforming) s.domain.cell_m = (Mat3::Identity() + l * dt) * s.domain.cell_m;
   packed.current = true;
@@ -397,7 +406,7 @@ void Simulation::step() {
   for (std::size_t w = 0; w < model_.walls.size(); ++w) advance_wall(model_.walls[w], state_.walls[w], dt_s_);
   if (needs_rebuild()) rebuild_neighbor_lists(model_, state_);
   compute_forces();
-  const bool bad = half_kick(model_, state_.particles, dt_s_);
+  const bool bad = half_kick(model_, state_, dt_s_);
   state_.time_s += dt_s_;
   ++state_.step;
   if (bad) report_non_finite();

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 
 #include "contact/kernels.hpp"
 #include "forces/bond_forces.hpp"
 #include "forces/pair_batch_simd.hpp"
 #include "forces/pair_kernel.hpp"
+#include "forces/thread_shares.hpp"
 
 namespace soilunit {
 namespace {
@@ -51,12 +53,22 @@ PairView make_view(const SimModel& model, SimState& s, double dt) {
 /// than the second, 3 the second 23% more than the first; 2 lies between.
 constexpr std::uint64_t kTouchingCost = 2;
 
+/// Each thread's share of the cost for `threads` threads (ForcePlan::shares),
+/// equal until learnt.
+std::vector<double>& shares_for(ForcePlan& plan, std::size_t threads) {
+  if (plan.shares.size() <= threads) plan.shares.resize(threads + 1);
+  std::vector<double>& share = plan.shares[threads];
+  if (share.size() != threads) share.assign(threads, 1.0 / double(threads));
+  return share;
+}
+
 /// Plans the force stage's split for `threads` threads (ForcePlan): runs of
-/// whole owners of about equal cost, the touching state of the last step
-/// (or the history a rebuild carried over) standing in for this one's; then
-/// marks how each particle's j side arrives (JSide): gathered where a pair
-/// comes from another thread's owners, late where one comes from an owner
-/// above the particle (across size levels), inline otherwise.
+/// whole owners, each thread's learnt share of the cost (thread_shares.hpp),
+/// the touching state of the last step (or the history a rebuild carried
+/// over) standing in for this one's; then marks how each particle's j side
+/// arrives (JSide): gathered where a pair comes from another thread's owners,
+/// late where one comes from an owner above the particle (across size
+/// levels), inline otherwise.
 void plan_force_stage(PairContacts& pc, std::size_t n, int threads) {
   ForcePlan& plan = pc.plan;
   std::vector<std::uint64_t> cost(n + 1, 0);
@@ -66,12 +78,20 @@ void plan_force_stage(PairContacts& pc, std::size_t n, int threads) {
       c += pc.touching[k] != 0 ? kTouchingCost : 1;
     cost[i + 1] = cost[i] + c;
   }
+  // What the last plan's owner loops took, learnt for its thread count first.
+  const std::size_t timed = plan.timing.size();
+  if (timed > 1) shares_for(plan, timed) = learned_shares(shares_for(plan, timed), plan.timing);
+  const std::vector<double>& share = shares_for(plan, std::size_t(threads));
   plan.first_owner.assign(std::size_t(threads) + 1, std::uint32_t(n));
   plan.first_owner[0] = 0;
+  double before = 0;  // the shares of the threads before t
   for (int t = 1; t < threads; ++t) {
-    const std::uint64_t share = cost[n] * std::uint64_t(t) / std::uint64_t(threads);
-    plan.first_owner[t] = std::uint32_t(std::lower_bound(cost.begin(), cost.end() - 1, share) - cost.begin());
+    before += share[std::size_t(t) - 1];
+    const auto target = std::uint64_t(std::llround(double(cost[n]) * before));
+    plan.first_owner[t] = std::uint32_t(std::lower_bound(cost.begin(), cost.end() - 1, target) - cost.begin());
   }
+  plan.timing.assign(std::size_t(threads), OwnerLoopTiming{});
+  for (int t = 0; t < threads; ++t) plan.timing[t].cost = cost[plan.first_owner[t + 1]] - cost[plan.first_owner[t]];
   plan.j_side.assign(n, kJSideInline);
   for (int t = 0; t < threads; ++t) {
     const std::uint32_t begin = plan.first_owner[t], end = plan.first_owner[t + 1];
@@ -119,6 +139,7 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
     const ForceSink out{fx,  fy, fz, tx, ty, tz, js, pc.load.data(), pc.plan.j_side.data(), pc.owner_offsets.data(),
                         static_cast<std::uint32_t>(pc.size()), s.record_pair_forces};
     const std::ptrdiff_t i_begin = pc.plan.first_owner[t], i_end = pc.plan.first_owner[t + 1];
+    const auto loop_start = std::chrono::steady_clock::now();
 #ifdef SOILUNIT_HAVE_SIMD_KERNEL
     if constexpr (batchable) {
       if (lanes >= 8) avx512::owner_range<Rolling, Affine>(v, cols, out, i_begin, i_end);
@@ -131,7 +152,9 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
     (void)lanes;
     owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
 #endif
-    if (threads > 1) {
+    if (threads > 1) {  // the owner loop's time, for the next plan's shares
+      pc.plan.timing[std::size_t(t)].busy_s +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
 #pragma omp barrier
     }
     // (every stored load is written before any gather). The owner loop has

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/cache_aligned.hpp"
@@ -48,6 +49,14 @@ enum JSide : std::uint8_t {
   kJSideGathered = 2,  ///< stored per pair (a pair from another thread), gathered after a barrier
 };
 
+/// One thread's owner loop since the last plan: the cost the plan gave it
+/// and the seconds it took. A cache line each, so the threads' updates do
+/// not share one.
+struct alignas(kCacheLineBytes) OwnerLoopTiming {
+  std::uint64_t cost = 0;
+  double busy_s = 0;
+};
+
 /// The threaded force stage's split of the owners. Thread t evaluates the
 /// pairs of owners [first_owner[t], first_owner[t+1]) and finishes the
 /// particles of that same range. A particle whose j-side pairs all belong to
@@ -62,6 +71,26 @@ struct ForcePlan {
   int threads = 0;
   std::vector<std::uint32_t> first_owner;  ///< threads + 1 entries
   std::vector<std::uint8_t> j_side;        ///< per particle: JSide
+  /// shares[T][t]: the fraction of the cost that thread t of T takes, learnt
+  /// from the timings of the owner loops (equal until measured), so the split
+  /// follows what the cores deliver and not only the cost model: a core that
+  /// also takes the boundary's cross-core misses, or a busier core, gets
+  /// fewer owners. Kept per thread count across plans; moves no result.
+  std::vector<std::vector<double>> shares;
+  std::vector<OwnerLoopTiming> timing;  ///< per thread of the current plan
+
+  /// The particles [first, second) that thread t of `threads` takes in the
+  /// per-particle passes (kick, drift, staleness check): its owners of the
+  /// last force stage where this plan is for this split of these n
+  /// particles, else an equal share. The same particles on the same core in
+  /// every pass keep their columns in that core's caches; with an equal
+  /// share the particles between the two splits moved between cores twice
+  /// a step (BENCHMARKS.md, "Per-particle passes split as the force stage").
+  std::pair<std::size_t, std::size_t> particles_of(int t, int threads_now, std::size_t n) const {
+    if (threads_now == threads && first_owner.size() == std::size_t(threads) + 1 && first_owner.back() == n)
+      return {first_owner[std::size_t(t)], first_owner[std::size_t(t) + 1]};
+    return {n * std::size_t(t) / std::size_t(threads_now), n * std::size_t(t + 1) / std::size_t(threads_now)};
+  }
 };
 
 struct PairContacts {

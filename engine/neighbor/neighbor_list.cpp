@@ -473,16 +473,19 @@ bool neighbor_lists_stale(const SimModel& model, const SimState& s) {
   const Mat3 map = s.domain.cell_m * ref.cell_m.inverse();
   const Vec3 o = s.domain.origin_m;
   double max2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : max2) if (n >= kMinParallelItems)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    double dx, dy, dz;
-    if (deformed) {
-      const Vec3 mapped = o + map * (Vec3(ref.x[i], ref.y[i], ref.z[i]) - o);
-      dx = p.x[i] - mapped.x(), dy = p.y[i] - mapped.y(), dz = p.z[i] - mapped.z();
-    } else {
-      dx = p.x[i] - ref.x[i], dy = p.y[i] - ref.y[i], dz = p.z[i] - ref.z[i];
+#pragma omp parallel reduction(max : max2) if (n >= kMinParallelItems)
+  {
+    const auto [begin, end] = s.pairs.plan.particles_of(omp_get_thread_num(), omp_get_num_threads(), p.size());
+    for (std::ptrdiff_t i = std::ptrdiff_t(begin); i < std::ptrdiff_t(end); ++i) {
+      double dx, dy, dz;
+      if (deformed) {
+        const Vec3 mapped = o + map * (Vec3(ref.x[i], ref.y[i], ref.z[i]) - o);
+        dx = p.x[i] - mapped.x(), dy = p.y[i] - mapped.y(), dz = p.z[i] - mapped.z();
+      } else {
+        dx = p.x[i] - ref.x[i], dy = p.y[i] - ref.y[i], dz = p.z[i] - ref.z[i];
+      }
+      max2 = std::max(max2, dx * dx + dy * dy + dz * dz);
     }
-    max2 = std::max(max2, dx * dx + dy * dy + dz * dz);
   }
   const double max_disp = std::sqrt(max2);
   // A branch vector of length <= cutoff stretches by at most |F - I| cutoff.

@@ -5,7 +5,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <functional>
 #include <map>
 
 #include "core/measure.hpp"
@@ -27,7 +29,8 @@ std::vector<double> snapshot(const SimState& s) {
 }
 
 std::vector<double> run_with_threads(const BedScene& scene, int threads, std::uint64_t steps,
-                                     const Mat3& velocity_gradient = Mat3::Zero(), int kernel_lanes = 8) {
+                                     const Mat3& velocity_gradient = Mat3::Zero(), int kernel_lanes = 8,
+                                     std::function<void(Simulation&)> step_hook = {}) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
   SimState state = scene.state;
@@ -35,6 +38,7 @@ std::vector<double> run_with_threads(const BedScene& scene, int threads, std::ui
   SimModel model = scene.model;
   model.kernel_max_lanes = kernel_lanes;
   Simulation sim(model, state);
+  if (step_hook) sim.set_step_hook(std::move(step_hook));
   sim.run(steps);
   omp_set_num_threads(saved);
   std::vector<double> snap = snapshot(sim.state());
@@ -135,8 +139,9 @@ TEST(Determinism, LateAndGatheredJSidesKeepTheForceBalance) {
     omp_set_num_threads(saved);
     const SimState& s = sim.state();
     ASSERT_GT(late_j_sides(s), 0u) << "the scene must exercise the late path";
-    if (threads > 1)
+    if (threads > 1) {
       ASSERT_GT(std::count(s.pairs.plan.j_side.begin(), s.pairs.plan.j_side.end(), std::uint8_t(kJSideGathered)), 0);
+    }
     const ParticleArrays& p = s.particles;
     Vec3 total = Vec3::Zero();
     double magnitude = 0;
@@ -147,6 +152,37 @@ TEST(Determinism, LateAndGatheredJSidesKeepTheForceBalance) {
     for (const WallState& w : s.walls) total += w.force_N;
     ASSERT_GT(magnitude, 0.0);
     EXPECT_LT(total.norm(), 1e-12 * magnitude) << "sum of forces " << total.transpose() << " N";
+  }
+}
+
+// The owners' split between threads follows the measured times of the
+// owner loops (forces/thread_shares.hpp), so it differs from run to run and
+// moves during one; the results must not. Splits forced far from equal and
+// changed at every step (with rolling, so the rolling history crosses the
+// split too) must give the bits of one thread.
+TEST(Determinism, AnySplitOfTheOwnersGivesTheSameBits) {
+  const BedScene scene = small_bed(0.1);
+  const std::uint64_t steps = 3000;
+  const auto one = run_with_threads(scene, 1, steps);
+  const std::vector<std::vector<std::vector<double>>> forced = {{{0.15, 0.85}, {0.8, 0.2}},
+                                                                {{0.6, 0.1, 0.3}, {0.2, 0.3, 0.5}}};
+  for (const auto& splits : forced) {
+    const std::size_t threads = splits[0].size();
+    SCOPED_TRACE(testing::Message() << threads << " threads");
+    std::size_t first_split = 0, particles = 0;  // of the last plan
+    const auto forced_run = run_with_threads(scene, int(threads), steps, Mat3::Zero(), 8, [&](Simulation& sim) {
+      ForcePlan& plan = sim.mutable_state().pairs.plan;
+      if (plan.first_owner.size() > 1) first_split = plan.first_owner[1], particles = plan.first_owner.back();
+      plan.shares.assign(threads + 1, {});
+      plan.shares[threads] = splits[sim.state().step % 2];
+      plan.timing.clear();  // nothing to learn from: the forced shares stand
+      plan.threads = 0;     // plan again, with them
+    });
+    expect_bit_identical(one, forced_run, "forced splits");
+    // The plan that the last hook saw (made at step 2998, with splits[0])
+    // split the owners far from equally.
+    ASSERT_GT(particles, 0u);
+    EXPECT_GT(std::abs(double(first_split) - double(particles) / double(threads)), 0.05 * double(particles));
   }
 }
 
