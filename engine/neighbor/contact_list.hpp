@@ -79,13 +79,13 @@ struct ForcePlan {
   std::vector<std::vector<double>> shares;
   std::vector<OwnerLoopTiming> timing;  ///< per thread of the current plan
 
-  /// The particles [first, second) that thread t of `threads` takes in the
-  /// per-particle passes (kick, drift, staleness check): its owners of the
-  /// last force stage where this plan is for this split of these n
-  /// particles, else an equal share. The same particles on the same core in
+  /// The particles [first, second) that thread t of `threads_now` takes in
+  /// the per-particle passes (kick, drift, staleness check): its owners of
+  /// the last force stage where this plan is for that many threads and these
+  /// n particles, else an equal share. The same particles on the same core in
   /// every pass keep their columns in that core's caches; with an equal
   /// share the particles between the two splits moved between cores twice
-  /// a step (BENCHMARKS.md, "Per-particle passes split as the force stage").
+  /// a step (BENCHMARKS.md, "Two threads on cores that share no cache").
   std::pair<std::size_t, std::size_t> particles_of(int t, int threads_now, std::size_t n) const {
     if (threads_now == threads && first_owner.size() == std::size_t(threads) + 1 && first_owner.back() == n)
       return {first_owner[std::size_t(t)], first_owner[std::size_t(t) + 1]};
