@@ -68,7 +68,9 @@ std::vector<double>& shares_for(ForcePlan& plan, std::size_t threads) {
 /// over) standing in for this one's; then marks how each particle's j side
 /// arrives (JSide): gathered where a pair comes from another thread's owners,
 /// late where one comes from an owner above the particle (across size
-/// levels), inline otherwise.
+/// levels), inline otherwise; and, for a gathered particle, which of its
+/// pairs the lowest thread that sends it any sums as it goes (all of that
+/// thread's, the first of the particle's ascending j side).
 void plan_force_stage(PairContacts& pc, std::size_t n, int threads) {
   ForcePlan& plan = pc.plan;
   std::vector<std::uint64_t> cost(n + 1, 0);
@@ -93,13 +95,26 @@ void plan_force_stage(PairContacts& pc, std::size_t n, int threads) {
   plan.timing.assign(std::size_t(threads), OwnerLoopTiming{});
   for (int t = 0; t < threads; ++t) plan.timing[t].cost = cost[plan.first_owner[t + 1]] - cost[plan.first_owner[t]];
   plan.j_side.assign(n, kJSideInline);
+  std::vector<std::uint32_t>& summed_below = plan.j_summed_below;
+  summed_below.assign(n, ForcePlan::kNoneStored);  // first: the lowest sending thread
   for (int t = 0; t < threads; ++t) {
     const std::uint32_t begin = plan.first_owner[t], end = plan.first_owner[t + 1];
     for (std::uint32_t k = pc.owner_offsets[begin]; k < pc.owner_offsets[end]; ++k) {
       const Index j = pc.j[k];
       const std::uint8_t side = j < begin || j >= end ? kJSideGathered : pc.i[k] > j ? kJSideLate : kJSideInline;
       plan.j_side[j] = std::max(plan.j_side[j], side);
+      if (summed_below[j] == ForcePlan::kNoneStored) summed_below[j] = std::uint32_t(t);
     }
+  }
+  for (std::size_t q = 0; q < n; ++q)  // then: the end of that thread's pairs
+    summed_below[q] = plan.j_side[q] == kJSideGathered ? pc.owner_offsets[plan.first_owner[summed_below[q] + 1]]
+                                                       : ForcePlan::kNoneStored;
+  plan.unfinished.clear();
+  plan.first_unfinished.assign(std::size_t(threads) + 1, 0);
+  for (int t = 0; t < threads; ++t) {
+    for (std::uint32_t q = plan.first_owner[t]; q < plan.first_owner[t + 1]; ++q)
+      if (plan.j_side[q] != kJSideInline) plan.unfinished.push_back(q);
+    plan.first_unfinished[t + 1] = std::uint32_t(plan.unfinished.size());
   }
   plan.threads = threads;
 }
@@ -114,6 +129,8 @@ int processor_kernel_lanes() {
   return 1;
 #endif
 }
+
+void wall_contacts_of(const SimModel& model, SimState& s, double dt, std::ptrdiff_t begin, std::ptrdiff_t end);
 
 template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
 void pair_forces(const SimModel& model, SimState& s, double dt) {
@@ -136,9 +153,10 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
     if (pc.plan.threads != threads || pc.plan.j_side.size() != std::size_t(n))
       plan_force_stage(pc, std::size_t(n), threads);
     // (the implicit barrier of single publishes the plan)
-    const ForceSink out{fx,  fy, fz, tx, ty, tz, js, pc.load.data(), pc.plan.j_side.data(), pc.owner_offsets.data(),
-                        static_cast<std::uint32_t>(pc.size()), s.record_pair_forces};
-    const std::ptrdiff_t i_begin = pc.plan.first_owner[t], i_end = pc.plan.first_owner[t + 1];
+    const ForcePlan& plan = pc.plan;
+    const ForceSink out{fx, fy, fz, tx, ty, tz, js, pc.load.data(), plan.j_side.data(), plan.j_summed_below.data(),
+                        pc.owner_offsets.data(), static_cast<std::uint32_t>(pc.size()), s.record_pair_forces};
+    const std::ptrdiff_t i_begin = plan.first_owner[t], i_end = plan.first_owner[t + 1];
     const auto loop_start = std::chrono::steady_clock::now();
 #ifdef SOILUNIT_HAVE_SIMD_KERNEL
     if constexpr (batchable) {
@@ -157,22 +175,28 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
 #pragma omp barrier
     }
-    // (every stored load is written before any gather). The owner loop has
-    // finished its inline particles; each thread adds the j sides of its
-    // others, whose summed j sides only it wrote; the sums are reset as they
-    // are read, so they are zero for the next stage.
-    const std::uint8_t* __restrict j_side = pc.plan.j_side.data();
-    for (std::ptrdiff_t q = i_begin; q < i_end; ++q) {
-      if (j_side[q] == kJSideInline) continue;
-      double gx = 0, gy = 0, gz = 0, gtx = 0, gty = 0, gtz = 0;  // j side, ascending pairs
-      if (j_side[q] == kJSideLate) {
-        double* sq = js + 8 * std::size_t(q);
-        gx = sq[0], gy = sq[1], gz = sq[2], gtx = sq[3], gty = sq[4], gtz = sq[5];
-        sq[0] = sq[1] = sq[2] = sq[3] = sq[4] = sq[5] = 0.0;
-      } else {
+    // (every sum and stored load is written before any gather). The owner
+    // loop has finished its inline particles; each thread adds the j sides
+    // of its others: the sums (of its own pairs, or of a gathered particle's
+    // lowest sender), then a gathered particle's stored loads, in ascending
+    // pair order. The sums are reset as they are read, so they are zero for
+    // the next stage.
+    const std::uint8_t* __restrict j_side = plan.j_side.data();
+    const std::uint32_t* __restrict summed_below = plan.j_summed_below.data();
+    const std::uint32_t* __restrict unfinished = plan.unfinished.data();
+    const std::uint32_t u_end = plan.first_unfinished[std::size_t(t) + 1];
+    for (std::uint32_t u = plan.first_unfinished[std::size_t(t)]; u < u_end; ++u) {
+      // A gathered particle's sums come from the other core: ask for a few
+      // ahead, so their misses overlap (no effect on results).
+      if (u + kPrefetchAhead < u_end) __builtin_prefetch(js + 8 * std::size_t(unfinished[u + kPrefetchAhead]), 1);
+      const std::uint32_t q = unfinished[u];
+      double* sq = js + 8 * std::size_t(q);
+      double gx = sq[0], gy = sq[1], gz = sq[2], gtx = sq[3], gty = sq[4], gtz = sq[5];  // j side, ascending pairs
+      sq[0] = sq[1] = sq[2] = sq[3] = sq[4] = sq[5] = 0.0;
+      if (j_side[q] == kJSideGathered) {
         for (std::uint32_t e = pc.j_offsets[q]; e < pc.j_offsets[q + 1]; ++e) {
           const std::uint32_t k = pc.j_pairs[e];
-          if (cols.touching[k] == kApart) continue;
+          if (k < summed_below[q] || cols.touching[k] == kApart) continue;
           const PairLoad& load = loads[k];
           gx += load.force_N[0], gy += load.force_N[1], gz += load.force_N[2];
           gtx += load.torque_j_Nm[0], gty += load.torque_j_Nm[1], gtz += load.torque_j_Nm[2];
@@ -181,6 +205,10 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
       fx[q] += gx, fy[q] += gy, fz[q] += gz;
       tx[q] += gtx, ty[q] += gty, tz[q] += gtz;
     }
+    // The walls' share of the same particles, on the same core (their lines
+    // are this core's; a static split of the wall contacts sent half of them
+    // to the core that owns none of a floor's particles).
+    wall_contacts_of(model, s, dt, i_begin, i_end);
   }
 }
 
@@ -277,22 +305,37 @@ bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
   return true;
 }
 
-void wall_forces(const SimModel& model, SimState& s, double dt) {
+/// The wall contacts of the particles [begin, end), ascending: each
+/// contact's kernel, and its force and torque added to its particle, after
+/// the particle's pair forces (the order of the sums for any split).
+void wall_contacts_of(const SimModel& model, SimState& s, double dt, std::ptrdiff_t begin, std::ptrdiff_t end) {
   WallContacts& wc = s.wall_contacts;
+  ParticleArrays& p = s.particles;
+  const std::size_t m = wc.size();
+  for (std::size_t k = 0; k < m; ++k) {
+    const Index q = wc.particle[k];
+    if (std::ptrdiff_t(q) < begin || std::ptrdiff_t(q) >= end) continue;
+    wc.touching[k] = wall_kernel(model, s, k, dt) ? 1 : 0;
+    if (!wc.touching[k]) continue;
+    p.fx[q] += wc.force_x[k], p.fy[q] += wc.force_y[k], p.fz[q] += wc.force_z[k];
+    p.tx[q] += wc.torque_x[k], p.ty[q] += wc.torque_y[k], p.tz[q] += wc.torque_z[k];
+  }
+}
+
+/// What the particles push on the walls (WallState), summed in contact
+/// order on one thread, so the same bits for any thread count.
+void wall_reactions(const SimModel& model, SimState& s) {
+  const WallContacts& wc = s.wall_contacts;
   const std::ptrdiff_t m = std::ptrdiff_t(wc.size());
-#pragma omp parallel for schedule(static) if (m >= kMinParallelItems)
-  for (std::ptrdiff_t k = 0; k < m; ++k) wc.touching[k] = wall_kernel(model, s, std::size_t(k), dt) ? 1 : 0;
   for (WallState& w : s.walls) {
     w.force_N = w.torque_Nm = Vec3::Zero();
     w.compressive_force_N = w.contact_stiffness_N_m = w.elastic_compressive_force_N = 0;
   }
-  ParticleArrays& p = s.particles;
+  const ParticleArrays& p = s.particles;
   for (std::ptrdiff_t k = 0; k < m; ++k) {
     if (!wc.touching[k]) continue;
     const Index q = wc.particle[k];
     const Vec3 f(wc.force_x[k], wc.force_y[k], wc.force_z[k]);
-    p.fx[q] += f.x(), p.fy[q] += f.y(), p.fz[q] += f.z();
-    p.tx[q] += wc.torque_x[k], p.ty[q] += wc.torque_y[k], p.tz[q] += wc.torque_z[k];
     WallState& w = s.walls[wc.wall[k]];
     const Vec3 point(wc.contact_x[k], wc.contact_y[k], wc.contact_z[k]);
     w.force_N -= f;
@@ -317,9 +360,9 @@ int simd_pair_kernel_lanes() { return processor_kernel_lanes(); }
 
 void compute_forces(const SimModel& model, SimState& s, double dt_s) {
   // Every particle's force and torque is assigned by the pair stage (a sum
-  // that starts at zero), then the walls add theirs.
+  // that starts at zero), which then adds the walls'.
   pick_pair_forces(model.features, s.domain.deforming() || model.kernel_affine_compiled_in)(model, s, dt_s);
-  wall_forces(model, s, dt_s);
+  wall_reactions(model, s);
   if (!model.bonds.empty() || !model.pressure_faces.empty()) {
     refresh_id_map(s);
     add_bond_and_face_forces(model, s);

@@ -212,10 +212,10 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
 inline constexpr std::uint32_t kPrefetchAhead = 8;
 
 /// Where the pair stage puts its results: each touching pair's j-side result
-/// is added, in ascending pair order, into j_sums, or, for a particle
-/// gathered after the barrier (ForcePlan), stored per pair in loads;
-/// store_all stores every pair's. Each particle of the range is finished in
-/// ascending order (finish_particle).
+/// is added, in ascending pair order, into j_sums, or, for the pairs of a
+/// gathered particle that its lowest sender does not sum (ForcePlan), stored
+/// per pair in loads; store_all stores every pair's. Each particle of the
+/// range is finished in ascending order (finish_particle).
 struct ForceSink {
   double* __restrict fx;
   double* __restrict fy;
@@ -226,6 +226,7 @@ struct ForceSink {
   double* __restrict j_sums;  ///< per particle: fx, fy, fz, tx, ty, tz, 2 unused (one cache line)
   PairLoad* __restrict loads;
   const std::uint8_t* __restrict j_side;  ///< per particle: JSide (ForcePlan)
+  const std::uint32_t* __restrict j_summed_below;  ///< per particle (ForcePlan::j_summed_below)
   const std::uint32_t* __restrict owner_offsets;
   std::uint32_t total_pairs;
   bool store_all;  ///< SimState::record_pair_forces
@@ -235,14 +236,14 @@ struct ForceSink {
 /// load is stored, the contact's k_N and c_N).
 inline void put_j_side(const ForceSink& out, std::uint32_t k, Index j, double fx, double fy, double fz, double tjx,
                        double tjy, double tjz, double k_n, double c_n) {
-  const bool gathered = out.j_side[j] == kJSideGathered;
-  if (out.store_all || gathered) {
+  const bool stored = k >= out.j_summed_below[j];
+  if (out.store_all || stored) {
     PairLoad& load = out.loads[k];
     load.force_N[0] = fx, load.force_N[1] = fy, load.force_N[2] = fz;
     load.torque_j_Nm[0] = tjx, load.torque_j_Nm[1] = tjy, load.torque_j_Nm[2] = tjz;
     load.stiffness_N_m = k_n, load.normal_damping_Ns_m = c_n;
   }
-  if (!gathered) {
+  if (!stored) {
     double* sj = out.j_sums + 8 * std::size_t(j);
     sj[0] += fx, sj[1] += fy, sj[2] += fz;
     sj[3] += tjx, sj[4] += tjy, sj[5] += tjz;

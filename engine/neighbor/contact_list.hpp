@@ -61,16 +61,29 @@ struct alignas(kCacheLineBytes) OwnerLoopTiming {
 /// pairs of owners [first_owner[t], first_owner[t+1]) and finishes the
 /// particles of that same range. A particle whose j-side pairs all belong to
 /// its own thread has them summed as they are evaluated; one that receives a
-/// pair from another thread has its j side stored per pair and gathered
-/// after a barrier. Either way the j side is summed in ascending pair order,
-/// so the split moves no result. Pairs point up (j > i) except across size
-/// levels, so most particles' j sides are complete when the owner loop
-/// reaches them, and the loop finishes them there, their lines still in
-/// cache, instead of in a second pass over every particle.
+/// pair from another thread (gathered) has the pairs of the lowest thread
+/// that sends it any summed as that thread evaluates them, and the rest
+/// stored per pair, added after a barrier by the particle's own thread. The
+/// lowest thread's pairs are the first of the particle's j side (pairs are
+/// sorted by owner), so either way the j side is summed in ascending pair
+/// order, and the split moves no result. Across the split, one line of sums
+/// per particle then crosses between cores instead of one stored load per
+/// pair (BENCHMARKS.md, "The j side summed where it is evaluated"). Pairs point up (j > i) except across size levels, so most
+/// particles' j sides are complete when the owner loop reaches them, and the
+/// loop finishes them there, their lines still in cache, instead of in a
+/// second pass over every particle.
 struct ForcePlan {
   int threads = 0;
   std::vector<std::uint32_t> first_owner;  ///< threads + 1 entries
   std::vector<std::uint8_t> j_side;        ///< per particle: JSide
+  /// Per particle: its j-side pairs k < j_summed_below[q] are summed as they
+  /// are evaluated, the others stored per pair (kNoneStored where every
+  /// pair is summed: not gathered).
+  std::vector<std::uint32_t> j_summed_below;
+  static constexpr std::uint32_t kNoneStored = UINT32_MAX;
+  /// The particles not finished in the owner loop (late or gathered),
+  /// ascending; thread t's are [first_unfinished[t], first_unfinished[t+1]).
+  std::vector<std::uint32_t> unfinished, first_unfinished;
   /// shares[T][t]: the fraction of the cost that thread t of T takes, learnt
   /// from the timings of the owner loops (equal until measured), so the split
   /// follows what the cores deliver and not only the cost model: a core that

@@ -155,23 +155,37 @@ TEST(Determinism, LateAndGatheredJSidesKeepTheForceBalance) {
   }
 }
 
+/// Particles touching a wall whose j side the current plan gathers.
+std::size_t gathered_at_walls(const SimState& s) {
+  const WallContacts& wc = s.wall_contacts;
+  const std::vector<std::uint8_t>& side = s.pairs.plan.j_side;
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < wc.size(); ++k)
+    count += wc.touching[k] && wc.particle[k] < side.size() && side[wc.particle[k]] == kJSideGathered;
+  return count;
+}
+
 // The owners' split between threads follows the measured times of the
 // owner loops (forces/thread_shares.hpp), so it differs from run to run and
 // moves during one; the results must not. Splits forced far from equal and
 // changed at every step (with rolling, so the rolling history crosses the
-// split too) must give the bits of one thread.
+// split too) must give the bits of one thread. A split of 3% runs through
+// the floor layer, so some floor particles are gathered: their wall forces
+// must still come after their j sides.
 TEST(Determinism, AnySplitOfTheOwnersGivesTheSameBits) {
   const BedScene scene = small_bed(0.1);
   const std::uint64_t steps = 3000;
   const auto one = run_with_threads(scene, 1, steps);
-  const std::vector<std::vector<std::vector<double>>> forced = {{{0.15, 0.85}, {0.8, 0.2}},
-                                                                {{0.6, 0.1, 0.3}, {0.2, 0.3, 0.5}}};
+  const std::vector<std::vector<std::vector<double>>> forced = {
+      {{0.15, 0.85}, {0.8, 0.2}}, {{0.03, 0.97}, {0.5, 0.5}}, {{0.6, 0.1, 0.3}, {0.2, 0.3, 0.5}}};
+  std::size_t floor_gathered = 0;  // over every forced run
   for (const auto& splits : forced) {
     const std::size_t threads = splits[0].size();
     SCOPED_TRACE(testing::Message() << threads << " threads");
     std::size_t first_split = 0, particles = 0;  // of the last plan
     const auto forced_run = run_with_threads(scene, int(threads), steps, Mat3::Zero(), 8, [&](Simulation& sim) {
       ForcePlan& plan = sim.mutable_state().pairs.plan;
+      floor_gathered += gathered_at_walls(sim.state());
       if (plan.first_owner.size() > 1) first_split = plan.first_owner[1], particles = plan.first_owner.back();
       plan.shares.assign(threads + 1, {});
       plan.shares[threads] = splits[sim.state().step % 2];
@@ -184,6 +198,7 @@ TEST(Determinism, AnySplitOfTheOwnersGivesTheSameBits) {
     ASSERT_GT(particles, 0u);
     EXPECT_GT(std::abs(double(first_split) - double(particles) / double(threads)), 0.05 * double(particles));
   }
+  EXPECT_GT(floor_gathered, 0u) << "no split gathered a particle on the floor";
 }
 
 // The batched kernels (forces/pair_batch_simd.hpp: four pairs per vector
