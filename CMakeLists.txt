@@ -52,9 +52,12 @@ target_include_directories(soilunit_version PUBLIC ${CMAKE_SOURCE_DIR}/engine
 target_compile_definitions(soilunit_version PRIVATE SOILUNIT_VERSION="${PROJECT_VERSION}")
 set_target_properties(soilunit_version PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# Layers, lowest first: the engine (no NLopt, no SQLite), the library, the
+# calibrator, and the command line above them all (docs/architecture.md).
+add_subdirectory(engine)
 add_subdirectory(library_db)
 add_subdirectory(calibrator)
-add_subdirectory(engine)
+add_subdirectory(cli)
 
 if(SOILUNIT_BUILD_TESTS)
   enable_testing()

@@ -1,53 +1,76 @@
-# libsoilunit_engine: the DEM engine (no NLopt/SQLite dependency).
-add_library(soilunit_engine
-  core/materials.cpp
-  core/particles.cpp
-  core/domain.cpp
-  core/walls.cpp
-  core/simulation.cpp
-  core/measure.cpp
-  contact/relations.cpp
-  neighbor/neighbor_list.cpp
-  forces/forces.cpp
-  forces/bond_forces.cpp
-  io/json_reader.cpp
-  io/scene_config.cpp
-  io/output.cpp
-  io/staged_dir.cpp
-  scenes/bed_scene.cpp
-  lab/specimen.cpp
-  lab/cell_servo.cpp
-  lab/periodic_tests.cpp
-  lab/macro_properties.cpp
-  lab/lab_config.cpp
-  lab/lab_program.cpp
-  lab/regular_packings.cpp
-  lab/study.cpp
-  lab/deposition.cpp
-  lab/direct_shear.cpp
-  lab/membrane.cpp
-  lab/membrane_triaxial.cpp
-)
-target_include_directories(soilunit_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The DEM engine, one static library per layer (docs/architecture.md). Each
+# layer links only the layers below it; tests/layers_test.cmake fails the
+# build's test suite on any include that runs upward. The engine links
+# neither NLopt nor SQLite: checked at configure time below.
+function(soilunit_layer name)
+  cmake_parse_arguments(LAYER "" "" "SOURCES;BELOW" ${ARGN})
+  add_library(soilunit_${name} STATIC ${LAYER_SOURCES})
+  target_include_directories(soilunit_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(soilunit_${name} PUBLIC ${LAYER_BELOW})
+endfunction()
+
+# Ground types: particles, species and pair coefficients, the cell, walls, bonds.
+soilunit_layer(core
+  SOURCES core/materials.cpp core/particles.cpp core/domain.cpp core/walls.cpp
+  BELOW Eigen3::Eigen OpenMP::OpenMP_CXX soilunit_version)
+# Contact laws as stateless kernels, and the report's closed-form relations.
+soilunit_layer(contact SOURCES contact/relations.cpp BELOW soilunit_core)
+# The compiled model (immutable) and the state (mutable).
+soilunit_layer(model SOURCES model/state.cpp model/compile.cpp BELOW soilunit_contact)
+# The stages: neighbor search, forces, integration; measurements over the state.
+soilunit_layer(neighbor SOURCES neighbor/neighbor_list.cpp BELOW soilunit_model)
+soilunit_layer(forces SOURCES forces/forces.cpp forces/bond_forces.cpp BELOW soilunit_model)
+soilunit_layer(integrate SOURCES integrate/integration.cpp BELOW soilunit_model)
+soilunit_layer(measure SOURCES measure/measure.cpp BELOW soilunit_model)
+# The stepper that composes the stages.
+soilunit_layer(step SOURCES step/simulation.cpp BELOW soilunit_neighbor soilunit_forces soilunit_integrate)
+# Scene files, output writers, programmatic scenes.
+soilunit_layer(io
+  SOURCES io/json_reader.cpp io/scene_config.cpp io/output.cpp io/staged_dir.cpp
+  BELOW soilunit_step soilunit_measure nlohmann_json::nlohmann_json)
+soilunit_layer(scenes SOURCES scenes/bed_scene.cpp BELOW soilunit_step soilunit_measure)
+# Laboratory tests.
+soilunit_layer(lab
+  SOURCES lab/specimen.cpp lab/cell_servo.cpp lab/periodic_tests.cpp lab/macro_properties.cpp lab/lab_config.cpp
+          lab/lab_program.cpp lab/regular_packings.cpp lab/study.cpp lab/deposition.cpp lab/direct_shear.cpp
+          lab/membrane.cpp lab/membrane_triaxial.cpp
+  BELOW soilunit_io soilunit_measure soilunit_step)
+
 # GCC 12 warns "may be used uninitialized" inside its own AVX-512 intrinsics
 # (the undefined pass-through operand of the unmasked forms; GCC PR 105593,
 # fixed in GCC 12.3). The AVX-512 pair kernel lives in forces.cpp.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3)
   set_source_files_properties(forces/forces.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
-target_link_libraries(soilunit_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json soilunit_version)
 
-# The one command-line binary.
-add_executable(soilunit
-  app/main.cpp
-  app/cmd_run.cpp
-  app/cmd_bench.cpp
-  app/cmd_lab.cpp
-  app/cmd_shear.cpp
-  app/lab_report.cpp
-  app/cmd_study.cpp
-  app/cmd_library.cpp
-  app/library_export.cpp
-)
-target_compile_definitions(soilunit PRIVATE SOILUNIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(soilunit PRIVATE soilunit_engine soilunit_calibrator soilunit_library CLI11::CLI11)
+# The whole engine, for what sits above it (calibrator, command line, tests).
+add_library(soilunit_engine INTERFACE)
+target_link_libraries(soilunit_engine INTERFACE soilunit_lab soilunit_scenes)
+
+# Everything the engine links, transitively, must be free of NLopt and SQLite.
+function(soilunit_collect_links target out)
+  set(seen ${${out}})
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    get_target_property(links ${target} INTERFACE_LINK_LIBRARIES)
+  else()
+    get_target_property(links ${target} LINK_LIBRARIES)
+  endif()
+  foreach(dep IN LISTS links)
+    if(dep AND NOT dep IN_LIST seen)
+      list(APPEND seen ${dep})
+      if(TARGET ${dep})
+        soilunit_collect_links(${dep} seen)
+      endif()
+    endif()
+  endforeach()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+set(engine_links "")
+soilunit_collect_links(soilunit_engine engine_links)
+foreach(dep IN LISTS engine_links)
+  if(dep MATCHES "[Nn][Ll]opt|[Ss][Qq][Ll]ite")
+    message(FATAL_ERROR "soilunit_engine links ${dep}: the engine must not depend on NLopt or SQLite "
+                        "(they belong to calibrator/ and library_db/)")
+  endif()
+endforeach()

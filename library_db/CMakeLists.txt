@@ -4,3 +4,9 @@ find_package(SQLite3 REQUIRED)
 add_library(soilunit_library sqlite_handle.cpp library.cpp)
 target_include_directories(soilunit_library PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(soilunit_library PUBLIC SQLite::SQLite3 nlohmann_json::nlohmann_json soilunit_version)
+
+# libsoilunit_export: library rows as tables for people and as input for
+# other DEM codes. Reads the engine's contact relations to convert the
+# report's terms (export/library_export.hpp).
+add_library(soilunit_export export/library_export.cpp)
+target_link_libraries(soilunit_export PUBLIC soilunit_library soilunit_contact)

@@ -1,6 +1,6 @@
 // The soil-unit library: one SQLite file holding calibration campaigns, every
 // evaluation they ran, the calibrated soil units and their stress–strain
-// curves (MODEL.md §6, issue 4).
+// curves (docs/physics.md §6, issue 4).
 //
 // Integrity: WAL journal (readers never block the campaign writing), foreign
 // keys on, and every evaluation and every soil unit (with its curves) written

@@ -8,4 +8,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-./build/engine/soilunit calibrate targets/quickstart.json --db soilunit.db --threads "${SOILUNIT_THREADS:-$(nproc)}"
+./build/soilunit calibrate targets/quickstart.json --db soilunit.db --threads "${SOILUNIT_THREADS:-$(nproc)}"

@@ -18,8 +18,8 @@
 #include <string>
 #include <utility>
 
-#include "core/measure.hpp"
-#include "core/simulation.hpp"
+#include "measure/measure.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit::test {
 

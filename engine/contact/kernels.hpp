@@ -1,4 +1,4 @@
-// Stateless arithmetic of the contact law (MODEL.md §2). Each function takes
+// Stateless arithmetic of the contact law (docs/physics.md §2). Each function takes
 // values and returns values: no globals, no scratchpad. The force loop, the
 // unit tests and the analytic helpers all call these same expressions.
 //

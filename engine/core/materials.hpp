@@ -1,5 +1,5 @@
 // Species (bulk material of a set of spheres) and the species-pair contact
-// coefficients of the LS-DYNA linear DEM model (MODEL.md §2, report Sec. 2.4).
+// coefficients of the LS-DYNA linear DEM model (docs/physics.md §2, report Sec. 2.4).
 //
 // Users give coefficients with the report's names (NormK, ShearK, NDAMP, ...)
 // per species pair; pairs they leave out are mixed from the two self-pairs
@@ -38,7 +38,7 @@ struct PairCoefficients {
   double capillary_angle_deg = 0.0;    ///< ANG, contact angle theta [deg], [0, 90)
 };
 
-/// How sliding friction and the jamming increment combine (MODEL.md §2).
+/// How sliding friction and the jamming increment combine (docs/physics.md §2).
 enum class FrictionCombination {
   kAdditive,    ///< mu = mu_sliding + mu_jamming (Eqn 2.1.8.1), the default
   kTangentSum,  ///< mu = tan(atan mu_sliding + atan mu_jamming) (Eqn 2.1.2.3)
@@ -54,7 +54,7 @@ struct ContactLawOptions {
   NormalLaw normal_law = NormalLaw::kLinear;
   FrictionCombination friction_combination = FrictionCombination::kAdditive;
   /// Clamp the total normal force at zero so the dashpot never pulls spheres
-  /// together (MODEL.md §2). Off only for comparisons with the unclamped
+  /// together (docs/physics.md §2). Off only for comparisons with the unclamped
   /// restitution formula, Eqn 2.4.5.2.
   bool clamp_normal_force = true;
 };

@@ -4,16 +4,6 @@
 
 namespace soilunit {
 
-void refresh_id_map(SimState& s) {
-  if (s.ids.built_at_rebuild == s.rebuilds && s.ids.index_of_id.size() > 0) return;
-  const ParticleArrays& p = s.particles;
-  ParticleId largest = 0;
-  for (ParticleId id : p.id) largest = std::max(largest, id);
-  s.ids.index_of_id.assign(p.size() ? std::size_t(largest) + 1 : 0, IdMap::kUnmapped);
-  for (std::size_t i = 0; i < p.size(); ++i) s.ids.index_of_id[p.id[i]] = Index(i);
-  s.ids.built_at_rebuild = s.rebuilds;
-}
-
 Vec3 bond_force_on_b(const Bond& bond, const Vec3& xa, const Vec3& xb, const Vec3& va, const Vec3& vb,
                      double inv_mass_a, double inv_mass_b) {
   const Vec3 d = xb - xa;

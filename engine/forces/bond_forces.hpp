@@ -4,12 +4,10 @@
 // keeps the sums bit-identical whatever the thread count.
 #pragma once
 
-#include "core/simulation.hpp"
+#include "model/model.hpp"
+#include "model/state.hpp"
 
 namespace soilunit {
-
-/// Maps every particle id to its array position (once per neighbor rebuild).
-void refresh_id_map(SimState& state);
 
 /// Adds the bonds' spring–dashpot forces and the faces' pressure loads to
 /// state.particles.f*. Needs a fresh id map (refresh_id_map).

@@ -20,7 +20,7 @@ using namespace forces_detail;
 
 /// The kernel's view of the state, its per-particle records packed here
 /// unless the step's kick-drift pass already did (packed_particles.hpp).
-PairView make_view(const SimModel& model, SimState& s, double dt) {
+PairView make_view(const CompiledModel& model, SimState& s, double dt) {
   const ParticleArrays& p = s.particles;
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
   PackedParticles& packed = s.packed;
@@ -39,8 +39,8 @@ PairView make_view(const SimModel& model, SimState& s, double dt) {
     }
   }
   packed.current = false;  // the caller may change the particles before the next force stage
-  PairView v{packed.pos.data(), packed.vel.data(), p.species.data(), model.species.size(), model.pair_table.data(), {},
-             s.domain.velocity_gradient_1_s, model.law.clamp_normal_force, dt};
+  PairView v{packed.pos.data(), packed.vel.data(), p.species.data(), model.spec.species.size(), model.pair_table.data(), {},
+             s.domain.velocity_gradient_1_s, model.spec.law.clamp_normal_force, dt};
   for (int a = -1; a <= 1; ++a)
     for (int b = -1; b <= 1; ++b)
       for (int c = -1; c <= 1; ++c) v.shift[(a + 1) * 9 + (b + 1) * 3 + (c + 1)] = s.domain.cell_m * Vec3(a, b, c);
@@ -130,10 +130,10 @@ int processor_kernel_lanes() {
 #endif
 }
 
-void wall_contacts_of(const SimModel& model, SimState& s, double dt, std::ptrdiff_t begin, std::ptrdiff_t end);
+void wall_contacts_of(const CompiledModel& model, SimState& s, double dt, std::ptrdiff_t begin, std::ptrdiff_t end);
 
 template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
-void pair_forces(const SimModel& model, SimState& s, double dt) {
+void pair_forces(const CompiledModel& model, int max_lanes, SimState& s, double dt) {
   const PairView v = make_view(model, s, dt);
   PairContacts& pc = s.pairs;
   const PairColumns cols = columns_of(pc);
@@ -141,7 +141,7 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
   if (pc.j_sums.size() != std::size_t(n) * 8) pc.j_sums.assign(std::size_t(n) * 8, 0.0);
   constexpr bool batchable = !Capillary && !Hertz;  // what the batched kernel implements
-  const int lanes = batchable ? std::min(model.kernel_max_lanes, processor_kernel_lanes()) : 1;
+  const int lanes = batchable ? std::min(max_lanes, processor_kernel_lanes()) : 1;
   double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
   double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
   const PairLoad* __restrict loads = pc.load.data();
@@ -212,7 +212,7 @@ void pair_forces(const SimModel& model, SimState& s, double dt) {
   }
 }
 
-using PairForceFn = void (*)(const SimModel&, SimState&, double);
+using PairForceFn = void (*)(const CompiledModel&, int max_lanes, SimState&, double);
 
 template <bool R, bool C, bool H>
 PairForceFn pick_affine(bool affine) {
@@ -235,11 +235,11 @@ PairForceFn pick_pair_forces(const Features& f, bool affine) {
 /// is flat and infinitely heavy: contact point on its surface (arm R - delta),
 /// R_eff = R for rolling and Hertz. Only the linear k_N follows the image-sphere
 /// convention of walls.hpp.
-bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
+bool wall_kernel(const CompiledModel& model, SimState& s, std::size_t k, double dt) {
   WallContacts& wc = s.wall_contacts;
   const ParticleArrays& p = s.particles;
   const Index q = wc.particle[k];
-  const WallSpec& spec = model.walls[wc.wall[k]];
+  const WallSpec& spec = model.spec.walls[wc.wall[k]];
   const WallState& ws = s.walls[wc.wall[k]];
   const Vec3 centre(p.x[q], p.y[q], p.z[q]);
   const double radius = p.radius_m[q];
@@ -252,8 +252,8 @@ bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
   const Vec3 n = g.normal;
   const double delta = -g.gap_m;
   const double arm = radius - delta;
-  const PairConstants& c = model.pair_table[spec.species * model.species.size() + p.species[q]];
-  const double wall_bulk_radius = model.species[spec.species].bulk_modulus_Pa() * radius;
+  const PairConstants& c = model.pair_table[spec.species * model.spec.species.size() + p.species[q]];
+  const double wall_bulk_radius = model.spec.species[spec.species].bulk_modulus_Pa() * radius;
   const double m_eff = 1.0 / p.inv_mass_1_kg[q];
 
   Vec3 v_rel = Vec3(p.vx[q], p.vy[q], p.vz[q]) - wall_surface_velocity(spec, ws, n);
@@ -267,13 +267,13 @@ bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
   if (model.features.hertz) {
     const contact::HertzStiffness hm = contact::hertz_mindlin(c.hertz_E_star_Pa, c.hertz_G_star_Pa, radius, delta);
     f_n = hm.force_N - contact::dashpot(c.two_ndamp, m_eff, hm.normal_tangent_N_m) * vn;
-    if (model.law.clamp_normal_force && f_n < 0.0) f_n = 0.0;
+    if (model.spec.law.clamp_normal_force && f_n < 0.0) f_n = 0.0;
     k_t = hm.tangential_N_m;
   } else {
     const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m, wall_bulk_radius,
                                                         p.bulk_radius_N_m[q]);
     f_n = contact::normal_force(k_n, contact::dashpot(c.two_ndamp, m_eff, k_n), delta, -vn,
-                                model.law.clamp_normal_force);
+                                model.spec.law.clamp_normal_force);
     k_t = c.shear_k * k_n;
   }
   const double c_t = c.two_tdamp > 0.0 ? contact::dashpot(c.two_tdamp, m_eff, k_t) : 0.0;
@@ -308,7 +308,7 @@ bool wall_kernel(const SimModel& model, SimState& s, std::size_t k, double dt) {
 /// The wall contacts of the particles [begin, end), ascending: each
 /// contact's kernel, and its force and torque added to its particle, after
 /// the particle's pair forces (the order of the sums for any split).
-void wall_contacts_of(const SimModel& model, SimState& s, double dt, std::ptrdiff_t begin, std::ptrdiff_t end) {
+void wall_contacts_of(const CompiledModel& model, SimState& s, double dt, std::ptrdiff_t begin, std::ptrdiff_t end) {
   WallContacts& wc = s.wall_contacts;
   ParticleArrays& p = s.particles;
   const std::size_t m = wc.size();
@@ -324,7 +324,7 @@ void wall_contacts_of(const SimModel& model, SimState& s, double dt, std::ptrdif
 
 /// What the particles push on the walls (WallState), summed in contact
 /// order on one thread, so the same bits for any thread count.
-void wall_reactions(const SimModel& model, SimState& s) {
+void wall_reactions(const CompiledModel& model, SimState& s) {
   const WallContacts& wc = s.wall_contacts;
   const std::ptrdiff_t m = std::ptrdiff_t(wc.size());
   for (WallState& w : s.walls) {
@@ -340,13 +340,13 @@ void wall_reactions(const SimModel& model, SimState& s) {
     const Vec3 point(wc.contact_x[k], wc.contact_y[k], wc.contact_z[k]);
     w.force_N -= f;
     w.torque_Nm -= (point - w.point_m).cross(f);
-    const WallGap g = wall_gap(model.walls[wc.wall[k]], w, Vec3(p.x[q], p.y[q], p.z[q]), p.radius_m[q]);
+    const WallGap g = wall_gap(model.spec.walls[wc.wall[k]], w, Vec3(p.x[q], p.y[q], p.z[q]), p.radius_m[q]);
     w.compressive_force_N += f.dot(g.normal);
     if (!model.features.hertz) {
-      const WallSpec& spec = model.walls[wc.wall[k]];
-      const PairConstants& c = model.pair_table[spec.species * model.species.size() + p.species[q]];
+      const WallSpec& spec = model.spec.walls[wc.wall[k]];
+      const PairConstants& c = model.pair_table[spec.species * model.spec.species.size() + p.species[q]];
       const double k_n = contact::linear_normal_stiffness(
-          c.norm_k_factor, c.absolute_kn_N_m, model.species[spec.species].bulk_modulus_Pa() * p.radius_m[q],
+          c.norm_k_factor, c.absolute_kn_N_m, model.spec.species[spec.species].bulk_modulus_Pa() * p.radius_m[q],
           p.bulk_radius_N_m[q]);
       w.contact_stiffness_N_m += k_n;
       w.elastic_compressive_force_N += k_n * -g.gap_m;
@@ -358,14 +358,15 @@ void wall_reactions(const SimModel& model, SimState& s) {
 
 int simd_pair_kernel_lanes() { return processor_kernel_lanes(); }
 
-void compute_forces(const SimModel& model, SimState& s, double dt_s) {
+void compute_forces(const CompiledModel& model, const KernelOptions& kernel, SimState& s) {
   // Every particle's force and torque is assigned by the pair stage (a sum
   // that starts at zero), which then adds the walls'.
-  pick_pair_forces(model.features, s.domain.deforming() || model.kernel_affine_compiled_in)(model, s, dt_s);
+  pick_pair_forces(model.features, s.domain.deforming() || kernel.affine_compiled_in)(model, kernel.max_lanes, s,
+                                                                                       model.dt_s);
   wall_reactions(model, s);
-  if (!model.bonds.empty() || !model.pressure_faces.empty()) {
+  if (!model.spec.bonds.empty() || !model.spec.pressure_faces.empty()) {
     refresh_id_map(s);
-    add_bond_and_face_forces(model, s);
+    add_bond_and_face_forces(model.spec, s);
   }
 }
 

@@ -14,18 +14,19 @@
 // weighted more).
 #pragma once
 
-#include "core/simulation.hpp"
+#include "model/model.hpp"
+#include "model/state.hpp"
 
 namespace soilunit {
 
 /// Computes contact forces and torques into state.particles.{f,t}* and the
-/// walls' force readouts; updates contact history by one step of dt_s.
-void compute_forces(const SimModel& model, SimState& state, double dt_s);
+/// walls' force readouts; updates contact history by one step of model.dt_s.
+void compute_forces(const CompiledModel& model, const KernelOptions& kernel, SimState& state);
 
 /// How many pairs per vector the widest batched kernel of this build runs on
 /// this processor (pair_batch_simd.hpp): 8 (AVX-512), 4 (AVX2) or 1 (none,
 /// scalar only). The linear law without capillary bridges uses it, capped by
-/// SimModel::kernel_max_lanes. Same bits as the scalar kernel at any width.
+/// KernelOptions::max_lanes. Same bits as the scalar kernel at any width.
 int simd_pair_kernel_lanes();
 
 }  // namespace soilunit

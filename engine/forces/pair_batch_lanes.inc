@@ -212,8 +212,7 @@ SOILUNIT_LANES_INLINE void touching_lanes(const PairView& v, const PairColumns& 
 /// records are prefetched candidate by candidate in the split; these columns
 /// are streams the hardware prefetcher should cover, yet a profile at 80,000
 /// spheres put about half of the kernel's extra time over 20,000 on the loads
-/// of the history and image columns (BENCHMARKS.md, "Particles finished in
-/// the owner loop; the next block's columns prefetched").
+/// of the history and image columns (measured in commit 59ef1a0).
 template <bool Rolling>
 SOILUNIT_LANES_INLINE void prefetch_block_columns(const PairColumns& pc, std::uint32_t k_begin, std::uint32_t k_end) {
   constexpr std::uint32_t kDoublesPerLine = 8, kIndicesPerLine = 16, kBytesPerLine = 64;

@@ -13,7 +13,7 @@
 #include "core/materials.hpp"
 #include "core/packed_particles.hpp"
 #include "core/types.hpp"
-#include "neighbor/contact_list.hpp"
+#include "model/contact_lists.hpp"
 
 namespace soilunit::forces_detail {
 

@@ -13,7 +13,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "neighbor/contact_list.hpp"
+#include "model/force_plan.hpp"
 
 namespace soilunit {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <system_error>
 
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit {
 namespace {

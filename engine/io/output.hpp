@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit {
 

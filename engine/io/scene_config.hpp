@@ -14,7 +14,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit {
 

@@ -26,7 +26,7 @@
 #include <array>
 
 #include "core/domain.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit::lab {
 

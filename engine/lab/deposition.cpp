@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "lab/specimen.hpp"
 
 namespace soilunit::lab {
@@ -51,7 +51,7 @@ DepositionResult deposit_under_gravity(Simulation& sim, const DepositionSettings
     if (s.time_s < fall_s) continue;
     const StressReport r = average_stress(s, 1.0);  // only the mean contact force is read
     out.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), s, r.mean_contact_force_N);
-    out.kinetic_energy_ratio = grain_froude_squared(sim.model(), s);
+    out.kinetic_energy_ratio = grain_froude_squared(sim.model().spec, s);
     if (r.mean_contact_force_N > 0 && out.unbalanced_force_ratio <= c.unbalanced_force_tolerance &&
         out.kinetic_energy_ratio <= c.kinetic_energy_tolerance) {
       out.converged = true;

@@ -11,7 +11,7 @@
 
 #include <cstdint>
 
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit::lab {
 

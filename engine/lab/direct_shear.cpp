@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "core/stopwatch.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"
@@ -162,7 +162,7 @@ DirectShearTest run_direct_shear(const SimModel& base, SimState state, const Cyl
     pt.vertical_displacement_m = s.walls[kPlate].point_m.z() - top;
     pt.void_ratio = (area * s.walls[kPlate].point_m.z() - solid) / solid;
     pt.coordination = coordination_number(s);
-    pt.kinetic_energy_ratio = grain_froude_squared(sim.model(), s);
+    pt.kinetic_energy_ratio = grain_froude_squared(sim.model().spec, s);
     pt.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), s, mean_contact_force_N(s));
     pt.capillary_suction_Pa = capillary_suction_Pa(sim.model(), s, area * s.walls[kPlate].point_m.z());
     return pt;

@@ -20,7 +20,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 #include "lab/deposition.hpp"
 
 namespace soilunit::lab {

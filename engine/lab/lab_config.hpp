@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 #include "lab/deposition.hpp"
 #include "lab/direct_shear.hpp"
 #include "lab/membrane_triaxial.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "core/stopwatch.hpp"
 #include "core/version.hpp"
 #include "lab/deposition.hpp"

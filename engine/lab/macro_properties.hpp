@@ -1,4 +1,4 @@
-// Macroscopic properties from triaxial curves (report Sec. 3.4.4, MODEL.md §5).
+// Macroscopic properties from triaxial curves (report Sec. 3.4.4, docs/physics.md §5).
 //
 // Per test: peak and ultimate deviatoric stress, the mobilised friction angle
 // sin(phi) = (s1 - s3)/(s1 + s3) (Eqn 3.2.5.3) at peak (the secant angle

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "core/materials.hpp"
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit::lab {
 

@@ -6,7 +6,7 @@
 
 #include "contact/kernels.hpp"
 #include "core/error.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "core/stopwatch.hpp"
 
 namespace soilunit::lab {
@@ -76,7 +76,7 @@ struct PlateForces {
 };
 
 /// The plates' forces from the grains alone (the membrane rests on them too).
-PlateForces grain_plate_forces(const SimModel& model, const SimState& s, std::uint16_t membrane_species) {
+PlateForces grain_plate_forces(const CompiledModel& model, const SimState& s, std::uint16_t membrane_species) {
   PlateForces f;
   const WallContacts& wc = s.wall_contacts;
   const ParticleArrays& p = s.particles;
@@ -86,10 +86,10 @@ PlateForces grain_plate_forces(const SimModel& model, const SimState& s, std::ui
     if (wc.wall[k] == kBottomPlate) f.bottom_N += wc.force_z[k];
     if (wc.wall[k] != kTopPlate) continue;
     f.top_N -= wc.force_z[k];
-    const WallSpec& spec = model.walls[kTopPlate];
-    const PairConstants& c = model.pair_table[spec.species * model.species.size() + p.species[q]];
+    const WallSpec& spec = model.spec.walls[kTopPlate];
+    const PairConstants& c = model.pair_table[spec.species * model.spec.species.size() + p.species[q]];
     const double k_n = contact::linear_normal_stiffness(
-        c.norm_k_factor, c.absolute_kn_N_m, model.species[spec.species].bulk_modulus_Pa() * p.radius_m[q],
+        c.norm_k_factor, c.absolute_kn_N_m, model.spec.species[spec.species].bulk_modulus_Pa() * p.radius_m[q],
         p.bulk_radius_N_m[q]);
     const double overlap = -wall_gap(spec, s.walls[kTopPlate], p.position(q), p.radius_m[q]).gap_m;
     f.top_springs_N += k_n * overlap;
@@ -447,7 +447,7 @@ MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState&
   // tension only and the specimen has just shrunk: sigma_3 is the pressure),
   // differs from 1 by the count's edges at the lips, a few per cent; it
   // calibrates the measurement.
-  const double slack_ratio = lateral_over_cell_pressure(sim.model(), st, grains, lip_height);
+  const double slack_ratio = lateral_over_cell_pressure(sim.model().spec, st, grains, lip_height);
   t.slack_lateral_ratio = slack_ratio;
   auto measure = [&]() {
     TriaxialPoint pt;
@@ -457,7 +457,7 @@ MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState&
     pt.axial_strain = 1 - height / height0;
     pt.volumetric_strain = 1 - volume / volume0;
     pt.sigma_axial_Pa = f.top_N / (volume / height);
-    pt.sigma_lateral_Pa = sigma3 * lateral_over_cell_pressure(sim.model(), st, grains, lip_height) / slack_ratio;
+    pt.sigma_lateral_Pa = sigma3 * lateral_over_cell_pressure(sim.model().spec, st, grains, lip_height) / slack_ratio;
     pt.q_Pa = pt.sigma_axial_Pa - pt.sigma_lateral_Pa;
     pt.p_Pa = (pt.sigma_axial_Pa + 2 * pt.sigma_lateral_Pa) / 3;
     pt.void_ratio = (volume - membrane_inside_m3()) / solid - 1;

@@ -34,7 +34,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 #include "lab/membrane.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"

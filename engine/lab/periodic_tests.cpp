@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "core/stopwatch.hpp"
 #include "lab/specimen.hpp"
 
@@ -45,7 +45,7 @@ CompressionResult compress_isotropically(Simulation& sim, const CompressionSetti
   const auto start = clock::now();
   SimState& s = sim.mutable_state();
   s.record_pair_forces = true;
-  const GrainScale scale = grain_scale(sim.model(), s);
+  const GrainScale scale = grain_scale(sim.model().spec, s);
   const double cap = strain_rate_for_inertial_number(c.inertial_number, scale, c.pressure_Pa);
   CellControl control;
   control.target_stress_Pa = Vec3::Constant(c.pressure_Pa);
@@ -96,7 +96,7 @@ TriaxialPoint measure_point(const Simulation& sim, const Mat3& cell0, double rat
   pt.mechanical_coordination = mechanical_coordination_number(s);
   const double elastic = elastic_energy_J(sim.model(), s);
   pt.kinetic_energy_ratio = elastic > 0 ? kinetic_energy(s).total_kinetic_J() / elastic : 0.0;
-  const GrainScale g = grain_scale(sim.model(), s);
+  const GrainScale g = grain_scale(sim.model().spec, s);
   pt.inertial_number = pt.p_Pa > 0 ? rate_1_s * g.mean_diameter_m * std::sqrt(g.mean_density_kg_m3 / pt.p_Pa) : 0.0;
   pt.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), s, r.mean_contact_force_N);
   return pt;
@@ -107,7 +107,7 @@ TriaxialRun shear_triaxial(Simulation& sim, const TriaxialSettings& t) {
   const auto start = clock::now();
   SimState& s = sim.mutable_state();
   s.record_pair_forces = true;
-  const GrainScale scale = grain_scale(sim.model(), s);
+  const GrainScale scale = grain_scale(sim.model().spec, s);
   TriaxialRun run;
   run.axial_strain_rate_1_s = t.axial_strain_rate_1_s > 0
                                   ? t.axial_strain_rate_1_s

@@ -18,7 +18,7 @@
 #include <string>
 
 #include "core/materials.hpp"
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit::lab {
 

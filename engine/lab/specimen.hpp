@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/materials.hpp"
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit::lab {
 

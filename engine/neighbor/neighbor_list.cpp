@@ -162,13 +162,13 @@ std::string describe(const Vec3& v) {
 
 }  // namespace
 
-double largest_interaction_range_m(const SimModel& model, const SimState& state) {
+double largest_interaction_range_m(const CompiledModel& model, const SimState& state) {
   double r_max = 0;
   for (double r : state.particles.radius_m) r_max = std::max(r_max, r);
   return 2 * r_max + model.capillary_margin_m;
 }
 
-void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
+void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
   s.packed.current = false;  // positions wrap and the particles are re-sorted
   ParticleArrays& p = s.particles;
   const std::size_t n = p.size();
@@ -433,10 +433,10 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   // 7. Wall candidates, ordered by (wall, particle).
   WallContacts& wc = s.wall_contacts;
   wc.wall.clear(), wc.particle.clear();
-  for (std::size_t w = 0; w < model.walls.size(); ++w) {
+  for (std::size_t w = 0; w < model.spec.walls.size(); ++w) {
     for (std::size_t i = 0; i < n; ++i) {
-      if (p.species[i] < 64 && (model.walls[w].transparent_to_species >> p.species[i] & 1u)) continue;
-      const WallGap g = wall_gap(model.walls[w], s.walls[w], Vec3(p.x[i], p.y[i], p.z[i]), p.radius_m[i]);
+      if (p.species[i] < 64 && (model.spec.walls[w].transparent_to_species >> p.species[i] & 1u)) continue;
+      const WallGap g = wall_gap(model.spec.walls[w], s.walls[w], Vec3(p.x[i], p.y[i], p.z[i]), p.radius_m[i]);
       if (g.gap_m < skin) wc.wall.push_back(static_cast<std::uint32_t>(w)), wc.particle.push_back(Index(i));
     }
   }
@@ -463,7 +463,7 @@ void rebuild_neighbor_lists(const SimModel& model, SimState& s) {
   ++s.rebuilds;
 }
 
-bool neighbor_lists_stale(const SimModel& model, const SimState& s) {
+bool neighbor_lists_stale(const CompiledModel& model, const SimState& s) {
   const ParticleArrays& p = s.particles;
   const NeighborReference& ref = s.reference;
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());

@@ -16,20 +16,21 @@
 #include <utility>
 #include <vector>
 
-#include "core/simulation.hpp"
+#include "model/model.hpp"
+#include "model/state.hpp"
 
 namespace soilunit {
 
 /// Largest pair cutoff any two spheres of this state can have, without skin [m].
-double largest_interaction_range_m(const SimModel& model, const SimState& state);
+double largest_interaction_range_m(const CompiledModel& model, const SimState& state);
 
 /// Wraps periodic positions, checks non-periodic bounds, re-sorts particles,
 /// rebuilds the pair and wall candidate lists, carries history over and builds
 /// the gather index. Throws SimulationError if a sphere left the domain.
-void rebuild_neighbor_lists(const SimModel& model, SimState& state);
+void rebuild_neighbor_lists(const CompiledModel& model, SimState& state);
 
 /// True when some contact might have formed that the current lists miss.
-bool neighbor_lists_stale(const SimModel& model, const SimState& state);
+bool neighbor_lists_stale(const CompiledModel& model, const SimState& state);
 
 /// All pairs (id_a < id_b) whose surfaces are closer than `gap_m`, by brute
 /// force with minimum image. For tests.

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit {
 namespace {

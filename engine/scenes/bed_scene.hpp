@@ -1,10 +1,10 @@
-// The reference benchmark scene of ../shared/bench/README.md: a granular bed
+// The reference benchmark scene of bench/README.md: a granular bed
 // settling under gravity on a frictional floor, periodic in x and y.
 #pragma once
 
 #include <cstdint>
 
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit {
 

@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/library_export.hpp"
+#include "export/library_export.hpp"
 #include "library.hpp"
 
 namespace soilunit {

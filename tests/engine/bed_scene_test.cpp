@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit {
 namespace {

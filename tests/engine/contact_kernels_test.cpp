@@ -1,7 +1,7 @@
 // Unit tests of the stateless contact arithmetic (engine/contact/kernels.hpp)
 // and of the closed-form parameter relations (engine/contact/relations.hpp).
 //
-// References are either the report's check numbers (MODEL.md: R = 2.5 mm,
+// References are either the report's check numbers (docs/physics.md: R = 2.5 mm,
 // E = 1.724e8 Pa, nu = 0.17, rho = 2650 kg/m^3 -> k_N = 1.09e5 N/m,
 // dt_c = 1.77e-5 s), hand-worked values, or an independent RK4 integration of
 // the equations of motion written out below (not calling the engine).

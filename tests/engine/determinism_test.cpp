@@ -10,7 +10,7 @@
 #include <functional>
 #include <map>
 
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "forces/forces.hpp"
 #include "scenes/bed_scene.hpp"
 
@@ -35,9 +35,9 @@ std::vector<double> run_with_threads(const BedScene& scene, int threads, std::ui
   omp_set_num_threads(threads);
   SimState state = scene.state;
   state.domain.velocity_gradient_1_s = velocity_gradient;
-  SimModel model = scene.model;
-  model.kernel_max_lanes = kernel_lanes;
-  Simulation sim(model, state);
+  KernelOptions kernel;
+  kernel.max_lanes = kernel_lanes;
+  Simulation sim(scene.model, state, kernel);
   if (step_hook) sim.set_step_hook(std::move(step_hook));
   sim.run(steps);
   omp_set_num_threads(saved);

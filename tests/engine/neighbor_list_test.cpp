@@ -9,7 +9,7 @@
 #include <cstring>
 #include <random>
 
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "scenes/bed_scene.hpp"
 
 namespace soilunit {

@@ -1,7 +1,7 @@
 // Tests for app/paired_ratios.hpp, the spread that `bench bed --versus-*`
 // reports beside its ratio of totals. Exact values: the quartiles are order
 // statistics and interpolations of ratios that are exact in binary.
-#include "app/paired_ratios.hpp"
+#include "paired_ratios.hpp"
 
 #include <gtest/gtest.h>
 

@@ -322,7 +322,7 @@ TEST_F(SceneConfigTest, ZeroDirectionIsRejected) {
 }
 
 TEST_F(SceneConfigTest, TimeStepAboveCriticalIsRejectedBySimulation) {
-  // R = 2.5 mm, E = 1.724e8 Pa, nu = 0.17: dt_c = 1.77e-5 s (MODEL.md).
+  // R = 2.5 mm, E = 1.724e8 Pa, nu = 0.17: dt_c = 1.77e-5 s (docs/physics.md).
   json scene = minimal_scene();
   scene["time_step_s"] = 1e-3;
   const std::string file = write("dt.json", scene.dump());

@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "core/measure.hpp"
-#include "core/simulation.hpp"
+#include "measure/measure.hpp"
+#include "step/simulation.hpp"
 #include "core/walls.hpp"
 #include "lab/deposition.hpp"
 #include "lab/direct_shear.hpp"

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "../test_helpers.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "lab/lab_program.hpp"
 
 namespace soilunit {

@@ -8,7 +8,7 @@
 
 #include "../test_helpers.hpp"
 #include "core/error.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "lab/lab_config.hpp"
 #include "lab/macro_properties.hpp"
 #include "lab/periodic_tests.hpp"
@@ -201,7 +201,7 @@ TEST(TriaxialServo, LateralStressHeldAtFastShearing) {
   consolidation.pressure_Pa = 70e3;
   ASSERT_TRUE(lab::compress_isotropically(sim, consolidation).converged);
   for (double integral_gain : {0.0, 0.02}) {
-    Simulation run(sim.model(), sim.state());
+    Simulation run(sim.model().spec, sim.state());
     lab::TriaxialSettings shear;
     shear.confining_Pa = 70e3;
     shear.inertial_number = 4e-3;

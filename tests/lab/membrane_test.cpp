@@ -10,7 +10,7 @@
 #include <map>
 
 #include "core/error.hpp"
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 #include "forces/bond_forces.hpp"
 #include "lab/lab_config.hpp"
 #include "lab/lab_program.hpp"

@@ -1,6 +1,6 @@
 // Validation of the periodic triaxial test on random assemblies (label
 // "validation"): loose against dense behaviour, quasi-static conditions and
-// scale invariance (report Sec. 3.3.5, MODEL.md §5, issue 3).
+// scale invariance (report Sec. 3.3.5, docs/physics.md §5, issue 3).
 #include <gtest/gtest.h>
 
 #include <algorithm>

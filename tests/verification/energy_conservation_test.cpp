@@ -1,4 +1,4 @@
-// Energy conservation of an undamped, frictionless granular gas (MODEL.md §3:
+// Energy conservation of an undamped, frictionless granular gas (docs/physics.md §3:
 // explicit second-order integration; report Sec. 2.4.1: Cundall's 0.2 factor
 // "to limit relative errors in energy conservation").
 //

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "core/simulation.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit {
 namespace {

@@ -12,7 +12,7 @@
 #include "../test_helpers.hpp"
 #include "contact/relations.hpp"
 #include "core/error.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"
 

@@ -1,5 +1,5 @@
 // Oblique impact of a sphere on a fixed sphere (report Sec. 2.4.5,
-// Fig. 2.4.5.4-2.4.5.7; MODEL.md §7): the report's 13 incidence angles, with
+// Fig. 2.4.5.4-2.4.5.7; docs/physics.md §7): the report's 13 incidence angles, with
 // rolling to sliding friction ratios mu_r/mu = 0.1, 0.5, 1.0, against the
 // two-branch impact model of Walton (1993) (also Maw, Barber & Fawcett 1976).
 //

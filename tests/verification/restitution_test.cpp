@@ -1,5 +1,5 @@
 // Restitution and contact duration of the linear spring-dashpot (report
-// Sec. 2.4.1, 2.4.4, 2.4.5; MODEL.md §7 "Ball drop").
+// Sec. 2.4.1, 2.4.4, 2.4.5; docs/physics.md §7 "Ball drop").
 //
 // Scene of the report (Fig. 2.4.5.1): two identical 50 mm spheres, the lower
 // one fully restrained, the upper one released 1.1 m centre-to-centre above

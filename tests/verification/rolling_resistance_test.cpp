@@ -1,5 +1,5 @@
 // Rolling resistance of a sphere on a plane wall (report Sec. 2.1.7,
-// Eqns 2.1.7.3-2.1.7.5; MODEL.md §2 "Rolling resistance").
+// Eqns 2.1.7.3-2.1.7.5; docs/physics.md §2 "Rolling resistance").
 //
 // Model under test: the rolling torque opposes the relative spin, is elastic
 // with stiffness k_T R_eff^2 and capped at M_R = mu_r F_N R_eff. A wall is flat

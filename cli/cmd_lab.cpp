@@ -16,9 +16,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/commands.hpp"
-#include "app/lab_report.hpp"
-#include "app/text_format.hpp"
+#include "commands.hpp"
+#include "lab_report.hpp"
+#include "text_format.hpp"
 #include "core/version.hpp"
 #include "io/json_reader.hpp"
 #include "io/output.hpp"

@@ -15,9 +15,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/commands.hpp"
-#include "app/lab_report.hpp"
-#include "app/text_format.hpp"
+#include "commands.hpp"
+#include "lab_report.hpp"
+#include "text_format.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "io/output.hpp"

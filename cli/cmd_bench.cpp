@@ -1,4 +1,4 @@
-// `soilunit bench bed`: the reference settling-bed scene of ../shared/bench,
+// `soilunit bench bed`: the reference settling-bed scene of bench/README.md,
 // timed the way the peers were (settle, then time the settled bed).
 #include <omp.h>
 
@@ -16,8 +16,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/commands.hpp"
-#include "app/paired_ratios.hpp"
+#include "commands.hpp"
+#include "paired_ratios.hpp"
 #include "contact/relations.hpp"
 #include "core/types.hpp"
 #include "forces/forces.hpp"
@@ -36,7 +36,7 @@ struct BedBenchArgs {
   bool clamp = false;
   std::vector<std::string> compile_in;  ///< kernel features compiled in unused
   bool scalar_kernel = false;           ///< the one-pair kernel even where a batched one runs
-  int kernel_lanes = 8;                 ///< widest batched kernel allowed (SimModel::kernel_max_lanes)
+  int kernel_lanes = 8;                 ///< widest batched kernel allowed (KernelOptions::max_lanes)
   int versus_lanes = 0;                 ///< > 0: timed blocks alternate with this width (interleaved A/B)
   int versus_threads = 0;               ///< > 0: timed blocks alternate with this thread count (interleaved A/B)
   int tile = 0;                         ///< > 0: the settled bed tiled tile x tile before the timed phase
@@ -163,16 +163,17 @@ void run_bed_bench(const BedBenchArgs& args) {
   options.seed = args.seed;
   options.clamp_normal_force = args.clamp;
   BedScene scene = make_bed_scene(options);
+  KernelOptions kernel;
   for (const std::string& feature : args.compile_in) {
-    if (feature == "rolling") scene.model.kernel_compiled_in.rolling = true;
-    else if (feature == "capillary") scene.model.kernel_compiled_in.capillary = true;
-    else if (feature == "affine") scene.model.kernel_affine_compiled_in = true;
+    if (feature == "rolling") kernel.compiled_in.rolling = true;
+    else if (feature == "capillary") kernel.compiled_in.capillary = true;
+    else if (feature == "affine") kernel.affine_compiled_in = true;
   }
   const int lanes = args.scalar_kernel ? 1 : std::min(args.kernel_lanes, simd_pair_kernel_lanes());
-  scene.model.kernel_max_lanes = lanes;
+  kernel.max_lanes = lanes;
   using clock = std::chrono::steady_clock;
   const SimModel model = scene.model;
-  auto sim = std::make_unique<Simulation>(std::move(scene.model), std::move(scene.state));
+  auto sim = std::make_unique<Simulation>(std::move(scene.model), std::move(scene.state), kernel);
   const auto t0 = clock::now();
   sim->run(args.settle_steps);
   const auto t1 = clock::now();
@@ -180,7 +181,7 @@ void run_bed_bench(const BedBenchArgs& args) {
   double reequilibrate_s = 0;
   std::unique_ptr<Simulation> other;  // --versus-tile: the same settled bed, tiled otherwise
   if (args.versus_tile > 0) {
-    other = std::make_unique<Simulation>(model, tile_bed(sim->state(), model, side_m, args.versus_tile));
+    other = std::make_unique<Simulation>(model, tile_bed(sim->state(), model, side_m, args.versus_tile), kernel);
     other->run(args.reequilibrate_steps);
   }
   if (args.tile > 0) {
@@ -189,7 +190,7 @@ void run_bed_bench(const BedBenchArgs& args) {
     // spheres (scripts/bench_scaling.sh does the same in LAMMPS).
     SimState tiled = tile_bed(sim->state(), model, side_m, args.tile);
     side_m *= args.tile;
-    sim = std::make_unique<Simulation>(model, std::move(tiled));
+    sim = std::make_unique<Simulation>(model, std::move(tiled), kernel);
     const auto r0 = clock::now();
     sim->run(args.reequilibrate_steps);
     reequilibrate_s = std::chrono::duration<double>(clock::now() - r0).count();
@@ -319,7 +320,7 @@ void register_bench_command(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Throughput benchmarks on reference scenes");
   bench->require_subcommand(1);
   auto args = std::make_shared<BedBenchArgs>();
-  CLI::App* bed = bench->add_subcommand("bed", "Settling bed of ../shared/bench/README.md; last line is JSON");
+  CLI::App* bed = bench->add_subcommand("bed", "Settling bed of bench/README.md; last line is JSON");
   bed->add_option("--particles", args->particles, "number of spheres (box side scales as sqrt(N/20000))")
       ->check(CLI::Range(std::size_t(1), std::size_t(100000000)));
   bed->add_option("--steps", args->steps, "timed steps on the settled bed");

@@ -1,10 +1,10 @@
-#include "app/lab_report.hpp"
+#include "lab_report.hpp"
 
 #include <omp.h>
 
 #include <iostream>
 
-#include "app/text_format.hpp"
+#include "text_format.hpp"
 #include "core/error.hpp"
 
 namespace soilunit {

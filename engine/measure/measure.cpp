@@ -1,4 +1,4 @@
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -22,10 +22,10 @@ EnergyReport kinetic_energy(const SimState& s) {
   return e;
 }
 
-double elastic_energy_J(const SimModel& m, const SimState& s) {
+double elastic_energy_J(const CompiledModel& m, const SimState& s) {
   const ParticleArrays& p = s.particles;
   const PairContacts& pc = s.pairs;
-  const std::size_t n = m.species.size();
+  const std::size_t n = m.spec.species.size();
   double energy = 0;
   for (std::size_t k = 0; k < pc.size(); ++k) {
     if (pc.touching[k] != 1) continue;
@@ -54,11 +54,11 @@ double elastic_energy_J(const SimModel& m, const SimState& s) {
   return energy;
 }
 
-double potential_energy_J(const SimModel& m, const SimState& s) {
+double potential_energy_J(const CompiledModel& m, const SimState& s) {
   const ParticleArrays& p = s.particles;
   double energy = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (!p.fixed[i]) energy -= p.mass_kg[i] * m.gravity_m_s2.dot(p.position(i));
+    if (!p.fixed[i]) energy -= p.mass_kg[i] * m.spec.gravity_m_s2.dot(p.position(i));
   return energy;
 }
 
@@ -171,13 +171,13 @@ StressReport average_stress(const SimState& s, double volume_m3) {
   return r;
 }
 
-double unbalanced_force_ratio(const SimModel& m, const SimState& s, double mean_contact_force_N) {
+double unbalanced_force_ratio(const CompiledModel& m, const SimState& s, double mean_contact_force_N) {
   const ParticleArrays& p = s.particles;
   double total = 0;
   std::size_t mobile = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.fixed[i]) continue;
-    const Vec3 f = Vec3(p.fx[i], p.fy[i], p.fz[i]) + p.mass_kg[i] * m.gravity_m_s2;
+    const Vec3 f = Vec3(p.fx[i], p.fy[i], p.fz[i]) + p.mass_kg[i] * m.spec.gravity_m_s2;
     total += f.norm();
     ++mobile;
   }
@@ -185,7 +185,7 @@ double unbalanced_force_ratio(const SimModel& m, const SimState& s, double mean_
   return total / double(mobile) / mean_contact_force_N;
 }
 
-double capillary_suction_Pa(const SimModel& m, const SimState& s, double volume_m3) {
+double capillary_suction_Pa(const CompiledModel& m, const SimState& s, double volume_m3) {
   if (!m.features.capillary || s.pairs.bridge.empty() || !(volume_m3 > 0)) return 0.0;
   const ParticleArrays& p = s.particles;
   const PairContacts& pc = s.pairs;
@@ -197,7 +197,7 @@ double capillary_suction_Pa(const SimModel& m, const SimState& s, double volume_
   for (std::size_t k = 0; k < pc.size(); ++k) {
     if (pc.touching[k] == 0 || !pc.bridge[k]) continue;
     const Index i = pc.i[k], j = pc.j[k];
-    const PairConstants& c = m.pair_table[p.species[i] * m.species.size() + p.species[j]];
+    const PairConstants& c = m.pair_table[p.species[i] * m.spec.species.size() + p.species[j]];
     if (c.capillary_volume_factor <= 0) continue;
     const double ri = p.radius_m[i], rj = p.radius_m[j];
     const double l = (p.position(j) - p.position(i) + shift[pc.image[k]]).norm();

@@ -15,8 +15,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/commands.hpp"
-#include "app/text_format.hpp"
+#include "commands.hpp"
+#include "text_format.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "io/output.hpp"

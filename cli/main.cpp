@@ -5,7 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/commands.hpp"
+#include "commands.hpp"
 #include "core/version.hpp"
 #include "core/error.hpp"
 #include "io/output.hpp"

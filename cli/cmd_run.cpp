@@ -21,10 +21,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/commands.hpp"
-#include "app/text_format.hpp"
+#include "commands.hpp"
+#include "text_format.hpp"
 #include "core/version.hpp"
-#include "core/measure.hpp"
+#include "measure/measure.hpp"
 #include "io/output.hpp"
 #include "io/scene_config.hpp"
 #include "io/staged_dir.hpp"
@@ -70,13 +70,13 @@ void run_scene(const RunArgs& args) {
   const RunSettings run = scene.run;
   const OutputSettings output = scene.output;
   Simulation sim(std::move(scene.model), std::move(scene.state));
-  const SimModel& model = sim.model();
+  const CompiledModel& model = sim.model();
   const std::uint64_t steps = run.steps_for(sim.dt_s());
 
   StagedOutputDir out(args.out_dir, is_run_output);
   std::optional<SeriesCsvWriter> csv;
   if (output.csv) {
-    csv.emplace(out.file(kSeriesFile), model);
+    csv.emplace(out.file(kSeriesFile), model.spec);
     csv->write_row(sim.state());
   }
   std::size_t snapshots = 0;
@@ -109,15 +109,15 @@ void run_scene(const RunArgs& args) {
       {"soilunit_version", soilunit::version()},
       {"git_commit", soilunit::git_commit()},
       {"particles", state.particles.size()},
-      {"species", model.species.size()},
-      {"walls", model.walls.size()},
+      {"species", model.spec.species.size()},
+      {"walls", model.spec.walls.size()},
       {"threads", omp_get_max_threads()},
       {"time_step_s", sim.dt_s()},
       {"critical_time_step_s", model.critical_time_step_s},
       {"steps", steps},
       {"simulated_time_s", state.time_s},
-      // Non-viscous damping changes the dynamics: it travels with the results (MODEL.md §3).
-      {"local_damping", model.local_damping},
+      // Non-viscous damping changes the dynamics: it travels with the results (docs/physics.md §3).
+      {"local_damping", model.spec.local_damping},
       {"wall_seconds", wall_s},
       {"particle_steps_per_s", rate},
       {"final_kinetic_energy_J", energy.total_kinetic_J()},
@@ -136,13 +136,13 @@ void run_scene(const RunArgs& args) {
   out.commit();
 
   std::cout << "soilunit run " << args.config << '\n'
-            << "  " << state.particles.size() << " particles, " << model.species.size() << " species, "
-            << model.walls.size() << " walls, " << omp_get_max_threads() << " threads\n"
+            << "  " << state.particles.size() << " particles, " << model.spec.species.size() << " species, "
+            << model.spec.walls.size() << " walls, " << omp_get_max_threads() << " threads\n"
             << "  dt " << brief(sim.dt_s()) << " s (" << brief(sim.dt_s() / model.critical_time_step_s)
             << " of the critical step " << brief(model.critical_time_step_s) << " s), " << steps << " steps, "
             << brief(state.time_s) << " s simulated\n";
-  if (model.local_damping > 0)
-    std::cout << "  local (non-viscous) damping " << model.local_damping << " in force: report it with the results\n";
+  if (model.spec.local_damping > 0)
+    std::cout << "  local (non-viscous) damping " << model.spec.local_damping << " in force: report it with the results\n";
   std::cout << "  final: kinetic energy " << brief(energy.total_kinetic_J()) << " J, " << touching_pairs(state)
             << " contacts, coordination " << brief(coordination_number(state)) << ", " << state.rebuilds
             << " neighbor rebuilds\n"

@@ -1,4 +1,4 @@
-#include "app/library_export.hpp"
+#include "export/library_export.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -4,7 +4,8 @@
 
 #include <vector>
 
-#include "core/simulation.hpp"
+#include "model/model.hpp"
+#include "model/state.hpp"
 
 namespace soilunit {
 
@@ -17,9 +18,9 @@ struct EnergyReport {
 EnergyReport kinetic_energy(const SimState& state);
 /// Elastic energy stored in the linear normal and tangential springs and the
 /// rolling springs of the current contacts [J] (for energy-conservation checks).
-double elastic_energy_J(const SimModel& model, const SimState& state);
+double elastic_energy_J(const CompiledModel& model, const SimState& state);
 /// Gravitational potential energy sum m g.x relative to the origin [J] (sign: -m g.x).
-double potential_energy_J(const SimModel& model, const SimState& state);
+double potential_energy_J(const CompiledModel& model, const SimState& state);
 Vec3 total_momentum_kg_m_s(const SimState& state);
 /// Particle-particle contacts currently touching.
 std::size_t touching_pairs(const SimState& state);
@@ -56,7 +57,7 @@ StressReport average_stress(const SimState& state, double volume_m3);
 /// Unbalanced-force ratio: mean |net force| over the mobile particles divided
 /// by the mean |contact force| (the usual quasi-static criterion; 0 when no
 /// contact carries force). Gravity counts in the net force.
-double unbalanced_force_ratio(const SimModel& model, const SimState& state, double mean_contact_force_N);
+double unbalanced_force_ratio(const CompiledModel& model, const SimState& state, double mean_contact_force_N);
 
 /// Mean tensile stress of the live capillary bridges in a volume, the
 /// suction they add to the grains' effective stress: (1/3V) sum F_cap |l|
@@ -64,6 +65,6 @@ double unbalanced_force_ratio(const SimModel& model, const SimState& state, doub
 /// separation; at contact its maximum 2 pi GAMMA cos(theta) R_harm) [Pa],
 /// tension positive; 0 without capillarity. By Bishop's effective stress,
 /// tau = (sigma_n + suction) tan(phi): an apparent cohesion suction tan(phi).
-double capillary_suction_Pa(const SimModel& model, const SimState& state, double volume_m3);
+double capillary_suction_Pa(const CompiledModel& model, const SimState& state, double volume_m3);
 
 }  // namespace soilunit

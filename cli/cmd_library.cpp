@@ -19,8 +19,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/commands.hpp"
-#include "app/library_export.hpp"
+#include "commands.hpp"
+#include "export/library_export.hpp"
 #include "campaign.hpp"
 #include "core/error.hpp"
 #include "io/output.hpp"
@@ -112,10 +112,10 @@ void calibrate(const std::string& target_path, const std::string& db, int thread
             << "stored soil unit " << r.soil_unit_id << " in " << db << ":\n";
   print_table({*lib.soil_unit(r.soil_unit_id)}, std::cout);
   std::cout << "\nnext:\n"
-            << "  ./build/engine/soilunit show " << r.soil_unit_id << " --db " << db << '\n'
-            << "  ./build/engine/soilunit query --db " << db << '\n'
-            << "  ./build/engine/soilunit import-reference --db " << db << "   # the report's Table 3.4.4.1 beside yours\n"
-            << "  ./build/engine/soilunit export --format markdown --db " << db << '\n';
+            << "  ./build/soilunit show " << r.soil_unit_id << " --db " << db << '\n'
+            << "  ./build/soilunit query --db " << db << '\n'
+            << "  ./build/soilunit import-reference --db " << db << "   # the report's Table 3.4.4.1 beside yours\n"
+            << "  ./build/soilunit export --format markdown --db " << db << '\n';
 }
 
 void show(std::int64_t id, const std::string& db) {

@@ -1,0 +1,16 @@
+# The one command-line binary, above every library of the project. It lands
+# at build/soilunit whatever the source layout.
+add_executable(soilunit
+  main.cpp
+  cmd_run.cpp
+  cmd_bench.cpp
+  cmd_lab.cpp
+  cmd_shear.cpp
+  lab_report.cpp
+  cmd_study.cpp
+  cmd_library.cpp
+)
+set_target_properties(soilunit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(soilunit PRIVATE SOILUNIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(soilunit PRIVATE soilunit_engine soilunit_calibrator soilunit_library soilunit_export
+                      CLI11::CLI11)
