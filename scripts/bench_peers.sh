@@ -1,23 +1,23 @@
 #!/usr/bin/env bash
-# Runs the settling-bed benchmark of ../shared/bench in soilunit and in the
+# Runs the settling-bed benchmark of bench/README.md in soilunit and in the
 # peers (LAMMPS, LIGGGHTS from Debian), alternating, one at a time, and prints
 # a table of particle-steps/s for the timed phase. Single-thread runs are
-# pinned to CPU 0 like the peers' figures in ../shared/bench/RESULTS.md.
+# pinned to CPU 0 like the peers' reference figures in bench/README.md.
 #
 #   scripts/bench_peers.sh [N=20000] [settle=40000] [timed=5000]
 #
-# Needs: build/engine/soilunit (scripts/setup.sh) and `apt-get install lammps liggghts`.
+# Needs: build/soilunit (scripts/setup.sh) and `apt-get install lammps liggghts`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 n="${1:-20000}"
 settle="${2:-40000}"
 timed="${3:-5000}"
-shared="${SOILUNIT_SHARED:-$(cd .. && pwd)/shared}"
-soilunit="$(pwd)/build/engine/soilunit"
+bench="$(pwd)/bench"
+soilunit="$(pwd)/build/soilunit"
 out="$(pwd)/bench_out"
 mkdir -p "$out"
 cd "$out"
-python3 "$shared/bench/gen_bed.py" "$n" > /dev/null
+python3 "$bench/gen_bed.py" "$n" > /dev/null
 results="$out/results_N${n}.tsv"
 printf "run\tthreads\tparticle_steps_per_s\tseconds\tnote\n" > "$results"
 
@@ -44,15 +44,15 @@ peer() {  # tag logfile command...  (the peers' inputs write their own log file)
   python3 -c "print('$tag\t1\t%.4g\t%.2f\t' % ($n*$timed/$loop, $loop))" >> "$results"
 }
 
-peer lammps_hh "log.lammps_hh_N${n}" lmp -in "$shared/bench/lammps_bed.in" -var N "$n" -var model hh -var settle "$settle" \
+peer lammps_hh "log.lammps_hh_N${n}" lmp -in "$bench/lammps_bed.in" -var N "$n" -var model hh -var settle "$settle" \
   -var meas "$timed" -screen none -log none
 soil norolling 1 0
-peer lammps_grroll "log.lammps_grroll_N${n}" lmp -in "$shared/bench/lammps_bed.in" -var N "$n" -var model grroll -var settle "$settle" \
+peer lammps_grroll "log.lammps_grroll_N${n}" lmp -in "$bench/lammps_bed.in" -var N "$n" -var model grroll -var settle "$settle" \
   -var meas "$timed" -screen none -log none
 soil rolling 1 0.1
-peer liggghts_roll0 "log.liggghts_roll0_N${n}" liggghts -in "$shared/bench/liggghts_bed.in" -var N "$n" -var roll 0 -var settle "$settle" \
+peer liggghts_roll0 "log.liggghts_roll0_N${n}" liggghts -in "$bench/liggghts_bed.in" -var N "$n" -var roll 0 -var settle "$settle" \
   -var meas "$timed" -log none
-peer liggghts_roll1 "log.liggghts_roll1_N${n}" liggghts -in "$shared/bench/liggghts_bed.in" -var N "$n" -var roll 1 -var settle "$settle" \
+peer liggghts_roll1 "log.liggghts_roll1_N${n}" liggghts -in "$bench/liggghts_bed.in" -var N "$n" -var roll 1 -var settle "$settle" \
   -var meas "$timed" -log none
 soil norolling_2t 2 0
 soil rolling_2t 2 0.1

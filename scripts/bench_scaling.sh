@@ -2,14 +2,14 @@
 # Cost per particle-step against N on a settled bed, soilunit beside LAMMPS
 # gran/hooke/history (the fastest peer), one thread on CPU 0, alternating.
 # Settling 320,000 spheres would take most of an hour per run, so both codes
-# settle the 20,000-sphere bed of ../shared/bench, tile it K x K in the
+# settle the 20,000-sphere bed of bench/README.md, tile it K x K in the
 # periodic plane (N = 20,000 K^2), drop the contact history, re-equilibrate
-# untimed and time the settled bed (the protocol of ../shared/bench/RESULTS.md's
-# 80,000 rows). K = 1 is the control: the same protocol at 20,000.
+# untimed and time the settled bed (the protocol behind the peers' 80,000-sphere
+# rows in bench/README.md). K = 1 is the control: the same protocol at 20,000.
 #
 #   scripts/bench_scaling.sh [rounds=2] [tiles="1 2 4"] [timed_k1=20000] [timed=5000]
 #
-# Needs: build/engine/soilunit (scripts/setup.sh) and `apt-get install lammps`.
+# Needs: build/soilunit (scripts/setup.sh) and `apt-get install lammps`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds="${1:-2}"
@@ -17,13 +17,13 @@ tiles="${2:-1 2 4}"
 timed_k1="${3:-20000}"   # more steps at 20,000: the same seconds of timing as the big beds, less noise
 timed="${4:-5000}"
 n="${BASE_N:-20000}" settle="${SETTLE:-40000}" reeq=2000  # BASE_N, SETTLE: smaller for a smoke run
-shared="${SOILUNIT_SHARED:-$(cd .. && pwd)/shared}"
-soilunit="$(pwd)/build/engine/soilunit"
-lammps_in="$(pwd)/scripts/lammps_bed_tiled.in"
+bench="$(pwd)/bench"
+soilunit="$(pwd)/build/soilunit"
+lammps_in="$bench/lammps_bed_tiled.in"
 out="$(pwd)/bench_out/scaling"
 mkdir -p "$out"
 cd "$out"
-python3 "$shared/bench/gen_bed.py" "$n" > /dev/null
+python3 "$bench/gen_bed.py" "$n" > /dev/null
 rm -f "settled_lammps_hh_N${n}.data"  # LAMMPS settles once per invocation, with this invocation's SETTLE
 results="$out/results.tsv"
 [[ -f $results ]] || printf "round\tcode\tN\ttimed_steps\tparticle_steps_per_s\tseconds\tnote\n" > "$results"
