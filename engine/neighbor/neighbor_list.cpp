@@ -160,33 +160,14 @@ std::string describe(const Vec3& v) {
   return out.str();
 }
 
-}  // namespace
-
-double largest_interaction_range_m(const CompiledModel& model, const SimState& state) {
-  double r_max = 0;
-  for (double r : state.particles.radius_m) r_max = std::max(r_max, r);
-  return 2 * r_max + model.capillary_margin_m;
-}
-
-void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
-  s.packed.current = false;  // positions wrap and the particles are re-sorted
+/// Step 2: wraps every sphere into the periodic cell; refuses one outside a
+/// non-periodic box.
+void wrap_into_cell(SimState& s) {
   ParticleArrays& p = s.particles;
   const std::size_t n = p.size();
   const Domain& d = s.domain;
   const Mat3 h = d.cell_m;
   const Mat3 h_inv = h.inverse();
-  const double skin = model.skin_m;
-  const double margin = model.capillary_margin_m;
-
-  // 1. History, before indices change: the old list itself where the
-  //    particles are those of the last rebuild, else keyed by stable ids.
-  PairContacts& pc = s.pairs;
-  const bool same_particles = pc.ids_at_build.size() == n && pc.owner_offsets.size() == n + 1 &&
-                              std::equal(pc.ids_at_build.begin(), pc.ids_at_build.end(), p.id.begin());
-  const std::vector<SavedHistory> saved_pairs = same_particles ? std::vector<SavedHistory>() : save_pair_history(s);
-  const std::vector<SavedHistory> saved_walls = save_wall_history(s);
-
-  // 2. Wrap into the periodic cell; refuse spheres outside a non-periodic box.
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 x(p.x[i], p.y[i], p.z[i]);
     const Vec3 frac = h_inv * (x - d.origin_m);
@@ -207,8 +188,18 @@ void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
       p.x[i] = wrapped.x(), p.y[i] = wrapped.y(), p.z[i] = wrapped.z();
     }
   }
+}
 
-  // 3. Levels of radius within a factor of two, each with its own grid.
+/// Step 3: the size levels (radii within a factor of two), each with its grid.
+struct LevelGrids {
+  std::vector<std::uint8_t> level;  ///< per particle
+  std::array<Grid, kMaxLevels> grids;
+  std::size_t total_bins = 0;
+  double largest_cutoff_m = 0;  ///< the widest pair cutoff with skin and bridge margin [m]
+};
+
+LevelGrids make_level_grids(const ParticleArrays& p, const Domain& d, double skin, double margin) {
+  const std::size_t n = p.size();
   double r_min = 1e300, r_max = 0;
   for (double r : p.radius_m) r_min = std::min(r_min, r), r_max = std::max(r_max, r);
   if (n == 0) r_min = r_max = 1;
@@ -255,13 +246,23 @@ void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
     total_bins += g.bin_count();
     g.rank = &z_order_rank(l, g.bins);
   }
+  return {std::move(level), grids, total_bins, largest_cutoff};
+}
 
-  // The old list moves aside past the checks that can throw, so a failed
-  // rebuild leaves it whole. (Its memory is freed with it: glibc hands the
-  // same pages to the new columns, fewer page faults than keeping two lists.)
-  const OldPairs old_pairs(pc);
+/// Step 4: the particles sorted by (level, bin), each bin's range, and their
+/// fractional coordinates.
+struct BinnedParticles {
+  std::vector<double> frac;              ///< 3 per particle, in the sorted order
+  std::vector<std::uint32_t> bin_start;  ///< bin b holds particles [bin_start[b], bin_start[b+1])
+  std::vector<Index> order;              ///< order[new index] = old index
+};
 
-  // 4. Counting sort by (level, bin): spatial locality and cell ranges at once.
+BinnedParticles sort_into_bins(ParticleArrays& p, const Domain& d, LevelGrids& levels) {
+  const std::size_t n = p.size();
+  const Mat3 h_inv = d.cell_m.inverse();
+  const std::array<Grid, kMaxLevels>& grids = levels.grids;
+  std::vector<std::uint8_t>& level = levels.level;
+  const std::size_t total_bins = levels.total_bins;
   std::vector<double> frac(3 * n);
   std::vector<std::uint32_t> bin_of(n);
   const bool parallel_particles = std::ptrdiff_t(n) >= kMinParallelItems;
@@ -291,9 +292,18 @@ void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
     const Vec3 f = h_inv * (Vec3(p.x[i], p.y[i], p.z[i]) - d.origin_m);
     frac[3 * i] = f.x(), frac[3 * i + 1] = f.y(), frac[3 * i + 2] = f.z();
   }
+  return {std::move(frac), std::move(bin_start), std::move(order)};
+}
 
-  // 5. Candidate pairs, per particle in ascending order, threads over
-  //    contiguous particle ranges so concatenation keeps the serial order.
+/// Step 5: the candidate pairs into pc.i, pc.j, pc.image.
+void find_candidate_pairs(PairContacts& pc, const ParticleArrays& p, const Domain& d, const LevelGrids& levels,
+                          const BinnedParticles& binned, double skin, double margin) {
+  const std::size_t n = p.size();
+  const Mat3 h = d.cell_m;
+  const std::array<Grid, kMaxLevels>& grids = levels.grids;
+  const std::vector<std::uint8_t>& level = levels.level;
+  const std::vector<double>& frac = binned.frac;
+  const std::vector<std::uint32_t>& bin_start = binned.bin_start;
   struct Found {
     Index j;
     std::uint8_t image;
@@ -363,7 +373,7 @@ void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
     }
   }
 
-  // 6. Concatenate, carry history over, build the gather index.
+  // Concatenated in thread order: the serial order.
   std::size_t total = 0;
   for (int t = 0; t < threads; ++t) total += part_i[t].size();
   pc.i.clear(), pc.j.clear(), pc.image.clear();
@@ -372,8 +382,15 @@ void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
     pc.i.insert(pc.i.end(), part_i[t].begin(), part_i[t].end());
     for (const Found& f : part_found[t]) pc.j.push_back(f.j), pc.image.push_back(f.image);
   }
-  const bool rolling = model.features.rolling;
-  const bool capillary = model.features.capillary;
+}
+
+/// Step 6: history columns for the new list, the old history carried over.
+void carry_pair_history(PairContacts& pc, const OldPairs& old_pairs, bool same_particles,
+                        const std::vector<SavedHistory>& saved_pairs, const std::vector<Index>& order,
+                        const ParticleArrays& p, const Features& features) {
+  const std::size_t total = pc.size();
+  const bool rolling = features.rolling;
+  const bool capillary = features.capillary;
   for (auto* column : {&pc.shear_x, &pc.shear_y, &pc.shear_z}) column->assign(total, 0.0);
   // Only grown, never refilled: the force stage writes every touching pair's
   // load before anything reads it, and a refill cost 64 bytes per pair per
@@ -416,6 +433,11 @@ void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
       carry(k, a < b ? 1.0 : -1.0, h_old->values, h_old->bridge);
     }
   }
+}
+
+/// Step 6: owner ranges and the j-side index of the new list.
+void index_pairs(PairContacts& pc, std::size_t n) {
+  const std::size_t total = pc.size();
   pc.owner_offsets.assign(n + 1, 0);
   pc.j_offsets.assign(n + 1, 0);
   for (std::size_t k = 0; k < total; ++k) ++pc.owner_offsets[pc.i[k] + 1], ++pc.j_offsets[pc.j[k] + 1];
@@ -429,8 +451,14 @@ void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
     std::vector<std::uint32_t> fill(pc.j_offsets.begin(), pc.j_offsets.end() - 1);
     for (std::size_t k = 0; k < total; ++k) pc.j_pairs[fill[pc.j[k]]++] = static_cast<std::uint32_t>(k);
   }
+}
 
-  // 7. Wall candidates, ordered by (wall, particle).
+/// Step 7: wall candidates, ordered by (wall, particle), their history carried over.
+void find_wall_candidates(const CompiledModel& model, SimState& s, const std::vector<SavedHistory>& saved_walls) {
+  const ParticleArrays& p = s.particles;
+  const std::size_t n = p.size();
+  const double skin = model.skin_m;
+  const bool rolling = model.features.rolling;
   WallContacts& wc = s.wall_contacts;
   wc.wall.clear(), wc.particle.clear();
   for (std::size_t w = 0; w < model.spec.walls.size(); ++w) {
@@ -452,13 +480,60 @@ void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
     wc.shear_x[k] = h_old->values[0], wc.shear_y[k] = h_old->values[1], wc.shear_z[k] = h_old->values[2];
     if (rolling) wc.roll_x[k] = h_old->values[3], wc.roll_y[k] = h_old->values[4], wc.roll_z[k] = h_old->values[5];
   }
+}
+
+}  // namespace
+
+double largest_interaction_range_m(const CompiledModel& model, const SimState& state) {
+  double r_max = 0;
+  for (double r : state.particles.radius_m) r_max = std::max(r_max, r);
+  return 2 * r_max + model.capillary_margin_m;
+}
+
+void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
+  s.packed.current = false;  // positions wrap and the particles are re-sorted
+  ParticleArrays& p = s.particles;
+  const std::size_t n = p.size();
+
+  // 1. History, before indices change: the old list itself where the
+  //    particles are those of the last rebuild, else keyed by stable ids.
+  PairContacts& pc = s.pairs;
+  const bool same_particles = pc.ids_at_build.size() == n && pc.owner_offsets.size() == n + 1 &&
+                              std::equal(pc.ids_at_build.begin(), pc.ids_at_build.end(), p.id.begin());
+  const std::vector<SavedHistory> saved_pairs = same_particles ? std::vector<SavedHistory>() : save_pair_history(s);
+  const std::vector<SavedHistory> saved_walls = save_wall_history(s);
+
+  // 2. Wrap into the periodic cell; refuse spheres outside a non-periodic box.
+  wrap_into_cell(s);
+
+  // 3. Levels of radius within a factor of two, each with its own grid.
+  LevelGrids levels = make_level_grids(p, s.domain, model.skin_m, model.capillary_margin_m);
+
+  // The old list moves aside past the checks that can throw, so a failed
+  // rebuild leaves it whole. (Its memory is freed with it: glibc hands the
+  // same pages to the new columns, fewer page faults than keeping two lists.)
+  const OldPairs old_pairs(pc);
+
+  // 4. Counting sort by (level, bin): spatial locality and cell ranges at once.
+  const BinnedParticles binned = sort_into_bins(p, s.domain, levels);
+
+  // 5. Candidate pairs, per particle in ascending order, threads over
+  //    contiguous particle ranges so concatenation keeps the serial order.
+  find_candidate_pairs(pc, p, s.domain, levels, binned, model.skin_m, model.capillary_margin_m);
+
+  // 6. Carry history over, build the gather index.
+  carry_pair_history(pc, old_pairs, same_particles, saved_pairs, binned.order, p, model.features);
+  index_pairs(pc, n);
+
+  // 7. Wall candidates, ordered by (wall, particle).
+  find_wall_candidates(model, s, saved_walls);
 
   pc.ids_at_build = p.id;
 
   // 8. Reference for the staleness test.
   s.reference.x = p.x, s.reference.y = p.y, s.reference.z = p.z;
-  s.reference.cell_m = h;
-  s.reference.largest_cutoff_m = largest_cutoff;
+  s.reference.cell_m = s.domain.cell_m;
+  s.reference.largest_cutoff_m = levels.largest_cutoff_m;
   for (WallState& w : s.walls) w.moved_since_build_m = 0;
   ++s.rebuilds;
 }
