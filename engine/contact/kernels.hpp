@@ -1,6 +1,10 @@
-// Stateless arithmetic of the contact law (docs/physics.md §2). Each function takes
+// The contact law for one contact at a time (docs/physics.md §2): the
+// sub-models of contact/law.inc instantiated for one double, and the
+// capillary bridge (evaluated by the scalar kernel only). Each function takes
 // values and returns values: no globals, no scratchpad. The force loop, the
-// unit tests and the analytic helpers all call these same expressions.
+// wall kernel, the unit tests and the analytic helpers all call these same
+// expressions, and the batched kernel (forces/pair_batch_simd.hpp) the same
+// source at four or eight lanes.
 //
 // Conventions: n is the unit normal from sphere i to sphere j; "relative" means
 // j relative to i; a force returned is the force on j (the force on i is its
@@ -9,107 +13,51 @@
 
 #include <cmath>
 
+#include "core/types.hpp"
+
 namespace soilunit::contact {
 
-/// Linear normal stiffness of Eqn 2.4.1.1 from the per-particle factors
-/// K_i R_i and K_j R_j [N/m]: NormK * KR_i KR_j / (KR_i + KR_j), or |NormK|.
-inline double linear_normal_stiffness(double norm_k_factor, double absolute_kn_N_m, double bulk_radius_i,
-                                      double bulk_radius_j) {
-  if (norm_k_factor > 0) return norm_k_factor * bulk_radius_i * bulk_radius_j / (bulk_radius_i + bulk_radius_j);
-  return absolute_kn_N_m;
-}
+namespace one_lane {
 
-/// Damping coefficient c = 2 DAMP sqrt(m_eff k) (Eqn 2.4.1.14); two_damp = 2 DAMP.
-inline double dashpot(double two_damp, double effective_mass_kg, double stiffness_N_m) {
-  return two_damp * std::sqrt(effective_mass_kg * stiffness_N_m);
-}
+using V = double;
+using M = bool;
 
-/// Spring–dashpot normal force magnitude (positive = repulsive) for overlap
-/// delta [m] and overlap rate delta_dot [m/s]; clamped so it never attracts.
-inline double normal_force(double k_N, double c_N, double delta, double delta_dot, bool clamp) {
-  const double f = k_N * delta + c_N * delta_dot;
-  return (clamp && f < 0.0) ? 0.0 : f;
-}
+#define SOILUNIT_LANES_INLINE inline
 
-/// Hertz contact: a = sqrt(R* delta); F = 4/3 E* a delta; tangent stiffness
-/// dF/ddelta = 2 E* a; Mindlin no-slip tangential stiffness 8 G* a.
-struct HertzStiffness {
-  double force_N;
-  double normal_tangent_N_m;
-  double tangential_N_m;
-};
-inline HertzStiffness hertz_mindlin(double e_star_Pa, double g_star_Pa, double r_star_m, double delta) {
-  const double a = std::sqrt(r_star_m * delta);
-  return {4.0 / 3.0 * e_star_Pa * a * delta, 2.0 * e_star_Pa * a, 8.0 * g_star_Pa * a};
-}
+inline V splat(double a) { return a; }
+inline V vsqrt(V a) { return std::sqrt(a); }
+inline V vabs(V a) { return std::abs(a); }
+inline V select(M mask, V a, V b) { return mask ? a : b; }
+inline M both(M a, M b) { return a && b; }
+inline M greater(V a, V b) { return a > b; }
+inline M less(V a, V b) { return a < b; }
+inline M equal(V a, V b) { return a == b; }
+inline M not_equal(V a, V b) { return a != b; }
+inline bool none(M m) { return !m; }
+inline bool skip_if_none(M m) { return !m; }
 
-/// Rotates a history vector h into the tangent plane of the current normal n
-/// while keeping its length (the contact frame turns with the pair). In place.
-inline void rotate_into_plane(double& hx, double& hy, double& hz, double nx, double ny, double nz) {
-  const double before2 = hx * hx + hy * hy + hz * hz;
-  if (before2 == 0.0) return;
-  const double dot = hx * nx + hy * ny + hz * nz;
-  hx -= dot * nx;
-  hy -= dot * ny;
-  hz -= dot * nz;
-  const double after2 = hx * hx + hy * hy + hz * hz;
-  if (after2 == 0.0) return;
-  const double scale = std::sqrt(before2 / after2);
-  hx *= scale;
-  hy *= scale;
-  hz *= scale;
-}
+#include "contact/law.inc"
 
-/// Incremental tangential spring with dashpot and Coulomb truncation
-/// (Eqns 2.3.3.6–2.3.3.7, Cundall & Strack). limit_N >= 0 is mu |F_N|: with
-/// the clamp off, the dashpot can make F_N attractive, and the limit then
-/// follows its magnitude (as LAMMPS does). The spring displacement s has
-/// already been rotated and incremented by v_t dt. Returns the tangential
-/// force on j in (fx, fy, fz); when sliding, s is reset so that the spring
-/// alone would give the truncated force minus the dashpot part.
-inline void tangential_force(double k_T, double c_T, double limit_N, double& sx, double& sy, double& sz,
-                             double vtx, double vty, double vtz, double& fx, double& fy, double& fz) {
-  fx = -k_T * sx - c_T * vtx;
-  fy = -k_T * sy - c_T * vty;
-  fz = -k_T * sz - c_T * vtz;
-  const double f2 = fx * fx + fy * fy + fz * fz;
-  if (f2 > limit_N * limit_N) {
-    const double scale = f2 > 0 ? limit_N / std::sqrt(f2) : 0.0;
-    fx *= scale;
-    fy *= scale;
-    fz *= scale;
-    if (k_T > 0) {
-      sx = -(fx + c_T * vtx) / k_T;
-      sy = -(fy + c_T * vty) / k_T;
-      sz = -(fz + c_T * vtz) / k_T;
-    }
-  }
-}
+#undef SOILUNIT_LANES_INLINE
 
-/// Elastic–plastic rolling resistance (Eqns 2.1.7.3–2.1.7.5): the rolling
-/// angle theta (rad, tangent plane) has been rotated and incremented by the
-/// rolling part of (w_i - w_j) dt. Torque on i is -k_T R_eff^2 theta, capped
-/// at mu_r F_N R_eff, i.e. the rolling displacement R_eff |theta| is elastic up
-/// to mu_r F_N / k_T. Returns the torque on i; theta is truncated when slipping.
-inline void rolling_torque(double k_T, double r_eff_m, double limit_Nm, double& ax, double& ay, double& az,
-                           double& mx, double& my, double& mz) {
-  const double k_roll = k_T * r_eff_m * r_eff_m;  // [N m / rad]
-  mx = -k_roll * ax;
-  my = -k_roll * ay;
-  mz = -k_roll * az;
-  const double m2 = mx * mx + my * my + mz * mz;
-  if (m2 > limit_Nm * limit_Nm) {
-    const double scale = m2 > 0 ? limit_Nm / std::sqrt(m2) : 0.0;
-    mx *= scale;
-    my *= scale;
-    mz *= scale;
-    if (k_roll > 0) {
-      ax = -mx / k_roll;
-      ay = -my / k_roll;
-      az = -mz / k_roll;
-    }
-  }
-}
+}  // namespace one_lane
+
+using one_lane::dashpot;
+using one_lane::hertz_mindlin;
+using one_lane::hertz_normal;
+using one_lane::HertzStiffness;
+using one_lane::linear_normal;
+using one_lane::linear_normal_stiffness;
+using one_lane::normal_force;
+using one_lane::NormalResult;
+using one_lane::pair_kinematics;
+using one_lane::pair_rolling_velocity;
+using one_lane::PairKinematics;
+using one_lane::rolling_step;
+using one_lane::rolling_torque;
+using one_lane::rotate_into_plane;
+using one_lane::tangential_force;
+using one_lane::tangential_step;
 
 /// Capillary bridge (report Sec. 2.4.7, the LS-DYNA form of Rabinovich 2005).
 /// volume_m3 = 4/3 pi (r_i^3 + r_j^3) VOL/10, r_harm = 2 r_i r_j / (r_i + r_j),

@@ -263,38 +263,29 @@ bool wall_kernel(const CompiledModel& model, SimState& s, std::size_t k, double 
   const double vn = v_rel.dot(n);
   const Vec3 vt = v_c - vn * n;
 
-  double f_n, k_t;
-  if (model.features.hertz) {
-    const contact::HertzStiffness hm = contact::hertz_mindlin(c.hertz_E_star_Pa, c.hertz_G_star_Pa, radius, delta);
-    f_n = hm.force_N - contact::dashpot(c.two_ndamp, m_eff, hm.normal_tangent_N_m) * vn;
-    if (model.spec.law.clamp_normal_force && f_n < 0.0) f_n = 0.0;
-    k_t = hm.tangential_N_m;
-  } else {
-    const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m, wall_bulk_radius,
-                                                        p.bulk_radius_N_m[q]);
-    f_n = contact::normal_force(k_n, contact::dashpot(c.two_ndamp, m_eff, k_n), delta, -vn,
-                                model.spec.law.clamp_normal_force);
-    k_t = c.shear_k * k_n;
-  }
-  const double c_t = c.two_tdamp > 0.0 ? contact::dashpot(c.two_tdamp, m_eff, k_t) : 0.0;
+  const bool clamp = model.spec.law.clamp_normal_force;
+  const contact::NormalResult normal =
+      model.features.hertz
+          ? contact::hertz_normal(c.hertz_E_star_Pa, c.hertz_G_star_Pa, c.two_ndamp, c.two_tdamp, radius, m_eff,
+                                  delta, vn, clamp)
+          : contact::linear_normal(c.norm_k_factor, c.absolute_kn_N_m, c.shear_k, c.two_ndamp, c.two_tdamp,
+                                   wall_bulk_radius, p.bulk_radius_N_m[q], m_eff, delta, vn, clamp);
   double shx = wc.shear_x[k], shy = wc.shear_y[k], shz = wc.shear_z[k];
-  contact::rotate_into_plane(shx, shy, shz, n.x(), n.y(), n.z());
-  shx += vt.x() * dt, shy += vt.y() * dt, shz += vt.z() * dt;
   Vec3 ft;
-  contact::tangential_force(k_t, c_t, c.mu * std::abs(f_n), shx, shy, shz, vt.x(), vt.y(), vt.z(), ft.x(), ft.y(), ft.z());
+  contact::tangential_step(normal, c.mu, shx, shy, shz, n.x(), n.y(), n.z(), vt.x(), vt.y(), vt.z(), dt, ft.x(),
+                           ft.y(), ft.z());
   wc.shear_x[k] = shx, wc.shear_y[k] = shy, wc.shear_z[k] = shz;
 
-  const Vec3 force = f_n * n + ft;
+  const Vec3 force = normal.f_n * n + ft;
   Vec3 torque = -arm * n.cross(ft);
   if (model.features.rolling && c.mu_rolling > 0.0) {
     Vec3 w_roll = -w;  // wall (i) minus particle (j); the wall does not spin
     w_roll -= w_roll.dot(n) * n;
     double ax = wc.roll_x[k], ay = wc.roll_y[k], az = wc.roll_z[k];
-    contact::rotate_into_plane(ax, ay, az, n.x(), n.y(), n.z());
-    ax += w_roll.x() * dt, ay += w_roll.y() * dt, az += w_roll.z() * dt;
     const double r_eff = radius;  // R R_wall / (R + R_wall) as R_wall -> infinity
     double mx, my, mz;
-    contact::rolling_torque(k_t, r_eff, c.mu_rolling * std::abs(f_n) * r_eff, ax, ay, az, mx, my, mz);
+    contact::rolling_step(normal, c.mu_rolling, r_eff, ax, ay, az, n.x(), n.y(), n.z(), w_roll.x(), w_roll.y(),
+                          w_roll.z(), dt, mx, my, mz);
     wc.roll_x[k] = ax, wc.roll_y[k] = ay, wc.roll_z[k] = az;
     torque -= Vec3(mx, my, mz);  // torque on j is minus the torque on i
   }

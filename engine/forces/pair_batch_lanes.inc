@@ -5,68 +5,10 @@
 // naming that instruction set). No include guard: that is the point.
 //
 // What each namespace provides: Batch (BatchOf<kLanes>), split_block (step 1
-// of a block: apart or touching), and the primitives splat, vsqrt, vabs, select(M, a, b),
-// both(M, M), greater, less, equal (ordered: false for NaN), not_equal
-// (unordered: true for NaN), as the scalar operators are; lane_bits(M) (bit l
-// set for lane l), load, store, lanes_of(column, index),
-// strided_lanes(base, stride, offset, index), field_lanes(constants, field)
-// and velocity_lanes(vel, index).
-
-/// contact::rotate_into_plane, kLanes lanes.
-SOILUNIT_LANES_INLINE void rotate_into_plane(V& hx, V& hy, V& hz, V nx, V ny, V nz) {
-  const V zero = splat(0.0);
-  const V before2 = hx * hx + hy * hy + hz * hz;
-  const V dot = hx * nx + hy * ny + hz * nz;
-  const V px = hx - dot * nx, py = hy - dot * ny, pz = hz - dot * nz;
-  const V after2 = px * px + py * py + pz * pz;
-  const V scale = vsqrt(before2 / after2);
-  const M unchanged = equal(before2, zero), unscaled = equal(after2, zero);
-  hx = select(unchanged, hx, select(unscaled, px, px * scale));
-  hy = select(unchanged, hy, select(unscaled, py, py * scale));
-  hz = select(unchanged, hz, select(unscaled, pz, pz * scale));
-}
-
-/// Scales (x, y, z) down to length `limit` where it is longer (the Coulomb
-/// cap of contact::tangential_force and contact::rolling_torque, same
-/// operations); returns the lanes that were capped.
-SOILUNIT_LANES_INLINE M cap_length(V limit, V& x, V& y, V& z) {
-  const V zero = splat(0.0);
-  const V length2 = x * x + y * y + z * z;
-  const M capped = greater(length2, limit * limit);
-  const V scale = select(greater(length2, zero), limit / vsqrt(length2), zero);
-  x = select(capped, x * scale, x);
-  y = select(capped, y * scale, y);
-  z = select(capped, z * scale, z);
-  return capped;
-}
-
-/// contact::tangential_force, kLanes lanes.
-SOILUNIT_LANES_INLINE void tangential_force(V k_T, V c_T, V limit_N, V& sx, V& sy, V& sz, V vtx, V vty, V vtz, V& fx,
-                                            V& fy, V& fz) {
-  const V zero = splat(0.0);
-  fx = -k_T * sx - c_T * vtx;
-  fy = -k_T * sy - c_T * vty;
-  fz = -k_T * sz - c_T * vtz;
-  const M sliding = cap_length(limit_N, fx, fy, fz);
-  const M reset = both(sliding, greater(k_T, zero));
-  sx = select(reset, -(fx + c_T * vtx) / k_T, sx);
-  sy = select(reset, -(fy + c_T * vty) / k_T, sy);
-  sz = select(reset, -(fz + c_T * vtz) / k_T, sz);
-}
-
-/// contact::rolling_torque, kLanes lanes.
-SOILUNIT_LANES_INLINE void rolling_torque(V k_T, V r_eff_m, V limit_Nm, V& ax, V& ay, V& az, V& mx, V& my, V& mz) {
-  const V zero = splat(0.0);
-  const V k_roll = k_T * r_eff_m * r_eff_m;
-  mx = -k_roll * ax;
-  my = -k_roll * ay;
-  mz = -k_roll * az;
-  const M slipping = cap_length(limit_Nm, mx, my, mz);
-  const M reset = both(slipping, greater(k_roll, zero));
-  ax = select(reset, -mx / k_roll, ax);
-  ay = select(reset, -my / k_roll, ay);
-  az = select(reset, -mz / k_roll, az);
-}
+// of a block: apart or touching), the contact law (contact/law.inc, included
+// just before this file) with its primitives, and lane_bits(M) (bit l set for
+// lane l), load, store, lanes_of(column, index), strided_lanes(base, stride,
+// offset, index), field_lanes(constants, field) and velocity_lanes(vel, index).
 
 /// Pair constants of kLanes lanes from the species table. One species: the
 /// same entry for every pair, without loading the partners' species (one
@@ -88,14 +30,6 @@ SOILUNIT_LANES_INLINE ConstantLanes constant_lanes(const PairView& v, const Inde
           field_lanes(c, &PairConstants::mu_rolling)};
 }
 
-/// contact::dashpot, kLanes lanes: two_damp sqrt(m_eff k). Lanes without
-/// damping skip nothing, but a vector whose lanes all have none skips the
-/// square root (0 times a finite root is the same +0).
-SOILUNIT_LANES_INLINE V dashpot(V two_damp, V m_eff, V stiffness) {
-  if (lane_bits(not_equal(two_damp, splat(0.0))) == 0) return splat(0.0);
-  return two_damp * vsqrt(m_eff * stiffness);
-}
-
 /// Evaluates the touching candidates b[t .. t+kLanes) (the scalar
 /// pair_kernel's touching branch, Capillary = Hertz = false), stores their
 /// history and contact state, and leaves their results in b.
@@ -114,68 +48,36 @@ SOILUNIT_LANES_INLINE void touching_lanes(const PairView& v, const PairColumns& 
   const V inv_mass_sum = a.inv_mass + c.inv_mass;
   const ConstantLanes pair = constant_lanes(v, i, j);
 
-  const V r = vsqrt(r2);
-  const V inv_r = splat(1.0) / r;
-  const V nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-  const V delta = sum - r;
-  const V arm_i = ri - splat(0.5) * delta, arm_j = rj - splat(0.5) * delta;
+  const PairKinematics kin = pair_kinematics<Affine>(dx, dy, dz, r2, ri, rj, a.vx, a.vy, a.vz, a.wx, a.wy, a.wz, c.vx,
+                                                     c.vy, c.vz, c.wx, c.wy, c.wz, v.velocity_gradient);
+  const V nx = kin.nx, ny = kin.ny, nz = kin.nz;
 
-  V vrx = c.vx - a.vx, vry = c.vy - a.vy, vrz = c.vz - a.vz;
-  if constexpr (Affine) {
-    // Eigen's 3x3 product, row by row in the same order: (g0 dx + g1 dy) + g2 dz.
-    const Mat3& g = v.velocity_gradient;
-    vrx += splat(g(0, 0)) * dx + splat(g(0, 1)) * dy + splat(g(0, 2)) * dz;
-    vry += splat(g(1, 0)) * dx + splat(g(1, 1)) * dy + splat(g(1, 2)) * dz;
-    vrz += splat(g(2, 0)) * dx + splat(g(2, 1)) * dy + splat(g(2, 2)) * dz;
-  }
-  const V sx = arm_i * a.wx + arm_j * c.wx;
-  const V sy = arm_i * a.wy + arm_j * c.wy;
-  const V sz = arm_i * a.wz + arm_j * c.wz;
-  const V vcx = vrx - (sy * nz - sz * ny);
-  const V vcy = vry - (sz * nx - sx * nz);
-  const V vcz = vrz - (sx * ny - sy * nx);
-  const V vn = vrx * nx + vry * ny + vrz * nz;
-  const V vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
-
-  // The linear law's constants (the scalar kernel's, same operations): k_N
-  // from the bulk radii K R, m_eff where a particle moves (dead lanes are
-  // computed and discarded).
-  const V k_n = select(greater(pair.norm_k_factor, zero),
-                       pair.norm_k_factor * a.bulk_radius * c.bulk_radius / (a.bulk_radius + c.bulk_radius),
-                       pair.absolute_kn);
+  // m_eff where a particle moves (dead lanes are computed and discarded).
   const V m_eff = select(greater(inv_mass_sum, zero), splat(1.0) / inv_mass_sum, zero);
-  const V c_n = dashpot(pair.two_ndamp, m_eff, k_n);
-  V f_n = k_n * delta + c_n * -vn;
-  if (v.clamp) f_n = select(less(f_n, zero), zero, f_n);
-  const V k_t = pair.shear_k * k_n;
-  const V c_t = dashpot(pair.two_tdamp, m_eff, k_t);
+  const NormalResult normal = linear_normal(pair.norm_k_factor, pair.absolute_kn, pair.shear_k, pair.two_ndamp,
+                                            pair.two_tdamp, a.bulk_radius, c.bulk_radius, m_eff, kin.delta, kin.vn,
+                                            v.clamp);
 
   V shx = lanes_of(pc.shear_x, k), shy = lanes_of(pc.shear_y, k), shz = lanes_of(pc.shear_z, k);
-  rotate_into_plane(shx, shy, shz, nx, ny, nz);
   const V dt = splat(v.dt);
-  shx += vtx * dt, shy += vty * dt, shz += vtz * dt;
   V ftx, fty, ftz;
-  tangential_force(k_t, c_t, pair.mu * vabs(f_n), shx, shy, shz, vtx, vty, vtz, ftx, fty, ftz);
+  tangential_step(normal, pair.mu, shx, shy, shz, nx, ny, nz, kin.vtx, kin.vty, kin.vtz, dt, ftx, fty, ftz);
 
-  const V fx = f_n * nx + ftx, fy = f_n * ny + fty, fz = f_n * nz + ftz;
+  const V fx = normal.f_n * nx + ftx, fy = normal.f_n * ny + fty, fz = normal.f_n * nz + ftz;
   const V cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-  V tix = -arm_i * cx, tiy = -arm_i * cy, tiz = -arm_i * cz;
-  V tjx = -arm_j * cx, tjy = -arm_j * cy, tjz = -arm_j * cz;
+  V tix = -kin.arm_i * cx, tiy = -kin.arm_i * cy, tiz = -kin.arm_i * cz;
+  V tjx = -kin.arm_j * cx, tjy = -kin.arm_j * cy, tjz = -kin.arm_j * cz;
 
   V ax = zero, ay = zero, az = zero;
   int rolling_lanes = 0;
   if constexpr (Rolling) {
     const M rolls = greater(pair.mu_rolling, zero);
     rolling_lanes = lane_bits(rolls);
-    V wrx = a.wx - c.wx, wry = a.wy - c.wy, wrz = a.wz - c.wz;
-    const V wn = wrx * nx + wry * ny + wrz * nz;
-    wrx -= wn * nx, wry -= wn * ny, wrz -= wn * nz;
+    V wx, wy, wz;
+    pair_rolling_velocity(a.wx, a.wy, a.wz, c.wx, c.wy, c.wz, nx, ny, nz, wx, wy, wz);
     ax = lanes_of(pc.roll_x, k), ay = lanes_of(pc.roll_y, k), az = lanes_of(pc.roll_z, k);
-    rotate_into_plane(ax, ay, az, nx, ny, nz);
-    ax += wrx * dt, ay += wry * dt, az += wrz * dt;
-    const V r_eff = ri * rj / sum;
     V mx, my, mz;
-    rolling_torque(k_t, r_eff, pair.mu_rolling * vabs(f_n) * r_eff, ax, ay, az, mx, my, mz);
+    rolling_step(normal, pair.mu_rolling, ri * rj / sum, ax, ay, az, nx, ny, nz, wx, wy, wz, dt, mx, my, mz);
     tix = select(rolls, tix + mx, tix), tiy = select(rolls, tiy + my, tiy), tiz = select(rolls, tiz + mz, tiz);
     tjx = select(rolls, tjx - mx, tjx), tjy = select(rolls, tjy - my, tjy), tjz = select(rolls, tjz - mz, tjz);
   }
@@ -183,7 +85,7 @@ SOILUNIT_LANES_INLINE void touching_lanes(const PairView& v, const PairColumns& 
   store(b.fx + t, fx), store(b.fy + t, fy), store(b.fz + t, fz);
   store(b.tix + t, tix), store(b.tiy + t, tiy), store(b.tiz + t, tiz);
   store(b.tjx + t, tjx), store(b.tjy + t, tjy), store(b.tjz + t, tjz);
-  store(b.k_n + t, k_n), store(b.c_n + t, c_n);
+  store(b.k_n + t, normal.k_n), store(b.c_n + t, normal.c_n);
 
   // History and state, lane by lane; a pair of two fixed particles is apart
   // (the scalar kernel's apart_kernel: history cleared if it touched).

@@ -21,10 +21,11 @@
 // pair order. A unit test compares each path bit for bit
 // (Determinism.*SimdKernel*).
 //
-// The kernel is written once (pair_batch_lanes.inc) and included here once
-// per instruction set, each copy in its own namespace with its own vector
-// type and target attribute, so the rest of the engine stays baseline x86-64
-// and the caller picks a copy after checking the processor at run time
+// The kernel is written once (the law in contact/law.inc, the same source
+// the scalar kernels use; the batching in pair_batch_lanes.inc) and included
+// here once per instruction set, each copy in its own namespace with its own
+// vector type and target attribute, so the rest of the engine stays baseline
+// x86-64 and the caller picks a copy after checking the processor at run time
 // (forces.cpp).
 #pragma once
 
@@ -132,6 +133,8 @@ SOILUNIT_LANES_INLINE M less(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ);
 SOILUNIT_LANES_INLINE M equal(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_EQ_OQ); }
 SOILUNIT_LANES_INLINE M not_equal(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_NEQ_UQ); }
 SOILUNIT_LANES_INLINE int lane_bits(M m) { return _mm256_movemask_pd(m); }
+SOILUNIT_LANES_INLINE bool none(M m) { return lane_bits(m) == 0; }
+SOILUNIT_LANES_INLINE bool skip_if_none(M) { return false; }  // selects beat a mispredicted branch
 SOILUNIT_LANES_INLINE V lanes_of(const double* column, const std::uint32_t* index) {
   return V{column[index[0]], column[index[1]], column[index[2]], column[index[3]]};
 }
@@ -159,6 +162,7 @@ SOILUNIT_LANES_INLINE std::uint32_t split_block(const PairView& v, const PairCol
   return split_one_by_one<Rolling>(v, pc, out, b, k_begin, k_end, 0);
 }
 
+#include "contact/law.inc"
 #include "forces/pair_batch_lanes.inc"
 
 #undef SOILUNIT_LANES_INLINE
@@ -187,6 +191,8 @@ SOILUNIT_LANES_INLINE M less(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT
 SOILUNIT_LANES_INLINE M equal(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_EQ_OQ); }
 SOILUNIT_LANES_INLINE M not_equal(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
 SOILUNIT_LANES_INLINE int lane_bits(M m) { return int(m); }
+SOILUNIT_LANES_INLINE bool none(M m) { return m == 0; }
+SOILUNIT_LANES_INLINE bool skip_if_none(M) { return false; }  // selects beat a mispredicted branch
 /// base[index[l]] for eight 32-bit indices.
 SOILUNIT_LANES_INLINE V gather(const double* base, __m256i index) {
   return _mm512_i32gather_pd(index, base, 8);
@@ -293,6 +299,7 @@ SOILUNIT_LANES_INLINE std::uint32_t split_block(const PairView& v, const PairCol
   return split_one_by_one<Rolling>(v, pc, out, b, k, k_end, count);
 }
 
+#include "contact/law.inc"
 #include "forces/pair_batch_lanes.inc"
 
 #undef SOILUNIT_LANES_INLINE

@@ -1,8 +1,8 @@
 // The scalar pair kernel: one candidate pair per call, every contact law the
 // engine has, specialised at compile time for the features a scene uses.
-// Internal to forces.cpp (and the batched kernel, pair_batch_simd.hpp, which
-// repeats this arithmetic four or eight pairs at a time and must stay
-// bit-identical to it).
+// The law's arithmetic is contact/law.inc, the same source the batched
+// kernel (pair_batch_simd.hpp) runs four or eight pairs at a time. Internal
+// to forces.cpp.
 #pragma once
 
 #include <array>
@@ -121,59 +121,28 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
   const double inv_mass_sum = v.vel[kVelStride * i + 6] + v.vel[kVelStride * j + 6];
   if (inv_mass_sum == 0.0) return apart_kernel<Rolling, Capillary>(v, pc, k, i, j, dx, dy, dz, r2, out);
   const PairConstants& c = v.table[v.species[i] * v.species_count + v.species[j]];
+  const double* vi = v.vel + kVelStride * i;
+  const double* vj = v.vel + kVelStride * j;
+  const contact::PairKinematics kin = contact::pair_kinematics<Affine>(
+      dx, dy, dz, r2, ri, rj, vi[0], vi[1], vi[2], vi[3], vi[4], vi[5], vj[0], vj[1], vj[2], vj[3], vj[4], vj[5],
+      v.velocity_gradient);
+  const double nx = kin.nx, ny = kin.ny, nz = kin.nz;
 
-  const double r = std::sqrt(r2);
-  const double inv_r = 1.0 / r;
-  const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-  const double delta = sum - r;
-  const double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
-
-  double vrx = v.vel[kVelStride * j + 0] - v.vel[kVelStride * i + 0], vry = v.vel[kVelStride * j + 1] - v.vel[kVelStride * i + 1], vrz = v.vel[kVelStride * j + 2] - v.vel[kVelStride * i + 2];
-  if constexpr (Affine) {
-    const Vec3 affine = v.velocity_gradient * Vec3(dx, dy, dz);
-    vrx += affine.x(), vry += affine.y(), vrz += affine.z();
-  }
-  // Contact-point velocity of j relative to i: v_rel - (a_i w_i + a_j w_j) x n.
-  const double sx = arm_i * v.vel[kVelStride * i + 3] + arm_j * v.vel[kVelStride * j + 3];
-  const double sy = arm_i * v.vel[kVelStride * i + 4] + arm_j * v.vel[kVelStride * j + 4];
-  const double sz = arm_i * v.vel[kVelStride * i + 5] + arm_j * v.vel[kVelStride * j + 5];
-  const double vcx = vrx - (sy * nz - sz * ny);
-  const double vcy = vry - (sz * nx - sx * nz);
-  const double vcz = vrz - (sx * ny - sy * nx);
-  const double vn = vrx * nx + vry * ny + vrz * nz;  // > 0: separating
-  const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
-
-  double f_n, k_t, c_t, k_n_out = 0.0, c_n_out = 0.0;
-  if constexpr (Hertz) {
-    const double m_eff = 1.0 / inv_mass_sum;
-    const double r_star = ri * rj / sum;
-    const contact::HertzStiffness hm = contact::hertz_mindlin(c.hertz_E_star_Pa, c.hertz_G_star_Pa, r_star, delta);
-    const double c_n = contact::dashpot(c.two_ndamp, m_eff, hm.normal_tangent_N_m);
-    f_n = hm.force_N - c_n * vn;
-    if (v.clamp && f_n < 0.0) f_n = 0.0;
-    k_t = hm.tangential_N_m;
-    c_t = c.two_tdamp > 0.0 ? contact::dashpot(c.two_tdamp, m_eff, k_t) : 0.0;
-  } else {
-    // Eqns 2.4.1.1, 2.4.1.2, 2.4.1.14, from the bulk radii K R of the
-    // velocity records (inv_mass_sum > 0 here).
-    const double m_eff = 1.0 / inv_mass_sum;
-    const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m, v.vel[kVelStride * i + 7],
-                                                        v.vel[kVelStride * j + 7]);
-    const double c_n = contact::dashpot(c.two_ndamp, m_eff, k_n);
-    f_n = contact::normal_force(k_n, c_n, delta, -vn, v.clamp);
-    k_t = c.shear_k * k_n;
-    c_t = contact::dashpot(c.two_tdamp, m_eff, k_t);
-    k_n_out = k_n, c_n_out = c_n;
-  }
+  // inv_mass_sum > 0 here; the linear law's k_N from the bulk radii K R of
+  // the velocity records.
+  const double m_eff = 1.0 / inv_mass_sum;
+  const contact::NormalResult normal =
+      Hertz ? contact::hertz_normal(c.hertz_E_star_Pa, c.hertz_G_star_Pa, c.two_ndamp, c.two_tdamp, ri * rj / sum,
+                                    m_eff, kin.delta, kin.vn, v.clamp)
+            : contact::linear_normal(c.norm_k_factor, c.absolute_kn_N_m, c.shear_k, c.two_ndamp, c.two_tdamp, vi[7],
+                                     vj[7], m_eff, kin.delta, kin.vn, v.clamp);
 
   double shx = pc.shear_x[k], shy = pc.shear_y[k], shz = pc.shear_z[k];
-  contact::rotate_into_plane(shx, shy, shz, nx, ny, nz);
-  shx += vtx * v.dt, shy += vty * v.dt, shz += vtz * v.dt;
   double ftx, fty, ftz;
-  contact::tangential_force(k_t, c_t, c.mu * std::abs(f_n), shx, shy, shz, vtx, vty, vtz, ftx, fty, ftz);
+  contact::tangential_step(normal, c.mu, shx, shy, shz, nx, ny, nz, kin.vtx, kin.vty, kin.vtz, v.dt, ftx, fty, ftz);
   pc.shear_x[k] = shx, pc.shear_y[k] = shy, pc.shear_z[k] = shz;
 
-  double f_total_n = f_n;
+  double f_total_n = normal.f_n;
   if constexpr (Capillary) {
     if (c.capillary_volume_factor > 0.0) {
       pc.bridge[k] = 1;
@@ -185,21 +154,17 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
   out.fz = f_total_n * nz + ftz;
   // n x f_t; torque on i is -a_i (n x f_t), on j -a_j (n x f_t).
   const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-  out.tix = -arm_i * cx, out.tiy = -arm_i * cy, out.tiz = -arm_i * cz;
-  out.tjx = -arm_j * cx, out.tjy = -arm_j * cy, out.tjz = -arm_j * cz;
-  out.k_n = k_n_out, out.c_n = c_n_out;
+  out.tix = -kin.arm_i * cx, out.tiy = -kin.arm_i * cy, out.tiz = -kin.arm_i * cz;
+  out.tjx = -kin.arm_j * cx, out.tjy = -kin.arm_j * cy, out.tjz = -kin.arm_j * cz;
+  out.k_n = normal.k_n, out.c_n = normal.c_n;
 
   if constexpr (Rolling) {
     if (c.mu_rolling > 0.0) {
-      double wrx = v.vel[kVelStride * i + 3] - v.vel[kVelStride * j + 3], wry = v.vel[kVelStride * i + 4] - v.vel[kVelStride * j + 4], wrz = v.vel[kVelStride * i + 5] - v.vel[kVelStride * j + 5];
-      const double wn = wrx * nx + wry * ny + wrz * nz;
-      wrx -= wn * nx, wry -= wn * ny, wrz -= wn * nz;  // twisting is not resisted
+      double wx, wy, wz;
+      contact::pair_rolling_velocity(vi[3], vi[4], vi[5], vj[3], vj[4], vj[5], nx, ny, nz, wx, wy, wz);
       double ax = pc.roll_x[k], ay = pc.roll_y[k], az = pc.roll_z[k];
-      contact::rotate_into_plane(ax, ay, az, nx, ny, nz);
-      ax += wrx * v.dt, ay += wry * v.dt, az += wrz * v.dt;
-      const double r_eff = ri * rj / sum;
       double mx, my, mz;
-      contact::rolling_torque(k_t, r_eff, c.mu_rolling * std::abs(f_n) * r_eff, ax, ay, az, mx, my, mz);
+      contact::rolling_step(normal, c.mu_rolling, ri * rj / sum, ax, ay, az, nx, ny, nz, wx, wy, wz, v.dt, mx, my, mz);
       pc.roll_x[k] = ax, pc.roll_y[k] = ay, pc.roll_z[k] = az;
       out.tix += mx, out.tiy += my, out.tiz += mz;
       out.tjx -= mx, out.tjy -= my, out.tjz -= mz;
