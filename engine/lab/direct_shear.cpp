@@ -5,10 +5,10 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "measure/measure.hpp"
 #include "core/stopwatch.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit::lab {
 namespace {
@@ -61,46 +61,53 @@ void fit_domain(SimState& s, double reach_m, double top_m, double margin_m) {
 
 double mean_contact_force_N(const SimState& s) { return average_stress(s, 1.0).mean_contact_force_N; }
 
-}  // namespace
+/// The walls of the split box, in the order of the shearing model.
+enum ShearBoxWall { kFloor, kLower, kUpper, kPlate };
 
-DirectShearTest run_direct_shear(const SimModel& base, SimState state, const CylinderContainer& box,
-                                 double gravity_m_s2, const DirectShearSettings& c) {
-  if (state.domain.any_periodic())
-    throw InputError(base.source, "/specimen",
-                     "the direct shear test needs a specimen deposited in a cylinder (packing method "
-                     "\"gravity_cylinder\"), not a periodic one");
-  DirectShearTest t;
-  t.normal_stress_Pa = c.normal_stress_Pa;
-  const double radius = box.radius_m;
-  const double area = kPi * radius * radius;
-  const double r_max = largest_radius_m(state);
-  // The specimen at rest with no contact history, as read from its file
-  // (which keeps positions only), so a test run in the packing's process
-  // starts from the same state as one run from the file...
+/// The specimen at rest with no contact history, as read from its file
+/// (which keeps positions only), so a test run in the packing's process
+/// starts from the same state as one run from the file; and in id order (the
+/// file's): the neighbor sort keeps the order of spheres that share a cell,
+/// so the sums, and the chaotic run, would otherwise depend on the packing's
+/// last permutation.
+void reset_to_file_state(SimState& state) {
   for (std::size_t i = 0; i < state.particles.size(); ++i) {
     state.particles.set_velocity(Index(i), Vec3::Zero());
     state.particles.set_angular_velocity(Index(i), Vec3::Zero());
   }
   state.pairs = PairContacts();
   state.wall_contacts = WallContacts();
-  // ...and in id order (the file's): the neighbor sort keeps the order of
-  // spheres that share a cell, so the sums, and the chaotic run, would
-  // otherwise depend on the packing's last permutation.
   std::vector<Index> by_id(state.particles.size());
   for (std::size_t i = 0; i < by_id.size(); ++i) by_id[i] = Index(i);
   std::sort(by_id.begin(), by_id.end(), [&](Index a, Index b) { return state.particles.id[a] < state.particles.id[b]; });
   state.particles.permute(by_id);
-  t.max_displacement_m = c.max_displacement_m > 0 ? c.max_displacement_m : 0.2 * radius;
-  const double flange = c.flange_width_m > 0 ? c.flange_width_m : t.max_displacement_m + 4 * r_max;
-  const std::uint16_t wall_species = 0;
+}
 
-  // Stage 1: normal loading in the unsplit box.
+/// What both stages know of the box.
+struct BoxGeometry {
+  double radius_m, area_m2;
+  double largest_sphere_m;  ///< the specimen's largest radius
+  double flange_m;          ///< the rings' flange width
+  std::uint16_t wall_species;
+};
+
+struct LoadedSpecimen {
+  SimState state;
+  double plate_speed_m_s;  ///< the loading servo's speed limit, kept by the shearing plate
+};
+
+/// Stage 1: normal loading in the unsplit box, the plate servoed to the
+/// normal stress until it holds and the specimen is at rest.
+LoadedSpecimen load_normally(const SimModel& base, SimState state, const CylinderContainer& box, double gravity_m_s2,
+                             const DirectShearSettings& c, const BoxGeometry& g, DirectShearTest& t) {
+  const double radius = g.radius_m, area = g.area_m2, r_max = g.largest_sphere_m, flange = g.flange_m;
+  const std::uint16_t wall_species = g.wall_species;
   const auto loading_start = clock::now();
   const double height0 = specimen_height_m(state);
   SimModel loading = base;
   loading.gravity_m_s2 = Vec3(0, 0, -gravity_m_s2);
   loading.walls = cylinder_container_walls(box, wall_species);
-  GrainScale scale = grain_scale(loading, state);
+  const GrainScale scale = grain_scale(loading, state);
   const double plate_speed = strain_rate_for_inertial_number(c.loading_inertial_number, scale, c.normal_stress_Pa) * height0;
   // The plate starts on the highest sphere: it loads at once, with no approach.
   loading.walls.push_back(top_plate(height0, area, c.normal_stress_Pa, plate_speed, wall_species));
@@ -125,14 +132,23 @@ DirectShearTest run_direct_shear(const SimModel& base, SimState state, const Cyl
   t.loading_wall_s = seconds_since(loading_start);
   t.specimen_height_m = load.state().walls[plate_index].point_m.z();
   t.split_height_m = 0.5 * t.specimen_height_m;
-  SimState loaded = std::move(load).take_state();
+  return {std::move(load).take_state(), plate_speed};
+}
 
-  // Stage 2: split at mid-height and shear.
+/// Stage 2: the box split at mid-height, the upper ring and the plate slid at
+/// constant speed, the curve recorded. Returns the final state.
+SimState shear_split_box(const SimModel& base, LoadedSpecimen specimen, const CylinderContainer& box,
+                         double gravity_m_s2, const DirectShearSettings& c, const BoxGeometry& g,
+                         DirectShearTest& t) {
+  const double radius = g.radius_m, area = g.area_m2, r_max = g.largest_sphere_m, flange = g.flange_m;
+  const std::uint16_t wall_species = g.wall_species;
+  const double plate_speed = specimen.plate_speed_m_s;
+  SimState& loaded = specimen.state;
   const auto shear_start = clock::now();
   const double top = t.specimen_height_m;
   SimModel shear = base;
   shear.gravity_m_s2 = Vec3(0, 0, -gravity_m_s2);
-  scale = grain_scale(shear, loaded);
+  const GrainScale scale = grain_scale(shear, loaded);
   t.shear_speed_m_s = c.shear_speed_m_s > 0
                           ? c.shear_speed_m_s
                           : 10 * c.inertial_number * std::sqrt(c.normal_stress_Pa / scale.mean_density_kg_m3);
@@ -146,7 +162,6 @@ DirectShearTest run_direct_shear(const SimModel& base, SimState state, const Cyl
   WallSpec plate = top_plate(top, area, c.normal_stress_Pa, plate_speed, wall_species);
   plate.velocity_m_s = v;  // the servo keeps this tangential part
   shear.walls = {floor, lower, upper, plate};
-  enum { kFloor, kLower, kUpper, kPlate };
   fit_domain(loaded, radius + flange, 1.5 * top, 4 * r_max);
   loaded.wall_contacts = WallContacts();
   Simulation sim(std::move(shear), std::move(loaded));
@@ -181,16 +196,26 @@ DirectShearTest run_direct_shear(const SimModel& base, SimState state, const Cyl
   }
   t.shear_steps = total;
   t.shear_wall_s = seconds_since(shear_start);
-  // Integrity: every centre must still lie inside the box: within the
-  // footprint of one of the rings (a sphere in the crescent between them, by
-  // the split, is inside one), above the floor and below the plate.
+  return std::move(sim).take_state();
+}
+
+/// Integrity: the centres no longer inside the box, i.e. within the
+/// footprint of neither ring (a sphere in the crescent between them, by the
+/// split, is inside one), below the floor or above the plate.
+std::size_t escaped_spheres(const SimState& s, double radius) {
+  std::size_t escaped = 0;
   const double travel = s.walls[kUpper].point_m.x();
   for (std::size_t i = 0; i < s.particles.size(); ++i) {
     const double x = s.particles.x[i], y = s.particles.y[i], z = s.particles.z[i];
     const bool in_a_ring = std::hypot(x, y) <= radius || std::hypot(x - travel, y) <= radius;
-    if (!in_a_ring || z < 0 || z > s.walls[kPlate].point_m.z()) ++t.escaped_spheres;
+    if (!in_a_ring || z < 0 || z > s.walls[kPlate].point_m.z()) ++escaped;
   }
+  return escaped;
+}
 
+/// The peak, 95th-percentile and final shear stresses and the mean suction
+/// of the recorded curve (its first point is before shearing).
+void summarise_curve(DirectShearTest& t) {
   std::vector<double> tau;
   for (std::size_t k = 1; k < t.curve.size(); ++k) tau.push_back(t.curve[k].shear_stress_Pa);
   for (std::size_t k = 1; k < t.curve.size(); ++k) t.capillary_suction_Pa += t.curve[k].capillary_suction_Pa;
@@ -207,8 +232,34 @@ DirectShearTest run_direct_shear(const SimModel& base, SimState state, const Cyl
     for (std::size_t k = tau.size() - tail; k < tau.size(); ++k) sum += tau[k];
     t.tau_final_Pa = sum / double(tail);
   }
+}
+
+}  // namespace
+
+DirectShearTest run_direct_shear(const SimModel& base, SimState state, const CylinderContainer& box,
+                                 double gravity_m_s2, const DirectShearSettings& c) {
+  if (state.domain.any_periodic())
+    throw InputError(base.source, "/specimen",
+                     "the direct shear test needs a specimen deposited in a cylinder (packing method "
+                     "\"gravity_cylinder\"), not a periodic one");
+  DirectShearTest t;
+  t.normal_stress_Pa = c.normal_stress_Pa;
+  BoxGeometry g;
+  g.radius_m = box.radius_m;
+  g.area_m2 = kPi * g.radius_m * g.radius_m;
+  g.largest_sphere_m = largest_radius_m(state);
+  reset_to_file_state(state);
+  t.max_displacement_m = c.max_displacement_m > 0 ? c.max_displacement_m : 0.2 * g.radius_m;
+  g.flange_m = c.flange_width_m > 0 ? c.flange_width_m : t.max_displacement_m + 4 * g.largest_sphere_m;
+  g.wall_species = 0;
+
+  LoadedSpecimen loaded = load_normally(base, std::move(state), box, gravity_m_s2, c, g, t);
+  const SimState sheared = shear_split_box(base, std::move(loaded), box, gravity_m_s2, c, g, t);
+  t.escaped_spheres = escaped_spheres(sheared, g.radius_m);
+  summarise_curve(t);
   return t;
 }
+
 
 MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma, const std::vector<double>& tau) {
   MohrCoulombFit f;

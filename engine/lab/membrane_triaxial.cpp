@@ -6,8 +6,8 @@
 
 #include "contact/kernels.hpp"
 #include "core/error.hpp"
-#include "measure/measure.hpp"
 #include "core/stopwatch.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit::lab {
 namespace {
@@ -258,13 +258,19 @@ SimState carve_cylinder(const SimState& periodic, double height_to_diameter, dou
   return select_particles(moved, in_id_order(p, keep), Vec3(-axis.x(), -axis.y(), -z_low));
 }
 
-MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState& specimen, double container_radius_m,
-                                           double sigma3, const MembraneTriaxialSettings& c,
-                                           const TriaxialSettings& shear, const VoidRatioBounds& bounds) {
-  MembraneTriaxialTest t;
-  t.confining_Pa = sigma3;
+namespace {
 
-  // 1. Map the specimen into the chamber.
+/// Step 1: the specimen mapped into the chamber (a cylinder carved from a
+/// periodic specimen, or a deposited one as it lies), fitted into the mould
+/// at its own mean stress, its lowest point at z = 0.
+struct ChamberedSpecimen {
+  SimState state;
+  double radius_m;
+  GrainScale scale;
+};
+
+ChamberedSpecimen chamber_specimen(const SimModel& base, const SimState& specimen, double container_radius_m,
+                                   double sigma3, const MembraneTriaxialSettings& c, MembraneTriaxialTest& t) {
   double radius = container_radius_m;
   SimState s;
   if (specimen.domain.any_periodic()) {
@@ -310,6 +316,60 @@ MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState&
     s.wall_contacts = WallContacts();
     s.walls.clear();
   }
+  return {std::move(s), radius, scale};
+}
+
+/// The cell around the chamber's specimen: plates, lips, the bonded
+/// membrane, and the simulation that runs them.
+struct MembraneCell {
+  Simulation sim;
+  MembraneLayout layout;
+  GrainScale scale;
+  std::size_t grains;  ///< the specimen's spheres come first, the membrane's after
+  std::uint16_t membrane_species;
+  double lip_height_m;
+  double z_top_m;         ///< the specimen's height as chambered [m]
+  double solid_m3;        ///< the grains' volume
+  double half_sphere_m3;  ///< half a membrane sphere's volume
+
+  SimState& state() { return sim.mutable_state(); }
+  /// The cell pressure acts on the surface through the membrane spheres'
+  /// centres, so that surface bounds the region whose mean axial stress the
+  /// top plate's force gives (with sigma_3 = the pressure, the region's
+  /// boundary tractions balance).
+  double region_volume() { return membrane_geometry(state(), layout).centre_volume_m3; }
+  double region_area() {
+    return region_volume() / (state().walls[kTopPlate].point_m.z() - state().walls[kBottomPlate].point_m.z());
+  }
+  /// The specimen's pore volume is the region's less the grains and the
+  /// inner halves of the membrane spheres between the plates (they nest into
+  /// the hollows of the grains' surface).
+  double membrane_inside_m3() {
+    const SimState& st = state();
+    const double z_low = st.walls[kBottomPlate].point_m.z(), z_high = st.walls[kTopPlate].point_m.z();
+    std::size_t inside = 0;
+    for (std::size_t i = grains; i < st.particles.size(); ++i)
+      inside += st.particles.z[i] > z_low && st.particles.z[i] < z_high ? 1 : 0;
+    return double(inside) * half_sphere_m3;
+  }
+  /// The top lip and the clamped top ring ride with the top plate.
+  void carry_top_ring(SimState& x, double dt_s) const {
+    const WallState& top = x.walls[kTopPlate];
+    x.walls[kTopLip].velocity_m_s = top.velocity_m_s;
+    const double z_next = top.point_m.z() + top.velocity_m_s.z() * dt_s;
+    for (ParticleId id : layout.rings.back()) {
+      const Index i = x.ids.index_of_id[id];
+      x.particles.z[i] = z_next;
+      x.particles.vz[i] = top.velocity_m_s.z();
+    }
+  }
+};
+
+/// Step 2: plates and membrane around the chambered specimen.
+MembraneCell build_cell(const SimModel& base, ChamberedSpecimen chambered, const MembraneTriaxialSettings& c,
+                        MembraneTriaxialTest& t) {
+  SimState s = std::move(chambered.state);
+  const double radius = chambered.radius_m;
   const std::size_t grains = s.particles.size();
   t.specimen_spheres = grains;
   t.specimen_radius_m = radius;
@@ -320,8 +380,6 @@ MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState&
     r_max = std::max(r_max, r);
     solid += 4.0 / 3.0 * kPi * r * r * r;
   }
-
-  // 2. Plates and membrane.
   SimModel m = base;
   m.gravity_m_s2 = Vec3::Zero();
   const std::size_t n = m.species.size();
@@ -354,71 +412,46 @@ MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState&
   t.sheet_stiffness_N_m = sheet_stiffness_N_m(c.membrane);
   fit_domain(s, 2 * radius + 4 * r_max, -4 * r_max, z_top + 4 * r_max);
   s.record_pair_forces = true;
-  Simulation sim(std::move(m), std::move(s));
-  SimState& st = sim.mutable_state();
-  const double dt = sim.dt_s();
-  t.time_step_s = dt;
-
-  // The top lip and the clamped top ring ride with the top plate.
-  auto carry_top_ring = [&layout](SimState& state, double dt_s) {
-    const WallState& top = state.walls[kTopPlate];
-    state.walls[kTopLip].velocity_m_s = top.velocity_m_s;
-    const double z_next = top.point_m.z() + top.velocity_m_s.z() * dt_s;
-    for (ParticleId id : layout.rings.back()) {
-      const Index i = state.ids.index_of_id[id];
-      state.particles.z[i] = z_next;
-      state.particles.vz[i] = top.velocity_m_s.z();
-    }
-  };
-
-  // The cell pressure acts on the surface through the membrane spheres'
-  // centres, so that surface bounds the region whose mean axial stress the
-  // top plate's force gives (with sigma_3 = the pressure, the region's
-  // boundary tractions balance). The specimen's pore volume is the region's
-  // less the grains and the inner halves of the membrane spheres between the
-  // plates (they nest into the hollows of the grains' surface).
   const double r_m = c.membrane.sphere_radius_m;
-  const double half_sphere_m3 = 2.0 / 3.0 * kPi * r_m * r_m * r_m;
-  auto region_volume = [&] { return membrane_geometry(st, layout).centre_volume_m3; };
-  auto region_area = [&] {
-    return region_volume() / (st.walls[kTopPlate].point_m.z() - st.walls[kBottomPlate].point_m.z());
-  };
-  auto membrane_inside_m3 = [&] {
-    const double z_low = st.walls[kBottomPlate].point_m.z(), z_high = st.walls[kTopPlate].point_m.z();
-    std::size_t inside = 0;
-    for (std::size_t i = grains; i < st.particles.size(); ++i)
-      inside += st.particles.z[i] > z_low && st.particles.z[i] < z_high ? 1 : 0;
-    return double(inside) * half_sphere_m3;
-  };
-  // Consolidation: the cell pressure ramps up from the mould's.
+  return MembraneCell{Simulation(std::move(m), std::move(s)), layout, chambered.scale, grains, membrane_species,
+                      lip_height, z_top, solid, 2.0 / 3.0 * kPi * r_m * r_m * r_m};
+}
+
+/// Consolidation: the cell pressure ramps up from the mould's to sigma_3, the
+/// top plate servoed on the grains' springs, until the plate's stress and the
+/// unbalanced force settle.
+void consolidate(MembraneCell& cell, double sigma3, const MembraneTriaxialSettings& c, MembraneTriaxialTest& t) {
+  Simulation& sim = cell.sim;
+  SimState& st = cell.state();
+  const double dt = sim.dt_s();
   const auto consolidation_start = clock::now();
   const double p_start = t.mould_pressure_Pa;
-  const double rate = strain_rate_for_inertial_number(c.consolidation_inertial_number, scale, sigma3);
-  const double max_plate_speed = rate * z_top;
+  const double rate = strain_rate_for_inertial_number(c.consolidation_inertial_number, cell.scale, sigma3);
+  const double max_plate_speed = rate * cell.z_top_m;
   const auto ramp_steps = std::max<std::uint64_t>(1, std::uint64_t(std::ceil(0.01 / rate / dt)));
   const std::uint64_t step0 = st.step;
-  double area_m2 = region_area();  // refreshed at every check
+  double area_m2 = cell.region_area();  // refreshed at every check
   sim.set_step_hook([&](Simulation& sm) {
     SimState& x = sm.mutable_state();
     const double done = std::min(1.0, double(x.step - step0) / double(ramp_steps));
     x.face_pressure_Pa = p_start + (sigma3 - p_start) * done;
     // The stiffness-scaled servo of walls.hpp on the grains' springs, on a
     // target that follows the ramp.
-    const PlateForces f = grain_plate_forces(sm.model(), x, membrane_species);
+    const PlateForces f = grain_plate_forces(sm.model(), x, cell.membrane_species);
     const double error_N = x.face_pressure_Pa * area_m2 - f.top_springs_N;
     double speed = f.top_stiffness_N_m > 0 ? 0.1 * error_N / (f.top_stiffness_N_m * dt)
                                            : (error_N > 0 ? max_plate_speed : -max_plate_speed);
     speed = std::clamp(speed, -max_plate_speed, max_plate_speed);
     x.walls[kTopPlate].velocity_m_s = Vec3(0, 0, -speed);
-    carry_top_ring(x, dt);
+    cell.carry_top_ring(x, dt);
   });
   for (std::uint64_t done = 0; done < c.max_consolidation_steps;) {
     const std::uint64_t chunk = std::min(c.check_every_steps, c.max_consolidation_steps - done);
     sim.run(chunk);
     done += chunk;
     t.consolidation.steps = done;
-    area_m2 = region_area();
-    const double sigma_top = grain_plate_forces(sim.model(), st, membrane_species).top_N / area_m2;
+    area_m2 = cell.region_area();
+    const double sigma_top = grain_plate_forces(sim.model(), st, cell.membrane_species).top_N / area_m2;
     t.consolidation.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), st, mean_contact_force_N(st));
     t.consolidation.stress_Pa = Vec3(sigma3, sigma3, sigma_top).asDiagonal();
     if (done >= ramp_steps && std::abs(sigma_top / sigma3 - 1) <= c.stress_tolerance &&
@@ -429,42 +462,49 @@ MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState&
   }
   t.consolidation.kinetic_energy_J = kinetic_energy(st).total_kinetic_J();
   t.consolidation.wall_s = seconds_since(consolidation_start);
+  sim.set_step_hook({});  // its captures end here
+}
 
-  // 3. Shearing at a constant platen speed.
+/// Step 3: shearing at a constant platen speed under the cell pressure.
+void shear_at_constant_speed(MembraneCell& cell, double sigma3, const TriaxialSettings& shear,
+                             const VoidRatioBounds& bounds, MembraneTriaxialTest& t) {
+  Simulation& sim = cell.sim;
+  SimState& st = cell.state();
+  const double dt = sim.dt_s();
   const auto shear_start = clock::now();
   const double height0 = st.walls[kTopPlate].point_m.z() - st.walls[kBottomPlate].point_m.z();
   t.specimen_height_m = height0;
   const double strain_rate = shear.axial_strain_rate_1_s > 0
                                  ? shear.axial_strain_rate_1_s
-                                 : strain_rate_for_inertial_number(shear.inertial_number, scale, sigma3);
+                                 : strain_rate_for_inertial_number(shear.inertial_number, cell.scale, sigma3);
   t.run.axial_strain_rate_1_s = strain_rate;
   const double platen_speed = strain_rate * height0;
   st.walls[kTopPlate].velocity_m_s = Vec3(0, 0, -platen_speed);
   st.face_pressure_Pa = sigma3;
-  sim.set_step_hook([&](Simulation& sm) { carry_top_ring(sm.mutable_state(), dt); });
-  const double volume0 = region_volume();
+  sim.set_step_hook([&](Simulation& sm) { cell.carry_top_ring(sm.mutable_state(), dt); });
+  const double volume0 = cell.region_volume();
   // The ratio of the slack sleeve, after consolidation (its bonds carry
   // tension only and the specimen has just shrunk: sigma_3 is the pressure),
   // differs from 1 by the count's edges at the lips, a few per cent; it
   // calibrates the measurement.
-  const double slack_ratio = lateral_over_cell_pressure(sim.model().spec, st, grains, lip_height);
+  const double slack_ratio = lateral_over_cell_pressure(sim.model().spec, st, cell.grains, cell.lip_height_m);
   t.slack_lateral_ratio = slack_ratio;
   auto measure = [&]() {
     TriaxialPoint pt;
-    const double volume = region_volume();
+    const double volume = cell.region_volume();
     const double height = st.walls[kTopPlate].point_m.z() - st.walls[kBottomPlate].point_m.z();
-    const PlateForces f = grain_plate_forces(sim.model(), st, membrane_species);
+    const PlateForces f = grain_plate_forces(sim.model(), st, cell.membrane_species);
     pt.axial_strain = 1 - height / height0;
     pt.volumetric_strain = 1 - volume / volume0;
     pt.sigma_axial_Pa = f.top_N / (volume / height);
-    pt.sigma_lateral_Pa = sigma3 * lateral_over_cell_pressure(sim.model().spec, st, grains, lip_height) / slack_ratio;
+    pt.sigma_lateral_Pa = sigma3 * lateral_over_cell_pressure(sim.model().spec, st, cell.grains, cell.lip_height_m) / slack_ratio;
     pt.q_Pa = pt.sigma_axial_Pa - pt.sigma_lateral_Pa;
     pt.p_Pa = (pt.sigma_axial_Pa + 2 * pt.sigma_lateral_Pa) / 3;
-    pt.void_ratio = (volume - membrane_inside_m3()) / solid - 1;
-    std::tie(pt.coordination, pt.mechanical_coordination) = grain_coordination(st, membrane_species, grains);
+    pt.void_ratio = (volume - cell.membrane_inside_m3()) / cell.solid_m3 - 1;
+    std::tie(pt.coordination, pt.mechanical_coordination) = grain_coordination(st, cell.membrane_species, cell.grains);
     const double elastic = elastic_energy_J(sim.model(), st);
     pt.kinetic_energy_ratio = elastic > 0 ? kinetic_energy(st).total_kinetic_J() / elastic : 0.0;
-    pt.inertial_number = pt.p_Pa > 0 ? strain_rate * scale.mean_diameter_m * std::sqrt(scale.mean_density_kg_m3 / pt.p_Pa) : 0;
+    pt.inertial_number = pt.p_Pa > 0 ? strain_rate * cell.scale.mean_diameter_m * std::sqrt(cell.scale.mean_density_kg_m3 / pt.p_Pa) : 0;
     pt.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), st, mean_contact_force_N(st));
     if (pt.axial_strain > 0.01 && f.top_N > 0)
       t.max_plate_force_mismatch = std::max(t.max_plate_force_mismatch, std::abs(f.bottom_N / f.top_N - 1));
@@ -473,7 +513,7 @@ MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState&
   t.run.curve.push_back(measure());
   t.void_ratio0 = t.run.curve.front().void_ratio;
   t.relative_density0 = relative_density(t.void_ratio0, bounds);
-  t.profile_consolidated = membrane_profile(st, layout);
+  t.profile_consolidated = membrane_profile(st, cell.layout);
   t.consolidated_state = st;
   const double step_strain = platen_speed * dt / height0;
   const auto total = std::uint64_t(std::ceil(shear.max_axial_strain / step_strain));
@@ -486,8 +526,25 @@ MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState&
   }
   t.run.steps = total;
   t.run.wall_s = seconds_since(shear_start);
-  t.profile_final = membrane_profile(st, layout);
+  t.profile_final = membrane_profile(st, cell.layout);
   t.final_state = st;
+}
+
+}  // namespace
+
+MembraneTriaxialTest run_membrane_triaxial(const SimModel& base, const SimState& specimen, double container_radius_m,
+                                           double sigma3, const MembraneTriaxialSettings& c,
+                                           const TriaxialSettings& shear, const VoidRatioBounds& bounds) {
+  MembraneTriaxialTest t;
+  t.confining_Pa = sigma3;
+  // 1. Map the specimen into the chamber.
+  ChamberedSpecimen chambered = chamber_specimen(base, specimen, container_radius_m, sigma3, c, t);
+  // 2. Plates and membrane.
+  MembraneCell cell = build_cell(base, std::move(chambered), c, t);
+  t.time_step_s = cell.sim.dt_s();
+  consolidate(cell, sigma3, c, t);
+  // 3. Shearing at a constant platen speed.
+  shear_at_constant_speed(cell, sigma3, shear, bounds, t);
   return t;
 }
 
