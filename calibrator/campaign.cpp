@@ -15,6 +15,7 @@
 #include <ostream>
 
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "lab/lab_program.hpp"
 
 namespace soilunit::calibrator {
@@ -23,7 +24,6 @@ namespace {
 using nlohmann::json;
 using clock = std::chrono::steady_clock;
 
-double seconds_since(clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); }
 
 std::string fmt(const char* format, double x) {
   char b[64];

@@ -4,9 +4,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
+#include "core/coefficients.hpp"
 #include "io/json_reader.hpp"
 
 namespace soilunit::calibrator {
@@ -14,17 +13,17 @@ namespace {
 
 using namespace config;
 
-const std::vector<std::string> kParameterKeys = {"mu_sliding", "mu_rolling", "mu_jamming", "NDAMP", "TDAMP", "ShearK"};
+/// The keys a target may free: the tunable rows of the coefficient table.
+std::vector<std::string> parameter_keys() {
+  std::vector<std::string> keys;
+  for (const PairCoefficientInfo& info : pair_coefficient_table())
+    if (info.tunable) keys.push_back(info.key);
+  return keys;
+}
 const std::vector<std::string> kGoalProperties = {"D_rel_pct", "void_ratio", "phi_peak_deg", "phi_cv_deg", "psi_max_deg"};
 
-double& coefficient(PairCoefficients& c, const std::string& key) {
-  if (key == "mu_sliding") return c.mu_sliding;
-  if (key == "mu_rolling") return c.mu_rolling;
-  if (key == "mu_jamming") return c.mu_jamming;
-  if (key == "NDAMP") return c.ndamp;
-  if (key == "TDAMP") return c.tdamp;
-  return c.shear_k;
-}
+/// The coefficient `key` of c (a key parse_target accepted).
+double& coefficient(PairCoefficients& c, const std::string& key) { return c.*find_pair_coefficient(key)->member; }
 
 /// Value of a free parameter in the lab config (its self pair, or pair 0).
 double current_value(const lab::LabConfig& lab, const FreeParameter& p) {
@@ -33,6 +32,121 @@ double current_value(const lab::LabConfig& lab, const FreeParameter& p) {
   const std::size_t s = p.species.value_or(0);
   PairCoefficients c = stage.pair_coefficients[s * n + s];
   return coefficient(c, p.key);
+}
+
+/// One entry of "free": "packing.KEY" or "test.KEY", optionally "@species",
+/// KEY a tunable coefficient; bounds within its allowed values.
+FreeParameter read_free_parameter(const Obj& o, const Target& t,
+                                  const std::map<std::string, std::size_t>& species_index) {
+  FreeParameter p;
+  p.name = o.string("name");
+  std::string rest = p.name;
+  if (rest.rfind("packing.", 0) == 0) p.stage = Stage::kPacking, rest = rest.substr(8);
+  else if (rest.rfind("test.", 0) == 0) p.stage = Stage::kTest, rest = rest.substr(5);
+  else
+    o.fail(o.at("name"), "\"" + p.name + "\" is not allowed; a free parameter is \"packing.KEY\" or \"test.KEY\" "
+                                          "(optionally \"@species\"), KEY one of " + join(parameter_keys()));
+  if (const auto at = rest.find('@'); at != std::string::npos) {
+    const std::string species = rest.substr(at + 1);
+    rest = rest.substr(0, at);
+    const auto it = species_index.find(species);
+    if (it == species_index.end()) o.fail(o.at("name"), "unknown species \"" + species + "\" in \"" + p.name + "\"");
+    p.species = it->second;
+  }
+  const PairCoefficientInfo* info = find_pair_coefficient(rest);
+  if (!info || !info->tunable)
+    o.fail(o.at("name"), "\"" + rest + "\" is not a calibratable key; allowed: " + join(parameter_keys()));
+  p.key = rest;
+  for (const FreeParameter& q : t.free)
+    if (q.name == p.name) o.fail(o.at("name"), "\"" + p.name + "\" is listed twice");
+  const json& bounds = o.array("bounds");
+  if (bounds.size() != 2) o.fail(o.at("bounds"), "expected [lower, upper], got " + bounds.dump());
+  const AllowedValues& allowed = info->allowed;
+  const Range range{p.key.c_str(), allowed.lo, allowed.hi, allowed.lo_closed, allowed.hi_closed};
+  p.lower = o.checked_number(bounds[0], o.at("bounds") + "/0", range);
+  p.upper = o.checked_number(bounds[1], o.at("bounds") + "/1", range);
+  if (!(p.lower < p.upper)) o.fail(o.at("bounds"), bounds.dump() + " is not allowed; need lower < upper");
+  p.start = std::clamp(current_value(t.lab, p), p.lower, p.upper);
+  p.start = o.number("start", p.start, {"the start value", p.lower, p.upper});
+  return p;
+}
+
+void read_free_parameters(const Obj& root, Target& t) {
+  std::map<std::string, std::size_t> species_index;
+  for (std::size_t k = 0; k < t.lab.specimen.grains.size(); ++k) species_index[t.lab.specimen.grains[k].material.name] = k;
+  const json& free = root.array("free");
+  if (free.empty()) root.fail(root.at("free"), "give at least one free parameter");
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    const Obj o(t.source, free[k], root.at("free") + "/" + std::to_string(k), {"name", "bounds", "start"},
+                "a free parameter");
+    t.free.push_back(read_free_parameter(o, t, species_index));
+  }
+}
+
+/// "goals": the density and strength goals, each stage with free parameters
+/// needing one.
+void read_goals(const Obj& root, Target& t) {
+  // q_peak goals name their confinement: "q_peak_Pa@70000" (Pa, as in lab.triaxial.confining_Pa).
+  std::vector<std::string> goal_names = kGoalProperties;
+  for (double sigma3 : t.lab.confining_Pa) goal_names.push_back(q_peak_goal_name(sigma3));
+  const Obj goals = root.object("goals", Keys(goal_names.begin(), goal_names.end()), "goals");
+  for (const std::string& property : goal_names) {
+    if (!goals.has(property.c_str())) continue;
+    const Obj g = goals.object(property.c_str(), {"value", "tolerance"}, "a goal");
+    Goal goal;
+    goal.property = property;
+    goal.value = g.number("value", any_finite("the goal"));
+    goal.tolerance = g.number("tolerance", positive("the tolerance"));
+    t.goals.push_back(goal);
+  }
+  if (t.goals.empty()) goals.fail(goals.path(), "give at least one goal; allowed: " + join(goal_names));
+  for (Stage stage : {Stage::kPacking, Stage::kTest}) {
+    // Goals without free parameters are allowed: the stage is skipped and
+    // the goals are checked on the verification seeds only (a target that
+    // reuses a packing calibrated elsewhere).
+    const char* what = stage == Stage::kPacking ? "density (packing.*; goals D_rel_pct, void_ratio)"
+                                                : "strength (test.*; goals phi_*, psi_max_deg)";
+    if (!t.free_in(stage).empty() && t.goals_in(stage).empty())
+      root.fail("/goals", std::string("the ") + what + " stage has free parameters but no goal");
+  }
+}
+
+/// "budget" and "optimizer".
+void read_budget(const Obj& root, Target& t) {
+  if (root.has("budget")) {
+    const Obj b = root.object("budget", {"density_evaluations", "strength_evaluations", "wall_s"}, "budget");
+    t.density_evaluations = b.whole("density_evaluations", t.density_evaluations, 1, "density_evaluations");
+    t.strength_evaluations = b.whole("strength_evaluations", t.strength_evaluations, 1, "strength_evaluations");
+    t.wall_s = b.number("wall_s", t.wall_s, positive("the wall-time budget"));
+  }
+  t.optimizer = root.string("optimizer", t.optimizer);
+  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(t.optimizer.c_str());
+  const bool derivative_free = t.optimizer.rfind("LN_", 0) == 0 || t.optimizer.rfind("GN_", 0) == 0;
+  if (int(algorithm) < 0 || !derivative_free)
+    root.fail(root.at("optimizer"), "\"" + t.optimizer + "\" is not allowed; use an NLopt derivative-free algorithm "
+                                                          "by name (LN_SBPLX, LN_BOBYQA, LN_COBYLA, LN_NELDERMEAD, ...)");
+}
+
+/// "seeds": calibration and verification seeds, the latter fresh.
+void read_seeds(const Obj& root, Target& t) {
+  if (root.has("seeds")) {
+    const Obj s = root.object("seeds", {"calibration", "verification"}, "seeds");
+    auto seed_list = [&](const char* key, std::vector<std::uint64_t>& out) {
+      if (!s.has(key)) return;
+      const json& list = s.array(key);
+      if (list.empty()) s.fail(s.at(key), std::string("give at least one ") + key + " seed");
+      out.clear();
+      for (std::size_t k = 0; k < list.size(); ++k)
+        out.push_back(s.checked_whole(list[k], s.at(key) + "/" + std::to_string(k), 0, "a seed"));
+    };
+    seed_list("calibration", t.calibration_seeds);
+    seed_list("verification", t.verification_seeds);
+    for (std::uint64_t v : t.verification_seeds)
+      for (std::uint64_t c : t.calibration_seeds)
+        if (v == c)
+          s.fail(s.at("verification"), "seed " + std::to_string(v) +
+                                           " is also a calibration seed; verification needs fresh seeds");
+  }
 }
 
 }  // namespace
@@ -108,101 +222,10 @@ Target parse_target(const std::string& text, const std::string& source) {
   if (t.psd == "binary" && t.lab.specimen.grains.size() < 2)
     root.fail(root.at("psd"), "\"binary\" needs two grain classes in /lab/specimen/grains");
 
-  std::map<std::string, std::size_t> species_index;
-  for (std::size_t k = 0; k < t.lab.specimen.grains.size(); ++k) species_index[t.lab.specimen.grains[k].material.name] = k;
-
-  const json& free = root.array("free");
-  if (free.empty()) root.fail(root.at("free"), "give at least one free parameter");
-  for (std::size_t k = 0; k < free.size(); ++k) {
-    const Obj o(source, free[k], root.at("free") + "/" + std::to_string(k), {"name", "bounds", "start"},
-                "a free parameter");
-    FreeParameter p;
-    p.name = o.string("name");
-    std::string rest = p.name;
-    if (rest.rfind("packing.", 0) == 0) p.stage = Stage::kPacking, rest = rest.substr(8);
-    else if (rest.rfind("test.", 0) == 0) p.stage = Stage::kTest, rest = rest.substr(5);
-    else
-      o.fail(o.at("name"), "\"" + p.name + "\" is not allowed; a free parameter is \"packing.KEY\" or \"test.KEY\" "
-                                            "(optionally \"@species\"), KEY one of " + join(kParameterKeys));
-    if (const auto at = rest.find('@'); at != std::string::npos) {
-      const std::string species = rest.substr(at + 1);
-      rest = rest.substr(0, at);
-      const auto it = species_index.find(species);
-      if (it == species_index.end()) o.fail(o.at("name"), "unknown species \"" + species + "\" in \"" + p.name + "\"");
-      p.species = it->second;
-    }
-    if (std::find(kParameterKeys.begin(), kParameterKeys.end(), rest) == kParameterKeys.end())
-      o.fail(o.at("name"), "\"" + rest + "\" is not a calibratable key; allowed: " + join(kParameterKeys));
-    p.key = rest;
-    for (const FreeParameter& q : t.free)
-      if (q.name == p.name) o.fail(o.at("name"), "\"" + p.name + "\" is listed twice");
-    const json& bounds = o.array("bounds");
-    if (bounds.size() != 2) o.fail(o.at("bounds"), "expected [lower, upper], got " + bounds.dump());
-    const bool unit = p.key == "NDAMP" || p.key == "TDAMP";
-    const Range range = unit ? unit_interval(p.key.c_str())
-                             : (p.key == "ShearK" ? positive("ShearK") : non_negative(p.key.c_str()));
-    p.lower = o.checked_number(bounds[0], o.at("bounds") + "/0", range);
-    p.upper = o.checked_number(bounds[1], o.at("bounds") + "/1", range);
-    if (!(p.lower < p.upper)) o.fail(o.at("bounds"), bounds.dump() + " is not allowed; need lower < upper");
-    p.start = std::clamp(current_value(t.lab, p), p.lower, p.upper);
-    p.start = o.number("start", p.start, {"the start value", p.lower, p.upper});
-    t.free.push_back(p);
-  }
-
-  // q_peak goals name their confinement: "q_peak_Pa@70000" (Pa, as in lab.triaxial.confining_Pa).
-  std::vector<std::string> goal_names = kGoalProperties;
-  for (double sigma3 : t.lab.confining_Pa) goal_names.push_back(q_peak_goal_name(sigma3));
-  const Obj goals = root.object("goals", Keys(goal_names.begin(), goal_names.end()), "goals");
-  for (const std::string& property : goal_names) {
-    if (!goals.has(property.c_str())) continue;
-    const Obj g = goals.object(property.c_str(), {"value", "tolerance"}, "a goal");
-    Goal goal;
-    goal.property = property;
-    goal.value = g.number("value", any_finite("the goal"));
-    goal.tolerance = g.number("tolerance", positive("the tolerance"));
-    t.goals.push_back(goal);
-  }
-  if (t.goals.empty()) goals.fail(goals.path(), "give at least one goal; allowed: " + join(goal_names));
-  for (Stage stage : {Stage::kPacking, Stage::kTest}) {
-    // Goals without free parameters are allowed: the stage is skipped and
-    // the goals are checked on the verification seeds only (a target that
-    // reuses a packing calibrated elsewhere).
-    const char* what = stage == Stage::kPacking ? "density (packing.*; goals D_rel_pct, void_ratio)"
-                                                : "strength (test.*; goals phi_*, psi_max_deg)";
-    if (!t.free_in(stage).empty() && t.goals_in(stage).empty())
-      root.fail("/goals", std::string("the ") + what + " stage has free parameters but no goal");
-  }
-
-  if (root.has("budget")) {
-    const Obj b = root.object("budget", {"density_evaluations", "strength_evaluations", "wall_s"}, "budget");
-    t.density_evaluations = b.whole("density_evaluations", t.density_evaluations, 1, "density_evaluations");
-    t.strength_evaluations = b.whole("strength_evaluations", t.strength_evaluations, 1, "strength_evaluations");
-    t.wall_s = b.number("wall_s", t.wall_s, positive("the wall-time budget"));
-  }
-  t.optimizer = root.string("optimizer", t.optimizer);
-  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(t.optimizer.c_str());
-  const bool derivative_free = t.optimizer.rfind("LN_", 0) == 0 || t.optimizer.rfind("GN_", 0) == 0;
-  if (int(algorithm) < 0 || !derivative_free)
-    root.fail(root.at("optimizer"), "\"" + t.optimizer + "\" is not allowed; use an NLopt derivative-free algorithm "
-                                                          "by name (LN_SBPLX, LN_BOBYQA, LN_COBYLA, LN_NELDERMEAD, ...)");
-  if (root.has("seeds")) {
-    const Obj s = root.object("seeds", {"calibration", "verification"}, "seeds");
-    auto seed_list = [&](const char* key, std::vector<std::uint64_t>& out) {
-      if (!s.has(key)) return;
-      const json& list = s.array(key);
-      if (list.empty()) s.fail(s.at(key), std::string("give at least one ") + key + " seed");
-      out.clear();
-      for (std::size_t k = 0; k < list.size(); ++k)
-        out.push_back(s.checked_whole(list[k], s.at(key) + "/" + std::to_string(k), 0, "a seed"));
-    };
-    seed_list("calibration", t.calibration_seeds);
-    seed_list("verification", t.verification_seeds);
-    for (std::uint64_t v : t.verification_seeds)
-      for (std::uint64_t c : t.calibration_seeds)
-        if (v == c)
-          s.fail(s.at("verification"), "seed " + std::to_string(v) +
-                                           " is also a calibration seed; verification needs fresh seeds");
-  }
+  read_free_parameters(root, t);
+  read_goals(root, t);
+  read_budget(root, t);
+  read_seeds(root, t);
   t.lab.specimen.seed = t.calibration_seeds.front();
   json canonical = doc;
   canonical.erase("description");
@@ -211,11 +234,7 @@ Target parse_target(const std::string& text, const std::string& source) {
 }
 
 Target load_target(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "", "cannot open the target file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_target(text.str(), path.string());
+  return parse_target(read_input_file(path, "target"), path.string());
 }
 
 }  // namespace soilunit::calibrator

@@ -17,10 +17,10 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "paired_ratios.hpp"
 #include "contact/relations.hpp"
 #include "core/types.hpp"
 #include "forces/forces.hpp"
+#include "paired_ratios.hpp"
 #include "scenes/bed_scene.hpp"
 
 namespace soilunit {

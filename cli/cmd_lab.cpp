@@ -17,13 +17,14 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "lab_report.hpp"
-#include "text_format.hpp"
+#include "core/stopwatch.hpp"
 #include "core/version.hpp"
 #include "io/json_reader.hpp"
 #include "io/output.hpp"
 #include "io/staged_dir.hpp"
 #include "lab/lab_program.hpp"
+#include "lab_report.hpp"
+#include "text_format.hpp"
 
 namespace soilunit {
 namespace {
@@ -173,7 +174,7 @@ void run_triaxial_command(const LabArgs& args) {
               << brief(t.run.wall_s, "%.1f") << " s, I_max " << brief(p.max_inertial_number, "%.2g") << '\n';
   }
   const lab::CombinedProperties c = lab::combine(properties);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s = seconds_since(start);
   const json summary = {{"config", args.config},
                         {"soilunit_version", soilunit::version()},
                         {"git_commit", soilunit::git_commit()},

@@ -19,10 +19,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "commands.hpp"
-#include "export/library_export.hpp"
 #include "campaign.hpp"
+#include "commands.hpp"
 #include "core/error.hpp"
+#include "export/library_export.hpp"
 #include "io/output.hpp"
 #include "library.hpp"
 

@@ -22,12 +22,13 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "text_format.hpp"
+#include "core/stopwatch.hpp"
 #include "core/version.hpp"
-#include "measure/measure.hpp"
 #include "io/output.hpp"
 #include "io/scene_config.hpp"
 #include "io/staged_dir.hpp"
+#include "measure/measure.hpp"
+#include "text_format.hpp"
 
 namespace soilunit {
 namespace {
@@ -98,7 +99,7 @@ void run_scene(const RunArgs& args) {
     if (csv && (last || done % output.csv_every_steps == 0)) csv->write_row(sim.state());
     if (output.vtk && (last || (output.vtk_every_steps > 0 && done % output.vtk_every_steps == 0))) snapshot(done);
   }
-  const double wall_s = std::chrono::duration<double>(clock::now() - start).count();
+  const double wall_s = seconds_since(start);
 
   const SimState& state = sim.state();
   const EnergyReport energy = kinetic_energy(state);

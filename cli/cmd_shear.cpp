@@ -16,12 +16,13 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "lab_report.hpp"
-#include "text_format.hpp"
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "core/version.hpp"
 #include "io/output.hpp"
 #include "io/staged_dir.hpp"
+#include "lab_report.hpp"
+#include "text_format.hpp"
 
 namespace soilunit {
 namespace {
@@ -108,7 +109,7 @@ void run_shear(const ShearArgs& args) {
   // their mean suction over the tests times tan(phi) of the envelope.
   const double suction_Pa = suction_sum_Pa / double(config.normal_stress_Pa.size());
   const double capillary_cohesion_Pa = suction_Pa * std::tan(peak.phi_deg * kPi / 180);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s = seconds_since(start);
   auto fit_json = [](const lab::MohrCoulombFit& f) {
     return json{{"phi_deg", f.phi_deg}, {"cohesion_Pa", f.cohesion_Pa}, {"r_squared", f.r_squared}};
   };

@@ -16,12 +16,12 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "text_format.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "io/output.hpp"
 #include "io/staged_dir.hpp"
 #include "lab/study.hpp"
+#include "text_format.hpp"
 
 namespace soilunit {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <iostream>
 
-#include "text_format.hpp"
 #include "core/error.hpp"
+#include "text_format.hpp"
 
 namespace soilunit {
 

@@ -6,8 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "core/version.hpp"
 #include "core/error.hpp"
+#include "core/version.hpp"
 #include "io/output.hpp"
 #include "sqlite_handle.hpp"
 

@@ -27,6 +27,7 @@ add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CM
 set_tests_properties(layers PROPERTIES LABELS unit)
 
 soilunit_test(test_contact_kernels engine/contact_kernels_test.cpp)
+soilunit_test(test_coefficients engine/coefficients_test.cpp)
 soilunit_test(test_neighbor_list engine/neighbor_list_test.cpp)
 soilunit_test(test_determinism engine/determinism_test.cpp)
 soilunit_test(test_scene_config engine/scene_config_test.cpp)

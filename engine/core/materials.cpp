@@ -14,23 +14,6 @@ double combined_friction(double mu_sliding, double mu_jamming, FrictionCombinati
   return angle >= kPi / 2 ? 1e30 : std::tan(angle);
 }
 
-PairCoefficients mix_pair_coefficients(const PairCoefficients& a, const PairCoefficients& b) {
-  auto mean = [](double x, double y) { return 0.5 * (x + y); };
-  auto geo = [](double x, double y) { return std::sqrt(x * y); };
-  PairCoefficients m;
-  m.norm_k = mean(a.norm_k, b.norm_k);
-  m.shear_k = mean(a.shear_k, b.shear_k);
-  m.ndamp = mean(a.ndamp, b.ndamp);
-  m.tdamp = mean(a.tdamp, b.tdamp);
-  m.mu_sliding = geo(a.mu_sliding, b.mu_sliding);
-  m.mu_jamming = geo(a.mu_jamming, b.mu_jamming);
-  m.mu_rolling = geo(a.mu_rolling, b.mu_rolling);
-  m.capillary_gamma_N_m = geo(a.capillary_gamma_N_m, b.capillary_gamma_N_m);
-  m.capillary_vol = mean(a.capillary_vol, b.capillary_vol);
-  m.capillary_angle_deg = mean(a.capillary_angle_deg, b.capillary_angle_deg);
-  return m;
-}
-
 std::vector<PairConstants> build_pair_table(const std::vector<Species>& species,
                                             const std::vector<PairCoefficients>& coefficients,
                                             const ContactLawOptions& options) {

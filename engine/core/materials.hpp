@@ -79,9 +79,10 @@ struct PairConstants {
 double combined_friction(double mu_sliding, double mu_jamming, FrictionCombination rule);
 
 /// Coefficients of an unlike pair (a, b) given only the self pairs (a, a) and
-/// (b, b): arithmetic mean of NormK, ShearK, NDAMP, TDAMP, VOL and ANG; geometric
-/// mean of the friction coefficients and of GAMMA (so a frictionless species
-/// makes a frictionless pair, as a geometric mean of zero is zero).
+/// (b, b), each by its mixing rule (core/coefficients.hpp): arithmetic mean of
+/// NormK, ShearK, NDAMP, TDAMP, VOL and ANG; geometric mean of the friction
+/// coefficients and of GAMMA (so a frictionless species makes a frictionless
+/// pair, as a geometric mean of zero is zero). Defined with the table.
 PairCoefficients mix_pair_coefficients(const PairCoefficients& a, const PairCoefficients& b);
 
 /// Flat n*n table for the hot loop; coefficients is n*n, row-major, symmetric.

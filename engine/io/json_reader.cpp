@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <charconv>
+#include <fstream>
 #include <set>
+#include <sstream>
+
+#include "core/coefficients.hpp"
 
 namespace soilunit::config {
 
@@ -44,6 +48,19 @@ std::string join(const std::vector<std::string>& items) {
 /// nlohmann keeps the last of two equal keys without a word; in a scene file
 /// that is almost always a copy-paste slip, so the parse callback tracks the
 /// JSON pointer of the key being read and rejects a repeat.
+std::string read_input_file(const std::filesystem::path& path, const char* what) {
+  const std::string file = path.string();
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw InputError(file, "", std::string("is a directory, not a ") + what + " file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(file, "", std::string("cannot open the ") + what + " file");
+  std::stringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(file, "", std::string("cannot read the ") + what + " file");
+  return text.str();
+}
+
 json parse_strict(const std::string& text, const std::string& file) {
   struct Frame {
     bool is_array = false;
@@ -120,31 +137,24 @@ SpeciesTable read_species(const Obj& root) {
   return table;
 }
 
-/// Keys of a pair entry; pair_defaults takes the same without "species".
+/// Keys of a pair entry (the coefficient table's); pair_defaults takes the
+/// same without "species".
 Keys pair_keys(bool with_species) {
-  Keys keys = {"NormK", "ShearK", "NDAMP", "TDAMP", "mu_sliding", "mu_jamming", "mu_rolling", "GAMMA_N_m", "VOL",
-               "ANG_deg"};
-  if (with_species) keys.insert(keys.begin(), "species");
+  Keys keys;
+  if (with_species) keys.push_back("species");
+  for (const PairCoefficientInfo& info : pair_coefficient_table()) keys.push_back(info.key);
   return keys;
 }
 
 /// Reads the coefficient keys of a pair object; keys it leaves out keep their value in c.
 PairCoefficients read_coefficients(const Obj& o, PairCoefficients c) {
-  if (o.has("NormK")) {
-    c.norm_k = o.number("NormK", any_finite("NormK"));
-    if (c.norm_k == 0)
-      o.fail(o.at("NormK"), "0 is not allowed; NormK must be > 0 (scale factor) or < 0 (|NormK| is k_N in N/m)");
+  for (const PairCoefficientInfo& info : pair_coefficient_table()) {
+    const AllowedValues& a = info.allowed;
+    double& value = c.*info.member;
+    value = o.number(info.key, value, Range{info.quantity, a.lo, a.hi, a.lo_closed, a.hi_closed});
+    if (a.nonzero && value == 0 && o.has(info.key))
+      o.fail(o.at(info.key), "0 is not allowed; " + allowed_message(info));
   }
-  c.shear_k = o.number("ShearK", c.shear_k, positive("ShearK"));
-  c.ndamp = o.number("NDAMP", c.ndamp, unit_interval("NDAMP"));
-  c.tdamp = o.number("TDAMP", c.tdamp, unit_interval("TDAMP"));
-  c.mu_sliding = o.number("mu_sliding", c.mu_sliding, non_negative("the sliding friction coefficient"));
-  c.mu_jamming = o.number("mu_jamming", c.mu_jamming, non_negative("the shear jamming coefficient"));
-  c.mu_rolling = o.number("mu_rolling", c.mu_rolling, non_negative("the rolling friction coefficient"));
-  c.capillary_gamma_N_m = o.number("GAMMA_N_m", c.capillary_gamma_N_m, non_negative("the surface tension GAMMA"));
-  c.capillary_vol = o.number("VOL", c.capillary_vol, non_negative("the bridge volume parameter VOL"));
-  c.capillary_angle_deg =
-      o.number("ANG_deg", c.capillary_angle_deg, {"the contact angle ANG", 0.0, 90.0, true, false});
   // A bridge with surface tension but no liquid has no geometry (Eqn 2.4.7.10).
   if (c.capillary_gamma_N_m > 0 && c.capillary_vol <= 0)
     o.fail(o.path(), "GAMMA_N_m = " + format_number(c.capillary_gamma_N_m) +

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <string>
@@ -185,6 +186,10 @@ class Obj {
 /// Parses JSON text; malformed JSON and duplicate keys are InputErrors with
 /// their position or JSON pointer.
 json parse_strict(const std::string& text, const std::string& file);
+
+/// The whole of an input file; what = "scene", "target", ... for the message
+/// (InputError naming the file when it is missing, a directory or unreadable).
+std::string read_input_file(const std::filesystem::path& path, const char* what);
 
 /// Species by name, as declared in a file's "species" array.
 struct SpeciesTable {

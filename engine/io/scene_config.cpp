@@ -584,12 +584,7 @@ Scene parse_scene(const std::string& json_text, const std::string& source, const
 
 Scene load_scene(const std::filesystem::path& path) {
   const std::string source = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(source, "", "cannot open the scene file");
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(source, "", "cannot read the scene file");
-  return parse_scene(text.str(), source, path.parent_path());
+  return parse_scene(read_input_file(path, "scene"), source, path.parent_path());
 }
 
 }  // namespace soilunit

@@ -4,8 +4,9 @@
 #include <chrono>
 #include <cmath>
 
-#include "measure/measure.hpp"
+#include "core/stopwatch.hpp"
 #include "lab/specimen.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit::lab {
 
@@ -58,7 +59,7 @@ DepositionResult deposit_under_gravity(Simulation& sim, const DepositionSettings
       break;
     }
   }
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.wall_s = seconds_since(start);
   return out;
 }
 

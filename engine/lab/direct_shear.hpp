@@ -20,8 +20,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "step/simulation.hpp"
 #include "lab/deposition.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit::lab {
 

@@ -1,7 +1,5 @@
 #include "lab/lab_config.hpp"
 
-#include <fstream>
-#include <sstream>
 
 #include "io/json_reader.hpp"
 
@@ -258,11 +256,7 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
 }
 
 LabConfig load_lab_config(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "", "cannot open the config file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_lab_config(text.str(), path.string());
+  return parse_lab_config(config::read_input_file(path, "config"), path.string());
 }
 
 }  // namespace soilunit::lab

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "step/simulation.hpp"
 #include "lab/deposition.hpp"
 #include "lab/direct_shear.hpp"
 #include "lab/membrane_triaxial.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit::lab {
 

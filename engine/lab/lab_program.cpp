@@ -3,21 +3,23 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/coefficients.hpp"
 #include "core/error.hpp"
-#include "measure/measure.hpp"
 #include "core/stopwatch.hpp"
 #include "core/version.hpp"
 #include "lab/deposition.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit::lab {
 namespace {
 
 nlohmann::json coefficients_json(const std::vector<PairCoefficients>& pairs) {
   nlohmann::json out = nlohmann::json::array();
-  for (const PairCoefficients& c : pairs)
-    out.push_back({{"NormK", c.norm_k}, {"ShearK", c.shear_k}, {"NDAMP", c.ndamp}, {"TDAMP", c.tdamp},
-                   {"mu_sliding", c.mu_sliding}, {"mu_jamming", c.mu_jamming}, {"mu_rolling", c.mu_rolling},
-                   {"GAMMA_N_m", c.capillary_gamma_N_m}, {"VOL", c.capillary_vol}, {"ANG_deg", c.capillary_angle_deg}});
+  for (const PairCoefficients& c : pairs) {
+    nlohmann::json pair = nlohmann::json::object();
+    for (const PairCoefficientInfo& info : pair_coefficient_table()) pair[info.key] = c.*info.member;
+    out.push_back(pair);
+  }
   return out;
 }
 

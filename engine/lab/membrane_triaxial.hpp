@@ -34,10 +34,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "step/simulation.hpp"
 #include "lab/membrane.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit::lab {
 

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "measure/measure.hpp"
 #include "core/stopwatch.hpp"
 #include "lab/specimen.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit::lab {
 namespace {

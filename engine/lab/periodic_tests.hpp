@@ -11,8 +11,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "step/simulation.hpp"
 #include "lab/cell_servo.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit::lab {
 

@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
-#include <fstream>
 #include <functional>
 #include <random>
-#include <sstream>
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "io/json_reader.hpp"
 #include "io/output.hpp"
 
 namespace soilunit::lab {
@@ -242,13 +241,10 @@ void save_specimen(const std::filesystem::path& path, const Specimen& sp) {
 
 Specimen load_specimen(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::ifstream in(path);
-  if (!in) throw InputError(file, "", "cannot open the specimen file");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = config::read_input_file(path, "specimen");
   json doc;
   try {
-    doc = json::parse(text.str());
+    doc = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(file, "", std::string("malformed JSON: ") + e.what());
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "lab/lab_program.hpp"
 
 namespace soilunit::lab {
@@ -179,7 +180,7 @@ StudyRun run_study_point(const LabConfig& config, const StudySetting& setting, s
       run.max_inertial_number = std::max(run.max_inertial_number, t.properties.max_inertial_number);
       run.steps += t.consolidation.steps + t.run.steps;
     }
-    run.test_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    run.test_wall_s = seconds_since(start);
     const CombinedProperties combined = combine(tests);
     run.phi_peak_deg = combined.phi_peak_deg;
     run.phi_cv_deg = combined.phi_cv_deg;

@@ -7,6 +7,7 @@
 
 #include "contact/kernels.hpp"
 #include "contact/relations.hpp"
+#include "core/coefficients.hpp"
 #include "core/error.hpp"
 
 namespace soilunit {
@@ -39,19 +40,13 @@ void validate(const SimModel& m, const SimState& s) {
   for (std::size_t k = 0; k < n * n; ++k) {
     const PairCoefficients& c = m.pair_coefficients[k];
     const std::string at = "/pairs/" + m.species[k / n].name + "-" + m.species[k % n].name;
-    auto in01 = [&](double x, const char* key) {
-      if (!(x >= 0 && x <= 1)) throw InputError(file, at + "/" + key, number(x) + " is not allowed; must be in [0, 1]");
-    };
-    in01(c.ndamp, "NDAMP");
-    in01(c.tdamp, "TDAMP");
-    if (c.norm_k == 0 || !std::isfinite(c.norm_k))
-      throw InputError(file, at + "/NormK", number(c.norm_k) + " is not allowed; must be non-zero");
-    if (!(c.shear_k > 0)) throw InputError(file, at + "/ShearK", number(c.shear_k) + " is not allowed; must be > 0");
-    for (auto [x, key] : {std::pair{c.mu_sliding, "mu_sliding"}, {c.mu_jamming, "mu_jamming"},
-                          {c.mu_rolling, "mu_rolling"}, {c.capillary_gamma_N_m, "GAMMA_N_m"}, {c.capillary_vol, "VOL"}})
-      if (!(x >= 0)) throw InputError(file, at + "/" + key, number(x) + " is not allowed; must be >= 0");
-    if (!(c.capillary_angle_deg >= 0 && c.capillary_angle_deg < 90))
-      throw InputError(file, at + "/ANG_deg", number(c.capillary_angle_deg) + " is not allowed; must be in [0, 90)");
+    for (const PairCoefficientInfo& info : pair_coefficient_table()) {
+      const double x = c.*info.member;
+      if (!info.allowed.contains(x))
+        throw InputError(file, at + "/" + info.key,
+                         number(x) + " is not allowed; must be " + info.allowed.describe() +
+                             (*info.note ? std::string(": ") + info.note : std::string()));
+    }
   }
   const ParticleArrays& p = s.particles;
   for (std::size_t i = 0; i < p.size(); ++i) {

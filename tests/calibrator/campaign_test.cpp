@@ -74,6 +74,35 @@ TEST(Target, ErrorsNameTheFileAndKey) {
   EXPECT_THROW(calibrator::parse_target(with_fractions(t), "bad.json"), InputError) << "verification needs fresh seeds";
 }
 
+TEST(Target, OnlyTunableCoefficientsMayBeFreed) {
+  // The tunable rows of the coefficient table, and nothing else.
+  for (const char* key : {"ShearK", "NDAMP", "TDAMP", "mu_sliding", "mu_jamming", "mu_rolling"}) {
+    json t = tiny_target();
+    t["free"][1] = {{"name", std::string("test.") + key}, {"bounds", {0.1, 0.5}}};
+    EXPECT_NO_THROW(calibrator::parse_target(with_fractions(t), "t.json")) << key;
+  }
+  for (const char* key : {"NormK", "VOL", "GAMMA_N_m", "ANG_deg"}) {
+    json t = tiny_target();
+    t["free"][1] = {{"name", std::string("test.") + key}, {"bounds", {0.1, 0.5}}};
+    try {
+      calibrator::parse_target(with_fractions(t), "bad.json");
+      ADD_FAILURE() << key << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("is not a calibratable key"), std::string::npos) << e.what();
+    }
+  }
+  // Bounds outside the coefficient's allowed values are refused with the rule.
+  json t = tiny_target();
+  t["free"][1] = {{"name", "test.NDAMP"}, {"bounds", {0.1, 1.5}}};
+  try {
+    calibrator::parse_target(with_fractions(t), "bad.json");
+    ADD_FAILURE() << "NDAMP 1.5 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/free/1/bounds/1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[0, 1]"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Target, StageGoalsNeedFreeParametersOnlyOneWay) {
   // Free parameters without a goal of their stage cannot be calibrated: refused.
   json t = tiny_target();

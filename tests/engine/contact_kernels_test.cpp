@@ -11,10 +11,10 @@
 #include <functional>
 #include <stdexcept>
 
+#include "../test_helpers.hpp"
 #include "contact/kernels.hpp"
 #include "contact/relations.hpp"
 #include "core/materials.hpp"
-#include "../test_helpers.hpp"
 
 namespace soilunit {
 namespace {

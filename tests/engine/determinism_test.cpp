@@ -10,8 +10,8 @@
 #include <functional>
 #include <map>
 
-#include "measure/measure.hpp"
 #include "forces/forces.hpp"
+#include "measure/measure.hpp"
 #include "scenes/bed_scene.hpp"
 
 namespace soilunit {

@@ -7,13 +7,13 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "measure/measure.hpp"
-#include "step/simulation.hpp"
 #include "core/walls.hpp"
 #include "lab/deposition.hpp"
 #include "lab/direct_shear.hpp"
 #include "lab/lab_config.hpp"
 #include "lab/lab_program.hpp"
+#include "measure/measure.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit {
 namespace {

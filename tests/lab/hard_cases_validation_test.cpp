@@ -9,8 +9,8 @@
 #include <string>
 
 #include "../test_helpers.hpp"
-#include "measure/measure.hpp"
 #include "lab/lab_program.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit {
 namespace {

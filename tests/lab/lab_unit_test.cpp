@@ -8,11 +8,11 @@
 
 #include "../test_helpers.hpp"
 #include "core/error.hpp"
-#include "measure/measure.hpp"
 #include "lab/lab_config.hpp"
 #include "lab/macro_properties.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit {
 namespace {

@@ -10,12 +10,12 @@
 #include <map>
 
 #include "core/error.hpp"
-#include "step/simulation.hpp"
 #include "forces/bond_forces.hpp"
 #include "lab/lab_config.hpp"
 #include "lab/lab_program.hpp"
 #include "lab/membrane.hpp"
 #include "lab/membrane_triaxial.hpp"
+#include "step/simulation.hpp"
 
 namespace soilunit {
 namespace {

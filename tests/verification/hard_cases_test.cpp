@@ -12,9 +12,9 @@
 #include "../test_helpers.hpp"
 #include "contact/relations.hpp"
 #include "core/error.hpp"
-#include "measure/measure.hpp"
 #include "lab/periodic_tests.hpp"
 #include "lab/specimen.hpp"
+#include "measure/measure.hpp"
 
 namespace soilunit {
 namespace {

@@ -36,8 +36,8 @@
 #include <string>
 #include <vector>
 
-#include "contact/relations.hpp"
 #include "../test_helpers.hpp"
+#include "contact/relations.hpp"
 
 namespace soilunit {
 namespace {

@@ -24,8 +24,8 @@
 #include <functional>
 #include <string>
 
-#include "contact/relations.hpp"
 #include "../test_helpers.hpp"
+#include "contact/relations.hpp"
 
 namespace soilunit {
 namespace {
