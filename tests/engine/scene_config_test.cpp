@@ -242,6 +242,15 @@ TEST_F(SceneConfigTest, MalformedJsonNamesTheFileAndBytePosition) {
   expect_input_error([&] { load_scene(file); }, {file, "malformed JSON at byte", "line 3"});
 }
 
+TEST_F(SceneConfigTest, ADirectoryIsRefusedByName) {
+  // Read as a file, a directory gives empty text and "malformed JSON ...
+  // unexpected end of input", which names neither the mistake nor the fix.
+  const fs::path folder = dir_ / "scenes";
+  fs::create_directories(folder);
+  expect_input_error([&] { load_scene(folder); }, {folder.string(), "is a directory, not a scene file"});
+  expect_input_error([&] { load_scene(dir_ / "absent.json"); }, {"absent.json", "cannot open the scene file"});
+}
+
 TEST_F(SceneConfigTest, UnknownNestedKeyIsRejectedWithItsPath) {
   json scene = minimal_scene();
   scene["walls"] = json::parse(R"([{"type": "plane", "point_m": [0, 0, 0], "normal": [0, 0, 1],
