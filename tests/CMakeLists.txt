@@ -25,6 +25,11 @@ endfunction()
 # No include runs upward between the layers (docs/architecture.md).
 add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/tests/check_layers.cmake)
 set_tests_properties(layers PROPERTIES LABELS unit)
+add_test(NAME layers_detects_upward_include
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR}/tests/data/layers_upward -DMIN_INCLUDES=1
+                 -P ${CMAKE_SOURCE_DIR}/tests/check_layers.cmake)
+set_tests_properties(layers_detects_upward_include PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "engine/core/ground.hpp: layer 'core' includes \"step/simulation.hpp\" of layer 'step'")
 
 soilunit_test(test_contact_kernels engine/contact_kernels_test.cpp)
 soilunit_test(test_coefficients engine/coefficients_test.cpp)

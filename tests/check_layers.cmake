@@ -1,6 +1,8 @@
 # Fails when an include runs upward or sideways between the project's layers
 # (docs/architecture.md). Run by CTest as `layers`:
 #   cmake -DROOT=<repository> -P tests/check_layers.cmake
+# (`layers_detects_upward_include` runs it on tests/data/layers_upward, a
+# two-file tree with one upward include, and expects the report.)
 #
 # Each layer names the layers it may include directly, the same edges as the
 # libraries' target_link_libraries; what those include in turn is allowed too.
@@ -90,6 +92,9 @@ foreach(source IN LISTS sources)
     math(EXPR checked "${checked} + 1")
     if(NOT to STREQUAL from AND NOT to IN_LIST allowed_${from})
       string(REPLACE ";" ", " may "${allowed_${from}}")
+      if(may STREQUAL "")
+        set(may "nothing")
+      endif()
       list(APPEND violations "${source}: layer '${from}' includes \"${included}\" of layer '${to}' (may include: ${may})")
     endif()
   endforeach()
@@ -100,7 +105,11 @@ if(violations)
   list(JOIN violations "\n  " report)
   message(FATAL_ERROR "Layer violations (${checked} includes in ${files} files checked):\n  ${report}")
 endif()
-if(checked LESS 100)
+# A scan that finds almost nothing has lost its way (a moved folder, a broken regex).
+if(NOT DEFINED MIN_INCLUDES)
+  set(MIN_INCLUDES 100)
+endif()
+if(checked LESS MIN_INCLUDES)
   message(FATAL_ERROR "only ${checked} includes found in ${files} files: the scan is broken")
 endif()
 message(STATUS "layers: ${checked} includes in ${files} files, none runs upward")

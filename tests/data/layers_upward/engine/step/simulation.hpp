@@ -1,0 +1,2 @@
+// Test fixture for tests/check_layers.cmake.
+#pragma once
