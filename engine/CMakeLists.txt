@@ -18,16 +18,19 @@ soilunit_layer(contact SOURCES contact/relations.cpp BELOW soilunit_core)
 # The compiled model (immutable) and the state (mutable).
 soilunit_layer(model SOURCES model/state.cpp model/compile.cpp BELOW soilunit_contact)
 # The stages: neighbor search, forces, integration; measurements over the state.
-soilunit_layer(neighbor SOURCES neighbor/neighbor_list.cpp BELOW soilunit_model)
+soilunit_layer(neighbor SOURCES neighbor/neighbor_list.cpp neighbor/contact_history.cpp neighbor/level_grids.cpp
+  BELOW soilunit_model)
 soilunit_layer(forces SOURCES forces/forces.cpp forces/bond_forces.cpp BELOW soilunit_model)
 soilunit_layer(integrate SOURCES integrate/integration.cpp BELOW soilunit_model)
 soilunit_layer(measure SOURCES measure/measure.cpp BELOW soilunit_model)
+# Random sequential insertion of spheres (scene generators, the lab's gases).
+soilunit_layer(packing SOURCES packing/random_insertion.cpp BELOW soilunit_core)
 # The stepper that composes the stages.
 soilunit_layer(step SOURCES step/simulation.cpp BELOW soilunit_neighbor soilunit_forces soilunit_integrate)
 # Scene files, output writers, programmatic scenes.
 soilunit_layer(io
   SOURCES io/json_reader.cpp io/scene_config.cpp io/output.cpp io/staged_dir.cpp
-  BELOW soilunit_step soilunit_measure nlohmann_json::nlohmann_json)
+  BELOW soilunit_step soilunit_measure soilunit_packing nlohmann_json::nlohmann_json)
 soilunit_layer(scenes SOURCES scenes/bed_scene.cpp BELOW soilunit_step soilunit_measure)
 # Laboratory tests.
 soilunit_layer(lab

@@ -1,7 +1,6 @@
 #include "io/scene_config.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -12,13 +11,13 @@
 #include <set>
 #include <sstream>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "io/json_reader.hpp"
+#include "packing/random_insertion.hpp"
 
 namespace soilunit {
 namespace {
@@ -280,75 +279,6 @@ void generate_lattice(const Obj& o, const SpeciesTable& table, ParticleSink& sin
   }
 }
 
-/// Spatial hash of the spheres placed so far, for the overlap test of random
-/// sequential insertion. Bins live in the cell's fractional coordinates so
-/// periodic images are found by wrapping bin indices.
-class OverlapGrid {
- public:
-  OverlapGrid(const Domain& domain, double max_radius_m) : domain_(domain), inverse_cell_(domain.cell_m.inverse()) {
-    for (int k = 0; k < 3; ++k) {
-      // A bin at least one diameter wide across its faces, so the 27 around a
-      // sphere hold every sphere it could touch.
-      const double bins = std::floor(domain.width(k) / (2 * max_radius_m));
-      bins_[k] = static_cast<std::int64_t>(std::clamp(bins, 1.0, 1.0e6));
-    }
-  }
-
-  void insert(const Vec3& position_m, double radius_m) {
-    cells_[key(bin_of(position_m))].push_back(static_cast<std::uint32_t>(x_.size()));
-    x_.push_back(position_m);
-    r_.push_back(radius_m);
-  }
-
-  bool overlaps(const Vec3& position_m, double radius_m) const {
-    const auto b = bin_of(position_m);
-    const Vec3 s = inverse_cell_ * (position_m - domain_.origin_m);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          std::array<std::int64_t, 3> n = {b[0] + dx, b[1] + dy, b[2] + dz};
-          bool valid = true;
-          for (int k = 0; k < 3; ++k) {
-            if (domain_.periodic[k]) n[k] = ((n[k] % bins_[k]) + bins_[k]) % bins_[k];
-            else if (n[k] < 0 || n[k] >= bins_[k]) valid = false;
-          }
-          if (!valid) continue;
-          const auto it = cells_.find(key(n));
-          if (it == cells_.end()) continue;
-          for (std::uint32_t other : it->second) {
-            Vec3 ds = inverse_cell_ * (x_[other] - domain_.origin_m) - s;
-            for (int k = 0; k < 3; ++k)
-              if (domain_.periodic[k]) ds[k] -= std::round(ds[k]);  // nearest image
-            const double reach = radius_m + r_[other];
-            if ((domain_.cell_m * ds).squaredNorm() < reach * reach) return true;
-          }
-        }
-    return false;
-  }
-
- private:
-  std::array<std::int64_t, 3> bin_of(const Vec3& position_m) const {
-    const Vec3 s = inverse_cell_ * (position_m - domain_.origin_m);
-    std::array<std::int64_t, 3> b;
-    for (int k = 0; k < 3; ++k) {
-      const double wrapped = domain_.periodic[k] ? s[k] - std::floor(s[k]) : s[k];
-      b[k] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(wrapped * bins_[k])), 0, bins_[k] - 1);
-    }
-    return b;
-  }
-  static std::uint64_t key(const std::array<std::int64_t, 3>& b) {
-    return (static_cast<std::uint64_t>(b[0]) << 42) | (static_cast<std::uint64_t>(b[1]) << 21) |
-           static_cast<std::uint64_t>(b[2]);
-  }
-
-  const Domain& domain_;
-  Mat3 inverse_cell_;
-  std::array<std::int64_t, 3> bins_{};
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
-  std::vector<Vec3> x_;
-  std::vector<double> r_;
-};
-
 /// Attempts per sphere before random insertion gives up (the region is full).
 constexpr std::uint64_t kInsertionAttemptsPerSphere = 1000;
 
@@ -383,7 +313,7 @@ void generate_random(const Obj& o, const SpeciesTable& table, ParticleSink& sink
   const ParticleArrays& existing = sink.particles();
   double largest = r_max;
   for (double r : existing.radius_m) largest = std::max(largest, r);
-  OverlapGrid grid(sink.domain(), largest);
+  RandomInsertion grid(sink.domain(), largest);
   if (no_overlap)
     for (std::size_t i = 0; i < existing.size(); ++i) grid.insert(existing.position(i), existing.radius_m[i]);
 
@@ -399,8 +329,7 @@ void generate_random(const Obj& o, const SpeciesTable& table, ParticleSink& sink
     for (int k = 0; k < 3; ++k) p[k] = rng.uniform(lo[k] + r, hi[k] - r);
     p = sink.place_in_domain(p, o.path(),
                              "random sphere " + std::to_string(placed) + "; the region must lie inside the domain");
-    if (no_overlap && grid.overlaps(p, r)) continue;
-    if (no_overlap) grid.insert(p, r);
+    if (no_overlap && !grid.try_insert(p, r)) continue;
     sink.add_placed(species, p, r, Vec3::Zero(), Vec3::Zero(), false);
     ++placed;
   }

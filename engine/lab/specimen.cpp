@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <array>
 #include <functional>
 #include <random>
-#include <unordered_map>
 
 #include "core/error.hpp"
 #include "io/json_reader.hpp"
 #include "io/output.hpp"
+#include "packing/random_insertion.hpp"
 
 namespace soilunit::lab {
 
@@ -33,19 +32,16 @@ std::vector<std::size_t> particles_per_class(const SpecimenSpec& spec) {
 
 namespace {
 
-/// Bounding box and sampler of the region a random gas fills. Periodic
-/// regions wrap the overlap test across the box (a periodic cell).
+/// The sampler of the region a random gas fills; the overlap test wraps
+/// across the state's periodic axes.
 struct GasRegion {
-  Vec3 low_m = Vec3::Zero();
-  Vec3 high_m = Vec3::Zero();
-  bool periodic = false;
   /// A candidate centre for a sphere of radius r, from three or more uniform draws.
   std::function<Vec3(std::mt19937_64&, std::uniform_real_distribution<double>&, double radius_m)> draw;
 };
 
 /// Random sequential addition of the spec's spheres into `region`, largest
-/// spheres first (they are the hardest to fit), with a hash grid of cell size
-/// >= 2 r_max for the overlap test. Deterministic for a given spec.
+/// spheres first (they are the hardest to fit), the overlap test against the
+/// state's cell (packing/random_insertion.hpp). Deterministic for a given spec.
 void add_random_spheres(const SpecimenSpec& spec, const GasRegion& region, SimState& state) {
   const std::vector<std::size_t> count = particles_per_class(spec);
   double r_max = 0;
@@ -54,18 +50,7 @@ void add_random_spheres(const SpecimenSpec& spec, const GasRegion& region, SimSt
   for (std::size_t c = 0; c < order.size(); ++c) order[c] = c;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return spec.grains[a].radius_m > spec.grains[b].radius_m; });
-  const Vec3 extent = region.high_m - region.low_m;
-  std::array<int, 3> bins;
-  Vec3 bin_size;
-  for (int k = 0; k < 3; ++k) {
-    bins[k] = std::max(1, int(extent[k] / (2 * r_max)));
-    bin_size[k] = extent[k] / bins[k];
-  }
-  std::unordered_map<long, std::vector<Index>> grid;
-  auto key = [&](int a, int b, int c) {
-    auto wrap = [&](int v, int k) { return region.periodic ? ((v % bins[k]) + bins[k]) % bins[k] : v + 1; };
-    return (long(wrap(a, 0)) * (bins[1] + 2) + wrap(b, 1)) * (bins[2] + 2) + wrap(c, 2);
-  };
+  RandomInsertion placed_so_far(state.domain, r_max);
   std::mt19937_64 rng(spec.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   ParticleId next_id = 0;
@@ -75,26 +60,7 @@ void add_random_spheres(const SpecimenSpec& spec, const GasRegion& region, SimSt
       bool placed = false;
       for (int attempt = 0; attempt < 100000 && !placed; ++attempt) {
         const Vec3 x = region.draw(rng, unit, g.radius_m);
-        int b[3];
-        for (int k = 0; k < 3; ++k) b[k] = std::clamp(int((x[k] - region.low_m[k]) / bin_size[k]), 0, bins[k] - 1);
-        bool free = true;
-        for (int da = -1; da <= 1 && free; ++da)
-          for (int db = -1; db <= 1 && free; ++db)
-            for (int dc = -1; dc <= 1 && free; ++dc) {
-              const auto it = grid.find(key(b[0] + da, b[1] + db, b[2] + dc));
-              if (it == grid.end()) continue;
-              for (Index q : it->second) {
-                Vec3 dx = state.particles.position(q) - x;
-                if (region.periodic)
-                  for (int k = 0; k < 3; ++k) dx[k] -= extent[k] * std::round(dx[k] / extent[k]);  // nearest image
-                if (dx.norm() < state.particles.radius_m[q] + g.radius_m) {
-                  free = false;
-                  break;
-                }
-              }
-            }
-        if (!free) continue;
-        grid[key(b[0], b[1], b[2])].push_back(Index(state.particles.size()));
+        if (!placed_so_far.try_insert(x, g.radius_m)) continue;
         state.particles.add(next_id++, std::uint16_t(c), x, g.radius_m, g.material.density_kg_m3,
                             g.material.bulk_modulus_Pa(), false);
         placed = true;
@@ -124,8 +90,6 @@ SimState make_random_gas(const SpecimenSpec& spec) {
   state.domain.cell_m = Vec3(side, side, height).asDiagonal();
   state.domain.periodic = {true, true, true};
   GasRegion region;
-  region.high_m = Vec3(side, side, height);
-  region.periodic = true;
   region.draw = [side, height](std::mt19937_64& rng, std::uniform_real_distribution<double>& unit, double) {
     // z, y, x: the order in which GCC evaluated the three draws when they
     // were the arguments of one constructor call (unspecified in C++), kept
@@ -153,8 +117,6 @@ SimState make_cylinder_gas(const SpecimenSpec& spec, double container_radius_m) 
   state.domain.cell_m = Vec3(2 * (container_radius_m + margin), 2 * (container_radius_m + margin),
                              height + 2 * margin).asDiagonal();
   GasRegion region;
-  region.low_m = Vec3(-container_radius_m, -container_radius_m, 0);
-  region.high_m = Vec3(container_radius_m, container_radius_m, height + 2 * r_max);
   region.draw = [container_radius_m, height](std::mt19937_64& rng, std::uniform_real_distribution<double>& unit,
                                               double r) {
     const double reach = container_radius_m - r;
