@@ -1,5 +1,5 @@
 // Tests for engine/io/scene_config.cpp (and, end to end through the binary,
-// engine/io/output.cpp and engine/app/cmd_run.cpp).
+// engine/io/output.cpp and cli/cmd_run.cpp).
 //
 // Every scene is a raw JSON string written to a temporary file, so the file
 // name in the error messages is checked too. Expected numbers are worked out
