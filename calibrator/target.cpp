@@ -23,7 +23,11 @@ std::vector<std::string> parameter_keys() {
 const std::vector<std::string> kGoalProperties = {"D_rel_pct", "void_ratio", "phi_peak_deg", "phi_cv_deg", "psi_max_deg"};
 
 /// The coefficient `key` of c (a key parse_target accepted).
-double& coefficient(PairCoefficients& c, const std::string& key) { return c.*find_pair_coefficient(key)->member; }
+double& coefficient(PairCoefficients& c, const std::string& key) {
+  const PairCoefficientInfo* info = find_pair_coefficient(key);
+  if (!info) throw std::logic_error("free parameter names no pair coefficient: " + key);
+  return c.*info->member;
+}
 
 /// Value of a free parameter in the lab config (its self pair, or pair 0).
 double current_value(const lab::LabConfig& lab, const FreeParameter& p) {

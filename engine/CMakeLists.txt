@@ -1,6 +1,6 @@
 # The DEM engine, one static library per layer (docs/architecture.md). Each
-# layer links only the layers below it; tests/layers_test.cmake fails the
-# build's test suite on any include that runs upward. The engine links
+# layer links only the layers below it; tests/check_layers.cmake (CTest
+# `layers`) fails on any include that runs upward. The engine links
 # neither NLopt nor SQLite: checked at configure time below.
 function(soilunit_layer name)
   cmake_parse_arguments(LAYER "" "" "SOURCES;BELOW" ${ARGN})

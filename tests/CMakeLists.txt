@@ -28,8 +28,9 @@ set_tests_properties(layers PROPERTIES LABELS unit)
 add_test(NAME layers_detects_upward_include
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR}/tests/data/layers_upward -DMIN_INCLUDES=1
                  -P ${CMAKE_SOURCE_DIR}/tests/check_layers.cmake)
+# All three of the fixture's violations, in file order (CMake's . also matches a newline).
 set_tests_properties(layers_detects_upward_include PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "engine/core/ground.hpp: layer 'core' includes \"step/simulation.hpp\" of layer 'step'")
+  PASS_REGULAR_EXPRESSION "ground.hpp: layer 'core' includes \"step/simulation.hpp\" of layer 'step'.*foreign.hpp: the engine layer 'forces' includes <sqlite3.h>.*relative.hpp: includes \"../step/simulation.hpp\"")
 
 soilunit_test(test_contact_kernels engine/contact_kernels_test.cpp)
 soilunit_test(test_coefficients engine/coefficients_test.cpp)

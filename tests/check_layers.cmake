@@ -2,7 +2,8 @@
 # (docs/architecture.md). Run by CTest as `layers`:
 #   cmake -DROOT=<repository> -P tests/check_layers.cmake
 # (`layers_detects_upward_include` runs it on tests/data/layers_upward, a
-# two-file tree with one upward include, and expects the report.)
+# small tree with an upward include, an include through "..", and SQLite in
+# the engine, and expects all three reported.)
 #
 # Each layer names the layers it may include directly, the same edges as the
 # libraries' target_link_libraries; what those include in turn is allowed too.
@@ -70,9 +71,21 @@ foreach(source IN LISTS sources)
     continue()
   endif()
   get_filename_component(dir ${source} DIRECTORY)
-  file(STRINGS ${ROOT}/${source} lines REGEX "^#include \"")
+  # The engine builds without NLopt, SQLite and CLI11: none of their headers in it.
+  if(from IN_LIST engine_layers)
+    file(STRINGS ${ROOT}/${source} foreign REGEX "^[ \t]*#[ \t]*include[ \t]*<(sqlite3|nlopt|CLI/)")
+    foreach(line IN LISTS foreign)
+      string(REGEX REPLACE ".*(<[^>]+>).*" "\\1" header "${line}")
+      list(APPEND violations "${source}: the engine layer '${from}' includes ${header} (NLopt, SQLite and CLI11 live above the engine)")
+    endforeach()
+  endif()
+  file(STRINGS ${ROOT}/${source} lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
   foreach(line IN LISTS lines)
-    string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" included "${line}")
+    string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]+)\".*" "\\1" included "${line}")
+    if(included MATCHES "(^|/)\\.\\.(/|$)")
+      list(APPEND violations "${source}: includes \"${included}\" (name a file from its layer's root, not through ..)")
+      continue()
+    endif()
     if(included STREQUAL "git_commit.inc")  # generated at build time (core/version.cpp)
       continue()
     endif()

@@ -204,7 +204,9 @@ SOILUNIT_LANES_INLINE PairKinematics pair_kinematics(V dx, V dy, V dz, V r2, V r
   k.arm_i = ri - splat(0.5) * k.delta, k.arm_j = rj - splat(0.5) * k.delta;
   V vrx = vjx - vix, vry = vjy - viy, vrz = vjz - viz;
   if constexpr (Affine) {
-    // Eigen's 3x3 product, row by row in its order: (g0 dx + g1 dy) + g2 dz.
+    // Row by row, left to right: (g0 dx + g1 dy) + g2 dz, the order of
+    // Eigen's 3x3 product in this build (the scalar kernel used Eigen before
+    // this file; Determinism.SimdKernelSameBitsAsScalar with a full L holds).
     const Mat3& g = velocity_gradient;
     vrx += splat(g(0, 0)) * dx + splat(g(0, 1)) * dy + splat(g(0, 2)) * dz;
     vry += splat(g(1, 0)) * dx + splat(g(1, 1)) * dy + splat(g(1, 2)) * dz;

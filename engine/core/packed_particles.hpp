@@ -5,7 +5,7 @@
 // structure-of-arrays for every other stage.
 //
 // The records are a copy, valid only while `current` is set: the step's fused
-// kick-drift pass writes them (simulation.cpp), so the force stage need not
+// kick-drift pass writes them (integrate/integration.cpp), so the force stage need not
 // read the columns again; a neighbor rebuild (which re-sorts the particles)
 // and the end of every force stage clear it, and the force stage packs them
 // itself when they are not current. Both start on a cache line, so a record

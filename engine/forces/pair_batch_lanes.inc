@@ -1,8 +1,8 @@
 // The batched pair kernel, written once for a vector V of kLanes doubles.
 // pair_batch_simd.hpp includes this file once per instruction set, inside a
-// namespace that first defines V, its mask M, kLanes, the primitives below
-// and SOILUNIT_LANES_INLINE / SOILUNIT_LANES_TARGET (the function attributes
-// naming that instruction set). No include guard: that is the point.
+// namespace that first defines V, its mask M, kLanes, the primitives listed
+// below and SOILUNIT_LANES_INLINE / SOILUNIT_LANES_TARGET (the function
+// attributes naming that instruction set). No include guard: that is the point.
 //
 // What each namespace provides: Batch (BatchOf<kLanes>), split_block (step 1
 // of a block: apart or touching), the contact law (contact/law.inc, included

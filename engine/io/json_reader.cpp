@@ -45,9 +45,6 @@ std::string join(const std::vector<std::string>& items) {
 // ---------------------------------------------------------------------------
 // Strict parsing: JSON errors with their byte position, duplicate keys rejected
 
-/// nlohmann keeps the last of two equal keys without a word; in a scene file
-/// that is almost always a copy-paste slip, so the parse callback tracks the
-/// JSON pointer of the key being read and rejects a repeat.
 std::string read_input_file(const std::filesystem::path& path, const char* what) {
   const std::string file = path.string();
   std::error_code error;
@@ -61,6 +58,9 @@ std::string read_input_file(const std::filesystem::path& path, const char* what)
   return text.str();
 }
 
+/// nlohmann keeps the last of two equal keys without a word; in a scene file
+/// that is almost always a copy-paste slip, so the parse callback tracks the
+/// JSON pointer of the key being read and rejects a repeat.
 json parse_strict(const std::string& text, const std::string& file) {
   struct Frame {
     bool is_array = false;

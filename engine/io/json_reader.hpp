@@ -62,7 +62,6 @@ struct Range {
 
 inline Range positive(const char* q) { return {q, 0.0, std::numeric_limits<double>::infinity(), false, true}; }
 inline Range non_negative(const char* q) { return {q, 0.0}; }
-inline Range unit_interval(const char* q) { return {q, 0.0, 1.0}; }
 inline Range any_finite(const char* q) { return {q}; }
 
 /// One object of the scene file with its JSON pointer. The keys it may hold

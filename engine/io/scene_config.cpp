@@ -363,6 +363,9 @@ void generate_from_file(const Obj& o, const SpeciesTable& table, const std::file
   const std::string name = o.string("path");
   const std::filesystem::path path = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name)
                                                                                 : base_dir / name;
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    o.fail(o.at("path"), "\"" + path.string() + "\" is a directory, not a particle file");
   std::ifstream in(path);
   if (!in) o.fail(o.at("path"), "cannot open particle file \"" + path.string() + "\"");
   std::string line;
@@ -447,7 +450,7 @@ void read_particles(const Obj& root, const SpeciesTable& table, const std::files
 // Integration, run length and output
 
 void read_integration(const Obj& root, SimModel& model) {
-  // Defaults are the SimModel's own, so they live in one place (simulation.hpp).
+  // Defaults are the SimModel's own, so they live in one place (model/model.hpp).
   model.gravity_m_s2 = root.vec3("gravity_m_s2", model.gravity_m_s2, any_finite("each component"));
   if (root.has("time_step_s") && root.has("time_step_factor"))
     root.fail(root.at("time_step_factor"), "give \"time_step_s\" or \"time_step_factor\", not both");

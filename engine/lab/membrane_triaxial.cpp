@@ -528,6 +528,7 @@ void shear_at_constant_speed(MembraneCell& cell, double sigma3, const TriaxialSe
   t.run.wall_s = seconds_since(shear_start);
   t.profile_final = membrane_profile(st, cell.layout);
   t.final_state = st;
+  sim.set_step_hook({});  // its captures end here
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // Laboratory tests in a periodic cell: isotropic compression (specimen
 // packing and consolidation) and strain-controlled triaxial compression at
 // constant confining stress. No walls, no membrane: the cheapest faithful
-// representative volume ("model only what a scene needs", docs/physics.md §5).
+// representative volume (docs/physics.md §5).
 //
 // Both run on a Simulation whose domain is periodic along x, y, z with an
 // axis-aligned cell; the axial direction is z. Stress is the Love–Weber

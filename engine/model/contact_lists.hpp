@@ -3,7 +3,7 @@
 // Design: one entry per candidate pair (i, j) found within cutoff + skin at the
 // last rebuild, in a deterministic order (owner i ascending, then j ascending).
 // The history columns (tangential spring, rolling angle, capillary bridge) sit
-// beside the pair columns and survive rebuilds (neighbor_list.cpp), with the
+// beside the pair columns and survive rebuilds (neighbor/contact_history.cpp), with the
 // sign flipped when the pair's orientation changed. When the particles are
 // the ones of the last rebuild, a new pair finds its old entry through the
 // rebuild's permutation of the particles, among the few pairs of its old

@@ -72,7 +72,7 @@ struct KernelOptions {
 /// The spec validated and compiled against the particles it will move
 /// (model/compile.hpp). Read-only for every stage.
 struct CompiledModel {
-  SimModel spec;  ///< as given, but for nothing: the derived values are below
+  SimModel spec;  ///< the spec as given; what is derived from it follows
   std::vector<PairConstants> pair_table;  ///< species^2, row-major (core/materials.hpp)
   Features features;  ///< what the kernels are compiled for: the scene's, plus KernelOptions::compiled_in
   double dt_s = 0.0;  ///< the time step in use

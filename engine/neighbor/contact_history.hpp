@@ -4,6 +4,7 @@
 // not (model/contact_lists.hpp says why both give the same history).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <utility>

@@ -10,7 +10,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "model/state.hpp"
+#include "core/domain.hpp"
+#include "core/particles.hpp"
 
 namespace soilunit::neighbor_detail {
 

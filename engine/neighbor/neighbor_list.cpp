@@ -10,7 +10,6 @@
 #include <utility>
 #include <vector>
 
-#include "contact/kernels.hpp"
 #include "core/error.hpp"
 #include "neighbor/contact_history.hpp"
 #include "neighbor/level_grids.hpp"
@@ -193,12 +192,6 @@ void find_wall_candidates(const CompiledModel& model, SimState& s, const std::ve
 }
 
 }  // namespace
-
-double largest_interaction_range_m(const CompiledModel& model, const SimState& state) {
-  double r_max = 0;
-  for (double r : state.particles.radius_m) r_max = std::max(r_max, r);
-  return 2 * r_max + model.capillary_margin_m;
-}
 
 void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
   s.packed.current = false;  // positions wrap and the particles are re-sorted

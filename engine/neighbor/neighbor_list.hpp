@@ -21,9 +21,6 @@
 
 namespace soilunit {
 
-/// Largest pair cutoff any two spheres of this state can have, without skin [m].
-double largest_interaction_range_m(const CompiledModel& model, const SimState& state);
-
 /// Wraps periodic positions, checks non-periodic bounds, re-sorts particles,
 /// rebuilds the pair and wall candidate lists, carries history over and builds
 /// the gather index. Throws SimulationError if a sphere left the domain.

@@ -19,7 +19,7 @@ namespace soilunit {
 class RandomInsertion {
  public:
   /// Bins at least one largest diameter wide, so the 27 around a sphere hold
-  /// every sphere it could touch. `domain` must outlive this.
+  /// every sphere it could touch (a copy of the domain is kept).
   RandomInsertion(const Domain& domain, double largest_radius_m);
 
   /// Some sphere placed so far overlaps this one (nearest periodic image).
@@ -40,7 +40,7 @@ class RandomInsertion {
            static_cast<std::uint64_t>(b[2]);
   }
 
-  const Domain& domain_;
+  Domain domain_;
   Mat3 inverse_cell_;
   std::array<std::int64_t, 3> bins_{};
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;

@@ -12,8 +12,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <string>
-#include <vector>
 
 #include "model/model.hpp"
 #include "model/state.hpp"

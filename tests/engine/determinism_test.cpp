@@ -221,12 +221,19 @@ TEST(Determinism, SimdKernelSameBitsAsScalar) {
   const auto scalar_1 = run_with_threads(scene, 1, 4000, Mat3::Zero(), 1);
   const auto scalar_2 = run_with_threads(scene, 2, 4000, Mat3::Zero(), 1);
   const auto scalar_sheared = run_with_threads(clamped, 1, 4000, shear, 1);
+  // A velocity gradient whose rows have three non-zero entries: the affine
+  // flow L d is then a sum of three terms in each lane, and its order must be
+  // the same on every path (with one term per row any order agrees).
+  Mat3 full;
+  full << 0.1, 0.2, 0.5, -0.15, -0.2, 0.05, 0.0, 0.0, 0.0;
+  const auto scalar_full = run_with_threads(scene, 1, 2000, full, 1);
   for (int lanes : {4, 8}) {
     if (lanes > simd_pair_kernel_lanes()) continue;
     SCOPED_TRACE(testing::Message() << lanes << " pairs per vector");
     expect_bit_identical(run_with_threads(scene, 1, 4000, Mat3::Zero(), lanes), scalar_1, "settling bed, 1 thread");
     expect_bit_identical(run_with_threads(scene, 2, 4000, Mat3::Zero(), lanes), scalar_2, "settling bed, 2 threads");
     expect_bit_identical(run_with_threads(clamped, 1, 4000, shear, lanes), scalar_sheared, "deforming cell, clamped");
+    expect_bit_identical(run_with_threads(scene, 1, 2000, full, lanes), scalar_full, "full velocity gradient");
   }
 }
 

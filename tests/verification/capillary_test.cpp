@@ -1,5 +1,5 @@
 // Capillary bridge between two spheres (report Sec. 2.4.7, Table 2.4.7.1;
-// docs/physics.md §2 "Capillary cohesion"), with the demo parameters of
+// docs/physics.md §2.7 "Capillary bridges"), with the demo parameters of
 // reference/capillary_demo_table_2_4_7_1.json: GAMMA = 0.264 N/m, VOL = 0.66,
 // ANG = 10 deg. Radii 2.5 mm and 4 mm, so the harmonic radius
 // R = 2 r1 r2/(r1 + r2) and the bridge volume V = 4/3 pi (r1^3 + r2^3) VOL/10
