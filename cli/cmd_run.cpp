@@ -143,7 +143,8 @@ void run_scene(const RunArgs& args) {
             << " of the critical step " << brief(model.critical_time_step_s) << " s), " << steps << " steps, "
             << brief(state.time_s) << " s simulated\n";
   if (model.spec.local_damping > 0)
-    std::cout << "  local (non-viscous) damping " << model.spec.local_damping << " in force: report it with the results\n";
+    std::cout << "  local (non-viscous) damping " << model.spec.local_damping
+              << " in force: report it with the results\n";
   std::cout << "  final: kinetic energy " << brief(energy.total_kinetic_J()) << " J, " << touching_pairs(state)
             << " contacts, coordination " << brief(coordination_number(state)) << ", " << state.rebuilds
             << " neighbor rebuilds\n"

@@ -39,8 +39,15 @@ PairView make_view(const CompiledModel& model, SimState& s, double dt) {
     }
   }
   packed.current = false;  // the caller may change the particles before the next force stage
-  PairView v{packed.pos.data(), packed.vel.data(), p.species.data(), model.spec.species.size(), model.pair_table.data(), {},
-             s.domain.velocity_gradient_1_s, model.spec.law.clamp_normal_force, dt};
+  PairView v{packed.pos.data(),
+             packed.vel.data(),
+             p.species.data(),
+             model.spec.species.size(),
+             model.pair_table.data(),
+             {},
+             s.domain.velocity_gradient_1_s,
+             model.spec.law.clamp_normal_force,
+             dt};
   for (int a = -1; a <= 1; ++a)
     for (int b = -1; b <= 1; ++b)
       for (int c = -1; c <= 1; ++c) v.shift[(a + 1) * 9 + (b + 1) * 3 + (c + 1)] = s.domain.cell_m * Vec3(a, b, c);

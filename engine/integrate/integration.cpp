@@ -132,7 +132,9 @@ void kick_drift_pack_dispatch(const SimModel& m, SimState& s, double dt) {
 
 }  // namespace
 
-bool half_kick(const CompiledModel& model, SimState& state) { return half_kick_dispatch(model.spec, state, model.dt_s); }
+bool half_kick(const CompiledModel& model, SimState& state) {
+  return half_kick_dispatch(model.spec, state, model.dt_s);
+}
 
 void kick_drift_pack(const CompiledModel& model, SimState& state) {
   kick_drift_pack_dispatch(model.spec, state, model.dt_s);

@@ -497,14 +497,16 @@ void shear_at_constant_speed(MembraneCell& cell, double sigma3, const TriaxialSe
     pt.axial_strain = 1 - height / height0;
     pt.volumetric_strain = 1 - volume / volume0;
     pt.sigma_axial_Pa = f.top_N / (volume / height);
-    pt.sigma_lateral_Pa = sigma3 * lateral_over_cell_pressure(sim.model().spec, st, cell.grains, cell.lip_height_m) / slack_ratio;
+    pt.sigma_lateral_Pa =
+        sigma3 * lateral_over_cell_pressure(sim.model().spec, st, cell.grains, cell.lip_height_m) / slack_ratio;
     pt.q_Pa = pt.sigma_axial_Pa - pt.sigma_lateral_Pa;
     pt.p_Pa = (pt.sigma_axial_Pa + 2 * pt.sigma_lateral_Pa) / 3;
     pt.void_ratio = (volume - cell.membrane_inside_m3()) / cell.solid_m3 - 1;
     std::tie(pt.coordination, pt.mechanical_coordination) = grain_coordination(st, cell.membrane_species, cell.grains);
     const double elastic = elastic_energy_J(sim.model(), st);
     pt.kinetic_energy_ratio = elastic > 0 ? kinetic_energy(st).total_kinetic_J() / elastic : 0.0;
-    pt.inertial_number = pt.p_Pa > 0 ? strain_rate * cell.scale.mean_diameter_m * std::sqrt(cell.scale.mean_density_kg_m3 / pt.p_Pa) : 0;
+    pt.inertial_number =
+        pt.p_Pa > 0 ? strain_rate * cell.scale.mean_diameter_m * std::sqrt(cell.scale.mean_density_kg_m3 / pt.p_Pa) : 0;
     pt.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), st, mean_contact_force_N(st));
     if (pt.axial_strain > 0.01 && f.top_N > 0)
       t.max_plate_force_mismatch = std::max(t.max_plate_force_mismatch, std::abs(f.bottom_N / f.top_N - 1));
