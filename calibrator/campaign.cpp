@@ -14,8 +14,10 @@
 #include <optional>
 #include <ostream>
 
+#include "core/coefficients.hpp"
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
+#include "evaluation_results.hpp"
 #include "lab/lab_program.hpp"
 
 namespace soilunit::calibrator {
@@ -23,7 +25,6 @@ namespace {
 
 using nlohmann::json;
 using clock = std::chrono::steady_clock;
-
 
 std::string fmt(const char* format, double x) {
   char b[64];
@@ -36,72 +37,6 @@ std::string duration_text(double s) {
   char b[32];
   std::snprintf(b, sizeof b, "%d:%02d", total / 60, total % 60);
   return b;
-}
-
-/// Measured properties of one evaluation, by goal property name.
-using Properties = std::map<std::string, double>;
-
-double objective_of(const std::vector<const Goal*>& goals, const Properties& measured) {
-  double sum = 0;
-  for (const Goal* g : goals) {
-    const auto it = measured.find(g->property);
-    if (it == measured.end() || !std::isfinite(it->second)) return kUnstablePenalty;
-    const double z = (it->second - g->value) / g->tolerance;
-    sum += z * z;
-  }
-  return sum;
-}
-
-json pack_results(const lab::PackResult& r) {
-  return {{"void_ratio", r.void_ratio},
-          {"D_rel_pct", 100 * r.relative_density},
-          {"coordination", r.coordination},
-          {"mechanical_coordination", r.mechanical_coordination},
-          {"converged", r.compression.converged},
-          {"steps", r.compression.steps},
-          {"time_step_s", r.time_step_s}};
-}
-
-struct StrengthOutcome {
-  json results;
-  std::vector<lab::TriaxialTest> tests;
-  std::uint64_t steps = 0;
-};
-
-StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen& specimen) {
-  StrengthOutcome out;
-  std::vector<lab::TestProperties> props;
-  json per = json::object();
-  for (double sigma3 : lab.confining_Pa) {
-    lab::TriaxialTest t = lab::run_triaxial(lab, specimen, sigma3);
-    props.push_back(t.properties);
-    out.steps += t.run.steps + t.consolidation.steps;
-    per[fmt("%.0f", sigma3)] = {{"q_peak_Pa", t.properties.q_peak_Pa},
-                                {"q_ultimate_Pa", t.properties.q_ultimate_Pa},
-                                {"strain_at_peak", t.properties.strain_at_peak},
-                                {"phi_secant_deg", t.properties.phi_secant_deg},
-                                {"e0", t.void_ratio0},
-                                {"D_rel0_pct", 100 * t.relative_density0},
-                                {"max_inertial_number", t.properties.max_inertial_number}};
-    out.tests.push_back(std::move(t));
-  }
-  const lab::CombinedProperties c = lab::combine(props);
-  out.results = {{"phi_peak_deg", c.phi_peak_deg}, {"phi_secant_deg", c.phi_secant_deg},
-                 {"phi_cv_deg", c.phi_cv_deg},     {"psi_max_deg", c.psi_max_deg},
-                 {"cohesion_Pa", c.cohesion_Pa},   {"bolton_phi_peak_deg", c.bolton_phi_peak_deg},
-                 {"tests", per}};
-  // Per-confinement peaks also as top-level numbers, so q_peak goals are
-  // averaged over seeds and scored like the angles.
-  for (std::size_t k = 0; k < props.size(); ++k)
-    out.results[q_peak_goal_name(lab.confining_Pa[k])] = props[k].q_peak_Pa;
-  return out;
-}
-
-Properties properties_of(const json& results) {
-  Properties p;
-  for (const auto& [k, v] : results.items())
-    if (v.is_number()) p[k] = v.get<double>();
-  return p;
 }
 
 class Campaign {
@@ -401,18 +336,16 @@ class Campaign {
     row["young_2_Pa"] = ns > 1 ? json(lab.specimen.grains[1].material.youngs_modulus_Pa) : json(nullptr);
     row["poisson_1"] = lab.specimen.grains[0].material.poisson_ratio;
     row["poisson_2"] = ns > 1 ? json(lab.specimen.grains[1].material.poisson_ratio) : json(nullptr);
-    row["ndamp"] = c0.ndamp;
-    row["tdamp"] = c0.tdamp;
-    json sliding = json::array(), rolling = json::array(), jamming = json::array();
-    for (std::size_t s = 0; s < ns; ++s) {
-      const PairCoefficients& c = lab.test.pair_coefficients[s * ns + s];
-      sliding.push_back(c.mu_sliding), rolling.push_back(c.mu_rolling), jamming.push_back(c.mu_jamming);
+    // The test stage's coefficients, each in the column and form the table gives.
+    for (const PairCoefficientInfo& info : pair_coefficient_table()) {
+      if (info.row_form == RowForm::kFirstPair) {
+        row[info.row_key] = c0.*info.member;
+        continue;
+      }
+      json per_species = json::array();
+      for (std::size_t s = 0; s < ns; ++s) per_species.push_back(lab.test.pair_coefficients[s * ns + s].*info.member);
+      row[info.row_key] = per_species;
     }
-    row["sliding_friction"] = sliding;
-    row["rolling_friction"] = rolling;
-    row["shear_jamming"] = jamming;
-    row["normk"] = c0.norm_k;
-    row["sheark"] = c0.shear_k;
     json q_peak = json::object(), q_ult = json::object();
     for (double sigma3 : lab.confining_Pa) {
       const std::string key = fmt("%.0f", sigma3);

@@ -14,7 +14,7 @@ soilunit_layer(core
   SOURCES core/materials.cpp core/coefficients.cpp core/particles.cpp core/domain.cpp core/walls.cpp
   BELOW Eigen3::Eigen OpenMP::OpenMP_CXX soilunit_version)
 # Contact laws as stateless kernels, and the report's closed-form relations.
-soilunit_layer(contact SOURCES contact/relations.cpp BELOW soilunit_core)
+soilunit_layer(contact SOURCES contact/relations.cpp contact/submodels/registry.cpp BELOW soilunit_core)
 # The compiled model (immutable) and the state (mutable).
 soilunit_layer(model SOURCES model/state.cpp model/compile.cpp BELOW soilunit_contact)
 # The stages: neighbor search, forces, integration; measurements over the state.
@@ -29,14 +29,14 @@ soilunit_layer(packing SOURCES packing/random_insertion.cpp BELOW soilunit_core)
 soilunit_layer(step SOURCES step/simulation.cpp BELOW soilunit_neighbor soilunit_forces soilunit_integrate)
 # Scene files, output writers, programmatic scenes.
 soilunit_layer(io
-  SOURCES io/json_reader.cpp io/scene_config.cpp io/output.cpp io/staged_dir.cpp
+  SOURCES io/json_reader.cpp io/dialect_reader.cpp io/particle_generators.cpp io/scene_config.cpp io/output.cpp io/staged_dir.cpp
   BELOW soilunit_step soilunit_measure soilunit_packing nlohmann_json::nlohmann_json)
 soilunit_layer(scenes SOURCES scenes/bed_scene.cpp BELOW soilunit_step soilunit_measure)
 # Laboratory tests.
 soilunit_layer(lab
   SOURCES lab/specimen.cpp lab/cell_servo.cpp lab/periodic_tests.cpp lab/macro_properties.cpp lab/lab_config.cpp
           lab/lab_program.cpp lab/regular_packings.cpp lab/study.cpp lab/deposition.cpp lab/direct_shear.cpp
-          lab/membrane.cpp lab/membrane_triaxial.cpp
+          lab/membrane.cpp lab/membrane_chamber.cpp lab/membrane_triaxial.cpp
   BELOW soilunit_io soilunit_measure soilunit_step)
 
 # GCC 12 warns "may be used uninitialized" inside its own AVX-512 intrinsics

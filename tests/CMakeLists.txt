@@ -34,6 +34,7 @@ set_tests_properties(layers_detects_upward_include PROPERTIES LABELS unit
 
 soilunit_test(test_contact_kernels engine/contact_kernels_test.cpp)
 soilunit_test(test_coefficients engine/coefficients_test.cpp)
+soilunit_test(test_dialect engine/dialect_test.cpp)
 soilunit_test(test_neighbor_list engine/neighbor_list_test.cpp)
 soilunit_test(test_determinism engine/determinism_test.cpp)
 soilunit_test(test_scene_config engine/scene_config_test.cpp)
@@ -63,3 +64,11 @@ soilunit_test(test_membrane lab/membrane_test.cpp)
 soilunit_validation_test(test_membrane_validation lab/membrane_validation_test.cpp)
 soilunit_validation_test(test_direct_shear_validation lab/direct_shear_validation_test.cpp)
 soilunit_validation_test(test_hard_cases_lab lab/hard_cases_validation_test.cpp)
+
+# Other engines run for real (Debian's lammps; scripts/setup.sh installs it):
+# label "engines" (ctest -L engines; CI runs it).
+function(soilunit_engines_test name)
+  soilunit_labelled_test(engines ${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
+endfunction()
+soilunit_engines_test(test_lammps_dialect engines/lammps_dialect_test.cpp)

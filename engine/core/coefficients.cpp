@@ -1,5 +1,6 @@
 #include "core/coefficients.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -23,22 +24,32 @@ std::string bound(double x) {
 // without a spring, and NormK = 0 without a normal one.
 const std::array<PairCoefficientInfo, 10> kTable = {{
     {"NormK", &PairCoefficients::norm_k, "- or N/m", "NormK", {-kInf, kInf, false, false, true},
-     "> 0 (scale factor) or < 0 (|NormK| is k_N in N/m)", Mixing::kArithmetic, false},
-    {"ShearK", &PairCoefficients::shear_k, "-", "ShearK", {0.0, kInf, false, true}, "", Mixing::kArithmetic, true},
-    {"NDAMP", &PairCoefficients::ndamp, "-", "NDAMP", {0.0, 1.0}, "", Mixing::kArithmetic, true},
-    {"TDAMP", &PairCoefficients::tdamp, "-", "TDAMP", {0.0, 1.0}, "", Mixing::kArithmetic, true},
+     "> 0 (scale factor) or < 0 (|NormK| is k_N in N/m)", Mixing::kArithmetic, false,
+     "normk", RowForm::kFirstPair, 6, "NormK"},
+    {"ShearK", &PairCoefficients::shear_k, "-", "ShearK", {0.0, kInf, false, true}, "", Mixing::kArithmetic, true,
+     "sheark", RowForm::kFirstPair, 7, "ShearK"},
+    {"NDAMP", &PairCoefficients::ndamp, "-", "NDAMP", {0.0, 1.0}, "", Mixing::kArithmetic, true,
+     "ndamp", RowForm::kFirstPair, 1, "NDAMP"},
+    {"TDAMP", &PairCoefficients::tdamp, "-", "TDAMP", {0.0, 1.0}, "", Mixing::kArithmetic, true,
+     "tdamp", RowForm::kFirstPair, 2, "TDAMP"},
     {"mu_sliding", &PairCoefficients::mu_sliding, "-", "the sliding friction coefficient", {0.0, kInf}, "",
-     Mixing::kGeometric, true},
+     Mixing::kGeometric, true,
+     "sliding_friction", RowForm::kPerSpecies, 3, "coefficient of sliding friction"},
     {"mu_jamming", &PairCoefficients::mu_jamming, "-", "the shear jamming coefficient", {0.0, kInf}, "",
-     Mixing::kGeometric, true},
+     Mixing::kGeometric, true,
+     "shear_jamming", RowForm::kPerSpecies, 5, "coefficient of shear jamming"},
     {"mu_rolling", &PairCoefficients::mu_rolling, "-", "the rolling friction coefficient", {0.0, kInf}, "",
-     Mixing::kGeometric, true},
+     Mixing::kGeometric, true,
+     "rolling_friction", RowForm::kPerSpecies, 4, "coefficient of rolling friction"},
     {"GAMMA_N_m", &PairCoefficients::capillary_gamma_N_m, "N/m", "the surface tension GAMMA", {0.0, kInf}, "",
-     Mixing::kGeometric, false},
+     Mixing::kGeometric, false,
+     "capillary_gamma_N_m", RowForm::kFirstPair, 0, ""},
     {"VOL", &PairCoefficients::capillary_vol, "-", "the bridge volume parameter VOL", {0.0, kInf}, "",
-     Mixing::kArithmetic, false},
+     Mixing::kArithmetic, false,
+     "capillary_vol", RowForm::kFirstPair, 0, ""},
     {"ANG_deg", &PairCoefficients::capillary_angle_deg, "deg", "the contact angle ANG", {0.0, 90.0, true, false}, "",
-     Mixing::kArithmetic, false},
+     Mixing::kArithmetic, false,
+     "capillary_angle_deg", RowForm::kFirstPair, 0, ""},
 }};
 
 }  // namespace
@@ -58,6 +69,16 @@ std::string AllowedValues::describe() const {
 }
 
 const std::array<PairCoefficientInfo, 10>& pair_coefficient_table() { return kTable; }
+
+std::array<const PairCoefficientInfo*, 10> pair_coefficients_in_row_order() {
+  std::array<const PairCoefficientInfo*, 10> order;
+  for (std::size_t k = 0; k < kTable.size(); ++k) order[k] = &kTable[k];
+  std::stable_sort(order.begin(), order.end(), [](const PairCoefficientInfo* a, const PairCoefficientInfo* b) {
+    const int la = a->report_line > 0 ? a->report_line : 1000, lb = b->report_line > 0 ? b->report_line : 1000;
+    return la < lb;
+  });
+  return order;
+}
 
 const PairCoefficientInfo* find_pair_coefficient(std::string_view key) {
   for (const PairCoefficientInfo& info : kTable)

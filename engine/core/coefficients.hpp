@@ -34,6 +34,12 @@ struct AllowedValues {
   std::string describe() const;
 };
 
+/// How a library row (Table 3.4.4.1) records a coefficient of a mixture.
+enum class RowForm {
+  kFirstPair,   ///< one number: the first species' self pair (the report gives one per soil)
+  kPerSpecies,  ///< an array: each species' self pair (the report's "0.3 / 0.4")
+};
+
 struct PairCoefficientInfo {
   const char* key;                   ///< in files: "NormK", "mu_sliding", ...
   double PairCoefficients::*member;  ///< where it lives
@@ -43,10 +49,18 @@ struct PairCoefficientInfo {
   const char* note;                  ///< what the allowed values mean, or ""
   Mixing mixing;
   bool tunable;                      ///< a calibration target may free it
+  const char* row_key;               ///< its column in a library row ("ndamp", "sliding_friction", ...)
+  RowForm row_form;
+  int report_line;                   ///< its place among Table 3.4.4.1's coefficient lines, 1..; 0: not there
+  const char* report_label;          ///< that line's label, or ""
 };
 
 /// Every pair coefficient, in the order files and outputs list them.
 const std::array<PairCoefficientInfo, 10>& pair_coefficient_table();
+
+/// The coefficients in the order of a library row's columns: Table
+/// 3.4.4.1's lines first (by report_line), then the ones it lacks.
+std::array<const PairCoefficientInfo*, 10> pair_coefficients_in_row_order();
 
 /// The row of `key`, or nullptr.
 const PairCoefficientInfo* find_pair_coefficient(std::string_view key);

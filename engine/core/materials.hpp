@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/dialect.hpp"
+
 namespace soilunit {
 
 struct Species {
@@ -57,6 +59,10 @@ struct ContactLawOptions {
   /// together (docs/physics.md §2). Off only for comparisons with the unclamped
   /// restitution formula, Eqn 2.4.5.2.
   bool clamp_normal_force = true;
+  /// Whose law: the report's (the coefficients above) or another engine's,
+  /// composed of the sub-models named in sub_models (core/dialect.hpp).
+  Dialect dialect = Dialect::kLsDyna;
+  SubModelChoice sub_models;
 };
 
 /// Per-pair numbers the force kernel reads; one entry per ordered species pair.

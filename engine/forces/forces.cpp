@@ -6,9 +6,12 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "contact/kernels.hpp"
+#include "contact/submodels/registry.hpp"
 #include "forces/bond_forces.hpp"
+#include "forces/dialect_kernel.hpp"
 #include "forces/pair_batch_simd.hpp"
 #include "forces/pair_kernel.hpp"
 #include "forces/thread_shares.hpp"
@@ -44,9 +47,11 @@ PairView make_view(const CompiledModel& model, SimState& s, double dt) {
              p.species.data(),
              model.spec.species.size(),
              model.pair_table.data(),
+             model.spec.dialect_pairs.empty() ? nullptr : model.spec.dialect_pairs.data(),
              {},
              s.domain.velocity_gradient_1_s,
-             model.spec.law.clamp_normal_force,
+             model.spec.law.dialect == Dialect::kLsDyna ? model.spec.law.clamp_normal_force
+                                                         : model.spec.law.sub_models.limit_damping,
              dt};
   for (int a = -1; a <= 1; ++a)
     for (int b = -1; b <= 1; ++b)
@@ -139,7 +144,34 @@ int processor_kernel_lanes() {
 
 void wall_contacts_of(const CompiledModel& model, SimState& s, double dt, std::ptrdiff_t begin, std::ptrdiff_t end);
 
+/// The report's law over a range of owners: the batched kernel where it
+/// implements the scene's features and `lanes` allows, else the scalar one.
 template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
+struct ReportOwnerRange {
+  static constexpr bool kBatchable = !Capillary && !Hertz;  // what the batched kernel implements
+  static void run(const PairView& v, const PairColumns& cols, const ForceSink& out, std::ptrdiff_t i_begin,
+                  std::ptrdiff_t i_end, [[maybe_unused]] int lanes) {
+#ifdef SOILUNIT_HAVE_SIMD_KERNEL
+    if constexpr (kBatchable) {
+      if (lanes >= 8) return avx512::owner_range<Rolling, Affine>(v, cols, out, i_begin, i_end);
+      if (lanes >= 4) return avx2::owner_range<Rolling, Affine>(v, cols, out, i_begin, i_end);
+    }
+#endif
+    owner_range_scalar<ReportPairKernel<Rolling, Capillary, Hertz, Affine>>(v, cols, out, i_begin, i_end);
+  }
+};
+
+/// A dialect's kernel over a range of owners (scalar only).
+template <class Kernel>
+struct ScalarOwnerRange {
+  static constexpr bool kBatchable = false;
+  static void run(const PairView& v, const PairColumns& cols, const ForceSink& out, std::ptrdiff_t i_begin,
+                  std::ptrdiff_t i_end, int) {
+    owner_range_scalar<Kernel>(v, cols, out, i_begin, i_end);
+  }
+};
+
+template <class OwnerRange>
 void pair_forces(const CompiledModel& model, int max_lanes, SimState& s, double dt) {
   const PairView v = make_view(model, s, dt);
   PairContacts& pc = s.pairs;
@@ -147,8 +179,7 @@ void pair_forces(const CompiledModel& model, int max_lanes, SimState& s, double 
   ParticleArrays& p = s.particles;
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
   if (pc.j_sums.size() != std::size_t(n) * 8) pc.j_sums.assign(std::size_t(n) * 8, 0.0);
-  constexpr bool batchable = !Capillary && !Hertz;  // what the batched kernel implements
-  const int lanes = batchable ? std::min(max_lanes, processor_kernel_lanes()) : 1;
+  const int lanes = OwnerRange::kBatchable ? std::min(max_lanes, processor_kernel_lanes()) : 1;
   double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
   double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
   const PairLoad* __restrict loads = pc.load.data();
@@ -165,18 +196,7 @@ void pair_forces(const CompiledModel& model, int max_lanes, SimState& s, double 
                         pc.owner_offsets.data(), static_cast<std::uint32_t>(pc.size()), s.record_pair_forces};
     const std::ptrdiff_t i_begin = plan.first_owner[t], i_end = plan.first_owner[t + 1];
     const auto loop_start = std::chrono::steady_clock::now();
-#ifdef SOILUNIT_HAVE_SIMD_KERNEL
-    if constexpr (batchable) {
-      if (lanes >= 8) avx512::owner_range<Rolling, Affine>(v, cols, out, i_begin, i_end);
-      else if (lanes >= 4) avx2::owner_range<Rolling, Affine>(v, cols, out, i_begin, i_end);
-      else owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
-    } else {
-      owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
-    }
-#else
-    (void)lanes;
-    owner_range_scalar<Rolling, Capillary, Hertz, Affine>(v, cols, out, i_begin, i_end);
-#endif
+    OwnerRange::run(v, cols, out, i_begin, i_end, lanes);
     if (threads > 1) {  // the owner loop's time, for the next plan's shares
       pc.plan.timing[std::size_t(t)].busy_s +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
@@ -223,7 +243,7 @@ using PairForceFn = void (*)(const CompiledModel&, int max_lanes, SimState&, dou
 
 template <bool R, bool C, bool H>
 PairForceFn pick_affine(bool affine) {
-  return affine ? &pair_forces<R, C, H, true> : &pair_forces<R, C, H, false>;
+  return affine ? &pair_forces<ReportOwnerRange<R, C, H, true>> : &pair_forces<ReportOwnerRange<R, C, H, false>>;
 }
 template <bool R, bool C>
 PairForceFn pick_hertz(bool hertz, bool affine) {
@@ -233,9 +253,42 @@ template <bool R>
 PairForceFn pick_capillary(bool capillary, bool hertz, bool affine) {
   return capillary ? pick_hertz<R, true>(hertz, affine) : pick_hertz<R, false>(hertz, affine);
 }
-PairForceFn pick_pair_forces(const Features& f, bool affine) {
+PairForceFn pick_report_forces(const Features& f, bool affine) {
   return f.rolling ? pick_capillary<true>(f.capillary, f.hertz, affine)
                    : pick_capillary<false>(f.capillary, f.hertz, affine);
+}
+
+/// The type at `index` of a registry list, handed to `pick` as a template
+/// argument; null where the index is out of range.
+template <class... Models, class Pick>
+PairForceFn pick_among(contact::SubModelList<Models...>, std::size_t index, Pick pick) {
+  PairForceFn chosen = nullptr;
+  std::size_t k = 0;
+  ((k++ == index ? (chosen = pick.template operator()<Models>(), 0) : 0), ...);
+  return chosen;
+}
+
+/// The force stage compiled for a dialect's chosen sub-models.
+template <class Registry>
+PairForceFn pick_dialect_forces(const SubModelChoice& c, bool affine) {
+  return pick_among(typename Registry::Normal{}, c.normal, [&]<class N>() {
+    return pick_among(typename Registry::Damping{}, c.damping, [&]<class D>() {
+      return pick_among(typename Registry::Tangential{}, c.tangential, [&]<class T>() {
+        return pick_among(typename Registry::Rolling{}, c.rolling, [&]<class R>() {
+          return affine ? &pair_forces<ScalarOwnerRange<DialectPairKernel<N, D, T, R, true>>>
+                        : &pair_forces<ScalarOwnerRange<DialectPairKernel<N, D, T, R, false>>>;
+        });
+      });
+    });
+  });
+}
+
+PairForceFn pick_pair_forces(const CompiledModel& model, bool affine) {
+  const ContactLawOptions& law = model.spec.law;
+  PairForceFn chosen = law.dialect == Dialect::kLammps ? pick_dialect_forces<contact::LammpsSubModels>(law.sub_models, affine)
+                                                       : pick_report_forces(model.features, affine);
+  if (!chosen) throw std::logic_error("compute_forces: the scene's sub-models are not registered");
+  return chosen;
 }
 
 /// One wall contact; the wall plays sphere i, the particle plays j. The wall
@@ -359,8 +412,7 @@ int simd_pair_kernel_lanes() { return processor_kernel_lanes(); }
 void compute_forces(const CompiledModel& model, const KernelOptions& kernel, SimState& s) {
   // Every particle's force and torque is assigned by the pair stage (a sum
   // that starts at zero), which then adds the walls'.
-  pick_pair_forces(model.features, s.domain.deforming() || kernel.affine_compiled_in)(model, kernel.max_lanes, s,
-                                                                                       model.dt_s);
+  pick_pair_forces(model, s.domain.deforming() || kernel.affine_compiled_in)(model, kernel.max_lanes, s, model.dt_s);
   wall_reactions(model, s);
   if (!model.spec.bonds.empty() || !model.spec.pressure_faces.empty()) {
     refresh_id_map(s);

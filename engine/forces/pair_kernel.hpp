@@ -1,5 +1,6 @@
-// The scalar pair kernel: one candidate pair per call, every contact law the
-// engine has, specialised at compile time for the features a scene uses.
+// The scalar pair kernel of the report's law: one candidate pair per call,
+// specialised at compile time for the features a scene uses; and the owner
+// loop that every scalar kernel (this one, a dialect's) runs in.
 // The law's arithmetic is contact/law.inc, the same source the batched
 // kernel (pair_batch_simd.hpp) runs four or eight pairs at a time. Internal
 // to forces.cpp.
@@ -25,9 +26,10 @@ struct PairView {
   const std::uint16_t* species;
   std::size_t species_count;
   const PairConstants* table;
+  const DialectPairParameters* dialect_table;  ///< under another engine's dialect, else null
   std::array<Vec3, 27> shift;
   Mat3 velocity_gradient;
-  bool clamp;
+  bool clamp;  ///< the report's clamp_normal_force, or the dialect's limit_damping
   double dt;
 };
 
@@ -173,6 +175,14 @@ inline std::uint8_t pair_kernel(const PairView& v, const PairColumns& pc, std::s
   return kTouching;
 }
 
+/// The report's law as a kernel type, for the owner loop below.
+template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
+struct ReportPairKernel {
+  static std::uint8_t evaluate(const PairView& v, const PairColumns& pc, std::size_t k, PairResult& out) {
+    return pair_kernel<Rolling, Capillary, Hertz, Affine>(v, pc, k, out);
+  }
+};
+
 /// How many pairs ahead the force loop prefetches the partner's records.
 inline constexpr std::uint32_t kPrefetchAhead = 8;
 
@@ -231,8 +241,9 @@ inline void finish_particle(const ForceSink& out, std::ptrdiff_t q, double fx, d
   out.tx[q] = tx, out.ty[q] = ty, out.tz[q] = tz;
 }
 
-/// The pairs of owners [i_begin, i_end), one at a time.
-template <bool Rolling, bool Capillary, bool Hertz, bool Affine>
+/// The pairs of owners [i_begin, i_end), one at a time, each by
+/// Kernel::evaluate (ReportPairKernel, or a dialect's DialectPairKernel).
+template <class Kernel>
 void owner_range_scalar(const PairView& v, const PairColumns& cols, const ForceSink& out, std::ptrdiff_t i_begin,
                         std::ptrdiff_t i_end) {
   for (std::ptrdiff_t i = i_begin; i < i_end; ++i) {
@@ -246,7 +257,7 @@ void owner_range_scalar(const PairView& v, const PairColumns& cols, const ForceS
         __builtin_prefetch(v.vel + kVelStride * ahead);
       }
       PairResult r;
-      const std::uint8_t state = pair_kernel<Rolling, Capillary, Hertz, Affine>(v, cols, k, r);
+      const std::uint8_t state = Kernel::evaluate(v, cols, k, r);
       cols.touching[k] = state;
       if (state == kApart) continue;
       sfx -= r.fx, sfy -= r.fy, sfz -= r.fz;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/coefficients.hpp"
+#include "io/dialect_reader.hpp"
 
 namespace soilunit::config {
 
@@ -146,6 +147,14 @@ Keys pair_keys(bool with_species) {
   return keys;
 }
 
+std::pair<std::size_t, std::size_t> pair_species(const Obj& o, const SpeciesTable& table) {
+  o.require("species");
+  const json& names = o.get("species");
+  if (!names.is_array() || names.size() != 2)
+    o.fail(o.at("species"), "expected two species names [\"A\", \"B\"], got " + names.dump());
+  return {table.lookup_name(o, names[0], o.at("species") + "/0"), table.lookup_name(o, names[1], o.at("species") + "/1")};
+}
+
 /// Reads the coefficient keys of a pair object; keys it leaves out keep their value in c.
 PairCoefficients read_coefficients(const Obj& o, PairCoefficients c) {
   for (const PairCoefficientInfo& info : pair_coefficient_table()) {
@@ -174,12 +183,8 @@ std::vector<PairCoefficients> read_pairs(const Obj& root, const SpeciesTable& ta
     const json& list = root.array("pairs");
     for (std::size_t k = 0; k < list.size(); ++k) {
       const Obj o(root.file(), list[k], root.at("pairs") + "/" + std::to_string(k), pair_keys(true), "a pair");
-      o.require("species");
+      const auto [a, b] = pair_species(o, table);
       const json& names = o.get("species");
-      if (!names.is_array() || names.size() != 2)
-        o.fail(o.at("species"), "expected two species names [\"A\", \"B\"], got " + names.dump());
-      const std::size_t a = table.lookup_name(o, names[0], o.at("species") + "/0");
-      const std::size_t b = table.lookup_name(o, names[1], o.at("species") + "/1");
       if (!given[a * n + b].empty())
         o.fail(o.at("species"), "the pair " + names.dump() + " is already given at " + given[a * n + b]);
       // Keys a pair leaves out come from pair_defaults, self or unlike pair alike.
@@ -209,7 +214,23 @@ std::vector<PairCoefficients> read_pairs(const Obj& root, const SpeciesTable& ta
 ContactLawOptions read_contact_law(const Obj& root) {
   ContactLawOptions law;
   if (!root.has("contact_law")) return law;
-  const Obj o = root.object("contact_law", {"normal", "friction_combination", "clamp_normal_force"}, "contact_law");
+  // The dialect decides which keys the rest may hold, so it is read first.
+  const json& given = root.get("contact_law");
+  if (given.is_object() && given.contains("dialect") &&
+      !(given["dialect"] == "lsdyna" || given["dialect"] == "lammps"))
+    root.fail(root.at("contact_law") + "/dialect", given["dialect"].dump() +
+                                                       " is not allowed; dialect must be \"lsdyna\" (the default) or "
+                                                       "\"lammps\"");
+  const bool lammps = given.is_object() && given.contains("dialect") && given["dialect"] == "lammps";
+  if (lammps) {
+    const Obj o = root.object("contact_law", {"dialect", "normal", "damping", "tangential", "rolling", "limit_damping"},
+                              "contact_law (lammps dialect)");
+    law.dialect = Dialect::kLammps;
+    law.sub_models = read_sub_model_choice(o, law.dialect);
+    return law;
+  }
+  const Obj o = root.object("contact_law", {"dialect", "normal", "friction_combination", "clamp_normal_force"},
+                            "contact_law (lsdyna dialect)");
   const std::string normal = o.string("normal", "linear");
   if (normal == "linear") law.normal_law = NormalLaw::kLinear;
   else if (normal == "hertz_mindlin") law.normal_law = NormalLaw::kHertzMindlin;

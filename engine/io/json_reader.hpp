@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -220,6 +221,8 @@ struct SpeciesTable {
 SpeciesTable read_species(const Obj& root);
 /// Keys of a pair entry; with_species adds "species" (the pair's two names).
 Keys pair_keys(bool with_species);
+/// The two species a pair entry names in its "species": ["A", "B"].
+std::pair<std::size_t, std::size_t> pair_species(const Obj& o, const SpeciesTable& table);
 /// Reads the coefficient keys of a pair object; keys it leaves out keep their value in c.
 PairCoefficients read_coefficients(const Obj& o, PairCoefficients c);
 /// Reads root["pair_defaults"] and root["pairs"]; unlike pairs left out are mixed.

@@ -7,6 +7,7 @@
 #include <array>
 
 #include "contact/kernels.hpp"
+#include "contact/submodels/registry.hpp"
 
 namespace soilunit {
 
@@ -22,7 +23,25 @@ EnergyReport kinetic_energy(const SimState& s) {
   return e;
 }
 
-double elastic_energy_J(const CompiledModel& m, const SimState& s) {
+namespace {
+
+/// The overlap of touching pair k [m] (<= 0: apart after all).
+double pair_overlap_m(const SimState& s, std::size_t k) {
+  const ParticleArrays& p = s.particles;
+  const PairContacts& pc = s.pairs;
+  const Index i = pc.i[k], j = pc.j[k];
+  const Vec3 shift = s.domain.cell_m * Vec3((pc.image[k] / 9) - 1, (pc.image[k] / 3) % 3 - 1, pc.image[k] % 3 - 1);
+  return p.radius_m[i] + p.radius_m[j] - (p.position(j) - p.position(i) + shift).norm();
+}
+
+/// Under a dialect: what the chosen sub-models store, where they say.
+double dialect_elastic_energy_J(const CompiledModel& m, const SimState& s) {
+  using contact::SubModelKind;
+  const ContactLawOptions& law = m.spec.law;
+  const contact::SubModelInfo& normal = contact::chosen_sub_model(law.dialect, law.sub_models, SubModelKind::kNormal);
+  const contact::SubModelInfo& tangential =
+      contact::chosen_sub_model(law.dialect, law.sub_models, SubModelKind::kTangential);
+  const contact::SubModelInfo& rolling = contact::chosen_sub_model(law.dialect, law.sub_models, SubModelKind::kRolling);
   const ParticleArrays& p = s.particles;
   const PairContacts& pc = s.pairs;
   const std::size_t n = m.spec.species.size();
@@ -30,9 +49,33 @@ double elastic_energy_J(const CompiledModel& m, const SimState& s) {
   for (std::size_t k = 0; k < pc.size(); ++k) {
     if (pc.touching[k] != 1) continue;
     const Index i = pc.i[k], j = pc.j[k];
-    const Vec3 shift = s.domain.cell_m * Vec3((pc.image[k] / 9) - 1, (pc.image[k] / 3) % 3 - 1, pc.image[k] % 3 - 1);
-    const Vec3 dx = p.position(j) - p.position(i) + shift;
-    const double delta = p.radius_m[i] + p.radius_m[j] - dx.norm();
+    const double delta = pair_overlap_m(s, k);
+    if (delta <= 0) continue;
+    const DialectPairParameters& c = m.spec.dialect_pairs[p.species[i] * n + p.species[j]];
+    const double r_eff = p.radius_m[i] * p.radius_m[j] / (p.radius_m[i] + p.radius_m[j]);
+    if (normal.energy_J) energy += normal.energy_J(c.normal.data(), delta, r_eff);
+    const double s2 = pc.shear_x[k] * pc.shear_x[k] + pc.shear_y[k] * pc.shear_y[k] + pc.shear_z[k] * pc.shear_z[k];
+    if (tangential.energy_J) energy += tangential.energy_J(c.tangential.data(), s2, r_eff);
+    if (rolling.energy_J && !pc.roll_x.empty()) {
+      const double a2 = pc.roll_x[k] * pc.roll_x[k] + pc.roll_y[k] * pc.roll_y[k] + pc.roll_z[k] * pc.roll_z[k];
+      energy += rolling.energy_J(c.rolling.data(), a2, r_eff);
+    }
+  }
+  return energy;
+}
+
+}  // namespace
+
+double elastic_energy_J(const CompiledModel& m, const SimState& s) {
+  if (m.spec.law.dialect != Dialect::kLsDyna) return dialect_elastic_energy_J(m, s);
+  const ParticleArrays& p = s.particles;
+  const PairContacts& pc = s.pairs;
+  const std::size_t n = m.spec.species.size();
+  double energy = 0;
+  for (std::size_t k = 0; k < pc.size(); ++k) {
+    if (pc.touching[k] != 1) continue;
+    const Index i = pc.i[k], j = pc.j[k];
+    const double delta = pair_overlap_m(s, k);
     if (delta <= 0) continue;
     const PairConstants& c = m.pair_table[p.species[i] * n + p.species[j]];
     const double shear2 = pc.shear_x[k] * pc.shear_x[k] + pc.shear_y[k] * pc.shear_y[k] + pc.shear_z[k] * pc.shear_z[k];

@@ -7,6 +7,7 @@
 
 #include "contact/kernels.hpp"
 #include "contact/relations.hpp"
+#include "contact/submodels/registry.hpp"
 #include "core/coefficients.hpp"
 #include "core/error.hpp"
 
@@ -20,7 +21,10 @@ std::string number(double x) {
   return out.str();
 }
 
-void validate(const SimModel& m, const SimState& s) {
+void validate_walls(const SimModel& m);
+
+/// Species, and the report's pair coefficients under the lsdyna dialect.
+void validate_species_and_pairs(const SimModel& m) {
   const std::string& file = m.source;
   const std::size_t n = m.species.size();
   if (n == 0) throw InputError(file, "/species", "at least one species is required");
@@ -35,6 +39,7 @@ void validate(const SimModel& m, const SimState& s) {
       throw InputError(file, at + "/poisson_ratio",
                        number(sp.poisson_ratio) + " is not allowed; Poisson's ratio must be in [0, 0.5)");
   }
+  if (m.law.dialect != Dialect::kLsDyna) return;  // validate_dialect checks the pairs
   if (m.pair_coefficients.size() != n * n)
     throw InputError(file, "/pairs", "need coefficients for all " + std::to_string(n * n) + " species pairs");
   for (std::size_t k = 0; k < n * n; ++k) {
@@ -48,6 +53,12 @@ void validate(const SimModel& m, const SimState& s) {
                              (*info.note ? std::string(": ") + info.note : std::string()));
     }
   }
+  validate_walls(m);
+}
+
+void validate_particles(const SimModel& m, const SimState& s) {
+  const std::string& file = m.source;
+  const std::size_t n = m.species.size();
   const ParticleArrays& p = s.particles;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!(p.radius_m[i] > 0))
@@ -57,6 +68,14 @@ void validate(const SimModel& m, const SimState& s) {
       throw InputError(file, "/particles", "particle " + std::to_string(p.id[i]) + " names species " +
                                                std::to_string(p.species[i]) + "; only " + std::to_string(n) + " exist");
   }
+  if (!(m.local_damping >= 0 && m.local_damping < 1))
+    throw InputError(file, "/local_damping", number(m.local_damping) + " is not allowed; must be in [0, 1)");
+  if (!(m.skin_m >= 0)) throw InputError(file, "/skin_m", number(m.skin_m) + " is not allowed; must be >= 0");
+}
+
+void validate_walls(const SimModel& m) {
+  const std::string& file = m.source;
+  const std::size_t n = m.species.size();
   for (std::size_t w = 0; w < m.walls.size(); ++w) {
     const WallSpec& spec = m.walls[w];
     const std::string at = "/walls/" + std::to_string(w);
@@ -81,9 +100,45 @@ void validate(const SimModel& m, const SimState& s) {
         throw InputError(file, at, "a ring takes a prescribed translation only (no servo, no radial velocity)");
     }
   }
-  if (!(m.local_damping >= 0 && m.local_damping < 1))
-    throw InputError(file, "/local_damping", number(m.local_damping) + " is not allowed; must be in [0, 1)");
-  if (!(m.skin_m >= 0)) throw InputError(file, "/skin_m", number(m.skin_m) + " is not allowed; must be >= 0");
+}
+
+/// Under another engine's dialect: registered sub-models, every pair's
+/// parameters within what each sub-model allows, and no walls (the dialects
+/// have no wall law yet).
+void validate_dialect(const SimModel& m) {
+  const std::string& file = m.source;
+  const std::size_t n = m.species.size();
+  if (m.law.dialect == Dialect::kLsDyna) return;
+  const char* dialect = contact::dialect_name(m.law.dialect);
+  if (!m.walls.empty())
+    throw InputError(file, "/walls", std::string("the ") + dialect +
+                                         " dialect has no wall law yet; walls need the lsdyna dialect");
+  if (m.dialect_pairs.size() != n * n)
+    throw InputError(file, "/pairs", "need " + std::string(dialect) + " parameters for all " + std::to_string(n * n) +
+                                         " species pairs");
+  const std::array<contact::SubModelKind, 3> kinds{contact::SubModelKind::kNormal, contact::SubModelKind::kTangential,
+                                                   contact::SubModelKind::kRolling};
+  for (std::size_t k = 0; k < n * n; ++k) {
+    const DialectPairParameters& c = m.dialect_pairs[k];
+    const std::array<const double*, 3> slots{c.normal.data(), c.tangential.data(), c.rolling.data()};
+    const std::string at = "/pairs/" + m.species[k / n].name + "-" + m.species[k % n].name;
+    for (std::size_t slot = 0; slot < kinds.size(); ++slot) {
+      const contact::SubModelInfo* info = nullptr;
+      try {
+        info = &contact::chosen_sub_model(m.law.dialect, m.law.sub_models, kinds[slot]);
+      } catch (const std::out_of_range&) {
+        throw InputError(file, "/contact_law/" + std::string(contact::kind_name(kinds[slot])),
+                         "no such sub-model in the " + std::string(dialect) + " dialect");
+      }
+      for (std::size_t q = 0; q < info->parameters.size(); ++q) {
+        const contact::SubModelParameter& param = info->parameters[q];
+        if (!param.allowed.contains(slots[slot][q]))
+          throw InputError(file, at + "/" + param.key,
+                           number(slots[slot][q]) + " is not allowed; " + param.quantity + " of " + info->name +
+                               " must be " + param.allowed.describe());
+      }
+    }
+  }
 }
 
 /// Bonds and faces must name particles of the state, bonds with a positive
@@ -122,13 +177,85 @@ double bond_critical_step_s(const SimModel& m, const SimState& s) {
   return dt;
 }
 
+/// The critical step (Eqn 2.4.1.4, or its form for a dialect's constant
+/// normal stiffness) and the tangential springs' and dashpots' limits.
+struct TimeLimits {
+  double critical_s = std::numeric_limits<double>::infinity();
+  double damping_s = std::numeric_limits<double>::infinity();
+  double spring_s = std::numeric_limits<double>::infinity();
+};
+
+double sphere_mass_kg(const Species& s, double r) { return s.density_kg_m3 * 4.0 / 3.0 * kPi * r * r * r; }
+
+/// The report's law: the Cundall step over the species in use at their
+/// smallest radius; the tangential limits over species pairs.
+TimeLimits report_time_limits(const CompiledModel& cm, const std::vector<double>& smallest) {
+  const SimModel& m = cm.spec;
+  const std::size_t n = m.species.size();
+  TimeLimits t;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (smallest[k] == 1e300) continue;
+    const Species& sp = m.species[k];
+    t.critical_s = std::min(t.critical_s, contact::cundall_critical_step_s(sp.density_kg_m3, smallest[k],
+                                                                           sp.bulk_modulus_Pa(),
+                                                                           m.pair_coefficients[k * n + k].norm_k));
+  }
+  // Strong tangential damping has its own explicit stability limit (the
+  // Cundall step knows only the springs): at TDAMP 1 and f = 0.2 a packing
+  // never settles.
+  if (cm.features.hertz) return t;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      if (smallest[a] == 1e300 || smallest[b] == 1e300) continue;
+      const PairConstants& c = cm.pair_table[a * n + b];
+      const Species& sa = m.species[a];
+      const Species& sb = m.species[b];
+      const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m,
+                                                          sa.bulk_modulus_Pa() * smallest[a],
+                                                          sb.bulk_modulus_Pa() * smallest[b]);
+      const double ma = sphere_mass_kg(sa, smallest[a]), mb = sphere_mass_kg(sb, smallest[b]);
+      t.damping_s = std::min(t.damping_s, contact::tangential_dashpot_stable_step_s(0.5 * c.two_tdamp, c.shear_k, k_n,
+                                                                                     ma, mb));
+      t.spring_s = std::min(t.spring_s, contact::tangential_spring_stable_step_s(c.shear_k, k_n, ma, mb));
+    }
+  return t;
+}
+
+/// A dialect: the same Cundall form, 0.2 pi sqrt(m_eff / k_n), over the
+/// species pairs in use at their smallest radius, where the normal model's
+/// stiffness is constant, and the tangential spring's limit where its is;
+/// infinite otherwise (then the scene must give time_step_s). The dashpots'
+/// limit is not modelled for dialects.
+TimeLimits dialect_time_limits(const SimModel& m, const std::vector<double>& smallest) {
+  const std::size_t n = m.species.size();
+  const contact::SubModelInfo& normal = contact::chosen_sub_model(m.law.dialect, m.law.sub_models,
+                                                                  contact::SubModelKind::kNormal);
+  const contact::SubModelInfo& tangential = contact::chosen_sub_model(m.law.dialect, m.law.sub_models,
+                                                                      contact::SubModelKind::kTangential);
+  TimeLimits t;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      if (smallest[a] == 1e300 || smallest[b] == 1e300) continue;
+      const DialectPairParameters& c = m.dialect_pairs[a * n + b];
+      const double ma = sphere_mass_kg(m.species[a], smallest[a]), mb = sphere_mass_kg(m.species[b], smallest[b]);
+      if (normal.stiffness_N_m)
+        t.critical_s = std::min(t.critical_s, 0.2 * kPi * std::sqrt(ma * mb / (ma + mb) / normal.stiffness_N_m(c.normal.data())));
+      if (tangential.stiffness_N_m)
+        t.spring_s = std::min(t.spring_s, contact::tangential_spring_stable_step_s(
+                                              1.0, tangential.stiffness_N_m(c.tangential.data()), ma, mb));
+    }
+  return t;
+}
+
 Features detect_features(const SimModel& m, const Features& compiled_in) {
   Features f;
   for (const PairCoefficients& c : m.pair_coefficients) {
     f.rolling = f.rolling || c.mu_rolling > 0;
     f.capillary = f.capillary || (c.capillary_gamma_N_m > 0 && c.capillary_vol > 0);
   }
-  f.hertz = m.law.normal_law == NormalLaw::kHertzMindlin;
+  f.hertz = m.law.dialect == Dialect::kLsDyna && m.law.normal_law == NormalLaw::kHertzMindlin;
+  if (m.law.dialect != Dialect::kLsDyna)
+    f.rolling = contact::chosen_sub_model(m.law.dialect, m.law.sub_models, contact::SubModelKind::kRolling).has_history;
   f.rolling = f.rolling || compiled_in.rolling;
   f.capillary = f.capillary || compiled_in.capillary;
   return f;
@@ -140,8 +267,10 @@ CompiledModel compile_model(SimModel spec, const SimState& state, const Features
   CompiledModel cm;
   cm.spec = std::move(spec);
   const SimModel& m = cm.spec;
-  validate(m, state);
-  cm.pair_table = build_pair_table(m.species, m.pair_coefficients, m.law);
+  validate_species_and_pairs(m);
+  validate_particles(m, state);
+  validate_dialect(m);
+  if (m.law.dialect == Dialect::kLsDyna) cm.pair_table = build_pair_table(m.species, m.pair_coefficients, m.law);
   cm.features = detect_features(m, compiled_in);
   const ParticleArrays& p = state.particles;
   const std::size_t n = m.species.size();
@@ -154,38 +283,11 @@ CompiledModel compile_model(SimModel spec, const SimState& state, const Features
     r_min = std::min(r_min, p.radius_m[i]);
     r_max = std::max(r_max, p.radius_m[i]);
   }
-  double dt_c = 1e300;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (smallest[k] == 1e300) continue;
-    const Species& sp = m.species[k];
-    dt_c = std::min(dt_c, contact::cundall_critical_step_s(sp.density_kg_m3, smallest[k], sp.bulk_modulus_Pa(),
-                                                           m.pair_coefficients[k * n + k].norm_k));
-  }
-  cm.critical_time_step_s = dt_c;
+  const TimeLimits limits = m.law.dialect == Dialect::kLsDyna ? report_time_limits(cm, smallest) : dialect_time_limits(m, smallest);
+  cm.critical_time_step_s = limits.critical_s;
   cm.bond_time_step_s = bond_critical_step_s(m, state);
-  dt_c = std::min(dt_c, cm.bond_time_step_s);
-  // Strong tangential damping has its own explicit stability limit (the
-  // Cundall step knows only the springs): at TDAMP 1 and f = 0.2 a packing
-  // never settles.
-  double dt_damp = std::numeric_limits<double>::infinity();
-  double dt_spring = std::numeric_limits<double>::infinity();
-  if (!cm.features.hertz) {
-    for (std::size_t a = 0; a < n; ++a)
-      for (std::size_t b = 0; b < n; ++b) {
-        if (smallest[a] == 1e300 || smallest[b] == 1e300) continue;
-        const PairConstants& c = cm.pair_table[a * n + b];
-        const Species& sa = m.species[a];
-        const Species& sb = m.species[b];
-        const double k_n = contact::linear_normal_stiffness(c.norm_k_factor, c.absolute_kn_N_m,
-                                                            sa.bulk_modulus_Pa() * smallest[a],
-                                                            sb.bulk_modulus_Pa() * smallest[b]);
-        auto mass = [](const Species& s, double r) { return s.density_kg_m3 * 4.0 / 3.0 * kPi * r * r * r; };
-        dt_damp = std::min(dt_damp, contact::tangential_dashpot_stable_step_s(
-                                        0.5 * c.two_tdamp, c.shear_k, k_n, mass(sa, smallest[a]), mass(sb, smallest[b])));
-        dt_spring = std::min(dt_spring, contact::tangential_spring_stable_step_s(c.shear_k, k_n, mass(sa, smallest[a]),
-                                                                                 mass(sb, smallest[b])));
-      }
-  }
+  const double dt_c = std::min(limits.critical_s, cm.bond_time_step_s);
+  const double dt_damp = limits.damping_s, dt_spring = limits.spring_s;
   cm.damping_time_step_s = dt_damp;
   cm.tangential_spring_time_step_s = dt_spring;
   if (m.time_step_s > 0) {
@@ -201,14 +303,19 @@ CompiledModel compile_model(SimModel spec, const SimState& state, const Features
     if (m.time_step_s > dt_spring * (1 + 1e-12))
       throw InputError(m.source, "/time_step_s",
                        number(m.time_step_s) + " s is above the stability limit of the tangential springs, " +
-                           number(dt_spring) + " s (ShearK too large for this step); allowed: (0, " +
-                           number(dt_spring) + "] s, or lower ShearK");
+                           number(dt_spring) + " s (tangential stiffness too large for this step); allowed: (0, " +
+                           number(dt_spring) + "] s, or lower ShearK (k_t)");
     cm.dt_s = m.time_step_s;
   } else {
     if (!(m.time_step_factor > 0 && m.time_step_factor <= 1))
       throw InputError(m.source, "/time_step_factor",
                        number(m.time_step_factor) + " is not allowed; must be in (0, 1]");
     cm.dt_s = m.time_step_factor * dt_c;
+    if (!std::isfinite(cm.dt_s) && p.size() > 0)
+      throw InputError(m.source, "/time_step_s",
+                       std::string("the ") +
+                           contact::chosen_sub_model(m.law.dialect, m.law.sub_models, contact::SubModelKind::kNormal).name +
+                           " normal model has no constant stiffness to derive a step from; give time_step_s");
     if (cm.dt_s > dt_damp) {
       cm.dt_s = dt_damp;
       cm.time_step_limited_by_damping = true;

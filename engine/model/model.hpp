@@ -45,6 +45,9 @@ struct SimModel {
   std::string source;  ///< where the model came from, for error messages (a file name)
   std::vector<Species> species;
   std::vector<PairCoefficients> pair_coefficients;  ///< species.size()^2, row-major, symmetric
+  /// Under another engine's dialect (law.dialect), its parameters instead:
+  /// species.size()^2, row-major, symmetric (core/dialect.hpp).
+  std::vector<DialectPairParameters> dialect_pairs;
   ContactLawOptions law;
   std::vector<WallSpec> walls;
   Vec3 gravity_m_s2 = Vec3::Zero();

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "contact/relations.hpp"
+#include "core/coefficients.hpp"
 #include "core/types.hpp"
 
 namespace soilunit {
@@ -45,12 +46,21 @@ const json& field(const json& row, const char* key) {
   return row.contains(key) ? row[key] : null;
 }
 
-/// Scalar columns of the csv, in Table 3.4.4.1 order; q columns follow per confinement.
-const std::vector<std::string> kScalarColumns = {
-    "density_state", "psd", "radius_1_m", "radius_2_m", "n_spheres", "n_1", "n_2", "void_ratio",
-    "numerical_mass_density_kg_m3", "relative_density_pct", "particle_density_kg_m3", "young_1_Pa", "young_2_Pa",
-    "poisson_1", "poisson_2", "ndamp", "tdamp", "sliding_friction", "rolling_friction", "shear_jamming", "normk",
-    "sheark", "phi_peak_deg", "phi_secant_deg", "phi_cv_deg", "psi_max_deg"};
+/// Scalar columns of the csv, in Table 3.4.4.1 order (the contact
+/// coefficients as the coefficient table orders them, those the report's
+/// table lacks at the end); q columns follow per confinement.
+std::vector<std::string> scalar_columns() {
+  std::vector<std::string> columns = {"density_state", "psd", "radius_1_m", "radius_2_m", "n_spheres", "n_1", "n_2",
+                                      "void_ratio", "numerical_mass_density_kg_m3", "relative_density_pct",
+                                      "particle_density_kg_m3", "young_1_Pa", "young_2_Pa", "poisson_1", "poisson_2"};
+  std::vector<std::string> absent_from_report;
+  for (const PairCoefficientInfo* info : pair_coefficients_in_row_order())
+    (info->report_line > 0 ? columns : absent_from_report).push_back(info->row_key);
+  for (const char* c : {"phi_peak_deg", "phi_secant_deg", "phi_cv_deg", "psi_max_deg"}) columns.push_back(c);
+  columns.insert(columns.end(), absent_from_report.begin(), absent_from_report.end());
+  return columns;
+}
+const std::vector<std::string> kScalarColumns = scalar_columns();
 
 std::string csv(const std::vector<library::SoilUnitRecord>& units) {
   std::ostringstream out;
@@ -88,7 +98,7 @@ std::string markdown(const std::vector<library::SoilUnitRecord>& units) {
                                                                               : std::string("-");
     };
   };
-  const std::vector<Line> lines = {
+  std::vector<Line> lines = {
       {"PSD", [](const json& r) { return r.value("psd", "-"); }},
       {"R1 / R2 [mm]", [](const json& r) {
          std::string s = short_num(json(field(r, "radius_1_m").get<double>() * 1e3), "%.2f");
@@ -106,13 +116,12 @@ std::string markdown(const std::vector<library::SoilUnitRecord>& units) {
          return s;
        }},
       {"Poisson's ratio", scalar("poisson_1", "%.2f")},
-      {"NDAMP", scalar("ndamp", "%.3g")},
-      {"TDAMP", scalar("tdamp", "%.3g")},
-      {"coefficient of sliding friction", [](const json& r) { return short_num(field(r, "sliding_friction")); }},
-      {"coefficient of rolling friction", [](const json& r) { return short_num(field(r, "rolling_friction")); }},
-      {"coefficient of shear jamming", [](const json& r) { return short_num(field(r, "shear_jamming")); }},
-      {"NormK", scalar("normk", "%.3g")},
-      {"ShearK", scalar("sheark", "%.3g")},
+  };
+  // The contact coefficients, in the report table's order, from the coefficient table.
+  for (const PairCoefficientInfo* info : pair_coefficients_in_row_order())
+    if (info->report_line > 0)
+      lines.push_back({info->report_label, [key = info->row_key](const json& r) { return short_num(field(r, key)); }});
+  const std::vector<Line> strength = {
       {"peak shear strength q at 70 kPa [kPa]", q("q_peak_Pa", "70000")},
       {"peak shear strength q at 140 kPa [kPa]", q("q_peak_Pa", "140000")},
       {"ultimate shear strength q at 70 kPa [kPa]", q("q_ultimate_Pa", "70000")},
@@ -121,6 +130,7 @@ std::string markdown(const std::vector<library::SoilUnitRecord>& units) {
       {"secant friction angle [deg]", scalar("phi_secant_deg", "%.1f")},
       {"constant-volume friction angle [deg]", scalar("phi_cv_deg", "%.1f")},
   };
+  lines.insert(lines.end(), strength.begin(), strength.end());
   for (const Line& l : lines) {
     out << "| " << l.label << " |";
     for (const auto& u : units) out << " " << l.value(u.row) << " |";

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/coefficients.hpp"
 #include "core/error.hpp"
 #include "library.hpp"
 #include "target.hpp"
@@ -278,6 +279,12 @@ TEST_F(CampaignCli, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
   ASSERT_EQ(lib.soil_units().size(), 1u);
   json a = lib.soil_units()[0].row, b = ref.soil_units()[0].row;
   EXPECT_EQ(a, b);
+  // The row records every contact coefficient, in the column and form the
+  // coefficient table gives (one number, or one per species).
+  for (const PairCoefficientInfo& info : pair_coefficient_table()) {
+    ASSERT_TRUE(a.contains(info.row_key)) << info.row_key;
+    EXPECT_EQ(a[info.row_key].is_array(), info.row_form == RowForm::kPerSpecies) << info.row_key;
+  }
 }
 
 // The penalty path end to end, with a failure the engine raises mid-run (no

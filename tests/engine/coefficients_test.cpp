@@ -31,6 +31,27 @@ TEST(CoefficientTable, CoversEveryMemberOnce) {
   EXPECT_EQ(find_pair_coefficient("friction"), nullptr);
 }
 
+TEST(CoefficientTable, LibraryColumnsAreUniqueAndTheReportLinesComplete) {
+  std::set<std::string> columns;
+  std::set<int> lines;
+  for (const PairCoefficientInfo& info : pair_coefficient_table()) {
+    EXPECT_TRUE(columns.insert(info.row_key).second) << info.row_key << " is two coefficients' column";
+    if (info.report_line > 0) {
+      EXPECT_TRUE(lines.insert(info.report_line).second) << info.key;
+      EXPECT_STRNE(info.report_label, "") << info.key;
+    }
+  }
+  // Table 3.4.4.1 lists seven contact coefficients: NDAMP, TDAMP, the three
+  // friction coefficients, NormK and ShearK, in that order.
+  ASSERT_EQ(lines.size(), 7u);
+  EXPECT_EQ(*lines.begin(), 1);
+  EXPECT_EQ(*lines.rbegin(), 7);
+  const auto order = pair_coefficients_in_row_order();
+  EXPECT_STREQ(order[0]->row_key, "ndamp");
+  EXPECT_STREQ(order[6]->row_key, "sheark");
+  EXPECT_EQ(order[7]->report_line, 0);
+}
+
 TEST(CoefficientTable, DefaultsAreAllowed) {
   const PairCoefficients c;
   for (const PairCoefficientInfo& info : pair_coefficient_table())

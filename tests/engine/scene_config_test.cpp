@@ -24,6 +24,7 @@
 #include "core/error.hpp"
 #include "io/output.hpp"
 #include "io/scene_config.hpp"
+#include "../input_error_check.hpp"
 
 namespace soilunit {
 namespace {
@@ -51,14 +52,7 @@ class SceneConfigTest : public ::testing::Test {
 
   /// Runs f, which must throw InputError whose message holds every piece.
   static void expect_input_error(const std::function<void()>& f, const std::vector<std::string>& pieces) {
-    try {
-      f();
-      ADD_FAILURE() << "no InputError thrown";
-    } catch (const InputError& e) {
-      const std::string what = e.what();
-      for (const std::string& piece : pieces)
-        EXPECT_NE(what.find(piece), std::string::npos) << "\"" << piece << "\" missing from: " << what;
-    }
+    test::expect_input_error(f, pieces);
   }
 
   fs::path dir_;

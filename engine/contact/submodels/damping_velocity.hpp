@@ -1,0 +1,20 @@
+// LAMMPS pair granular `damping velocity`: the normal dashpot is eta_n0 times
+// 1 (eta_n0 is the dashpot itself, N s/m) (docs/physics.md §8).
+#pragma once
+
+#include "contact/submodels/submodel.hpp"
+
+namespace soilunit::contact {
+
+struct VelocityDamping {
+  static constexpr const char* name = "velocity";
+  static constexpr SubModelKind kind = SubModelKind::kDamping;
+  static constexpr std::array<SubModelParameter, 0> parameters{};
+  /// The normal dashpot eta_n [N s/m] from the normal model's eta_n0.
+  static double prefactor(double eta_n0, [[maybe_unused]] const DialectContact& c,
+                          [[maybe_unused]] const ElasticNormal& n) {
+    return eta_n0;
+  }
+};
+
+}  // namespace soilunit::contact

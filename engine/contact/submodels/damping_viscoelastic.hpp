@@ -1,0 +1,20 @@
+// LAMMPS pair granular `damping viscoelastic`: the normal dashpot is eta_n0 times
+// a m_eff (eta_n0 in 1/(m s)); LAMMPS's default (docs/physics.md §8).
+#pragma once
+
+#include "contact/submodels/submodel.hpp"
+
+namespace soilunit::contact {
+
+struct ViscoelasticDamping {
+  static constexpr const char* name = "viscoelastic";
+  static constexpr SubModelKind kind = SubModelKind::kDamping;
+  static constexpr std::array<SubModelParameter, 0> parameters{};
+  /// The normal dashpot eta_n [N s/m] from the normal model's eta_n0.
+  static double prefactor(double eta_n0, [[maybe_unused]] const DialectContact& c,
+                          [[maybe_unused]] const ElasticNormal& n) {
+    return eta_n0 * (n.contact_radius_m * c.m_eff_kg);
+  }
+};
+
+}  // namespace soilunit::contact

@@ -1,0 +1,75 @@
+// The registry of contact sub-models: for each dialect, the types of each
+// kind, in the order their indices (SubModelChoice) count. Adding a
+// sub-model is its own file (see submodel.hpp for what it declares) plus its
+// line here; the scene reader, the validation and the force stage find it
+// through these lists (docs/architecture.md, "A contact sub-model").
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "contact/submodels/damping_mass_velocity.hpp"
+#include "contact/submodels/damping_tsuji.hpp"
+#include "contact/submodels/damping_velocity.hpp"
+#include "contact/submodels/damping_viscoelastic.hpp"
+#include "contact/submodels/normal_hertz.hpp"
+#include "contact/submodels/normal_hooke.hpp"
+#include "contact/submodels/rolling_none.hpp"
+#include "contact/submodels/rolling_sds.hpp"
+#include "contact/submodels/submodel.hpp"
+#include "contact/submodels/tangential_linear_history.hpp"
+#include "contact/submodels/tangential_linear_nohistory.hpp"
+
+namespace soilunit::contact {
+
+template <class... Models>
+struct SubModelList {
+  static constexpr std::size_t size = sizeof...(Models);
+};
+
+/// LAMMPS pair granular (src/GRANULAR/pair_granular.cpp), as the engine computes it.
+struct LammpsSubModels {
+  using Normal = SubModelList<
+      HookeNormal,
+      HertzNormal>;
+  using Damping = SubModelList<
+      VelocityDamping,
+      MassVelocityDamping,
+      ViscoelasticDamping,
+      TsujiDamping>;
+  using Tangential = SubModelList<
+      LinearHistoryTangential,
+      LinearNoHistoryTangential>;
+  using Rolling = SubModelList<
+      NoRolling,
+      SdsRolling>;
+};
+
+/// What readers and messages need of a registered sub-model.
+struct SubModelInfo {
+  const char* name;
+  SubModelKind kind;
+  std::span<const SubModelParameter> parameters;
+  bool has_history;  ///< keeps a displacement per contact (tangential, rolling)
+  /// Its stiffness where constant (for the time step), else null.
+  double (*stiffness_N_m)(const double* p);
+  /// Its stored energy (normal: at overlap x; tangential, rolling: at
+  /// squared displacement x), else null.
+  double (*energy_J)(const double* p, double x, double r_eff_m);
+};
+
+/// The sub-models of one kind of a dialect, in index order.
+std::span<const SubModelInfo> registered_sub_models(Dialect dialect, SubModelKind kind);
+/// The index of `name` among them, or -1.
+int find_sub_model(Dialect dialect, SubModelKind kind, std::string_view name);
+/// "\"hooke\" or \"hertz\"", for messages.
+std::string sub_model_names(Dialect dialect, SubModelKind kind);
+/// The chosen sub-model of a kind.
+const SubModelInfo& chosen_sub_model(Dialect dialect, const SubModelChoice& choice, SubModelKind kind);
+/// "normal", "damping", ...
+const char* kind_name(SubModelKind kind);
+/// "lsdyna", "lammps".
+const char* dialect_name(Dialect dialect);
+
+}  // namespace soilunit::contact

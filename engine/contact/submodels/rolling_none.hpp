@@ -1,0 +1,20 @@
+// No rolling resistance (LAMMPS pair granular without a `rolling` keyword).
+#pragma once
+
+#include "contact/submodels/submodel.hpp"
+
+namespace soilunit::contact {
+
+struct NoRolling {
+  static constexpr const char* name = "none";
+  static constexpr SubModelKind kind = SubModelKind::kRolling;
+  static constexpr bool has_history = false;
+  static constexpr std::array<SubModelParameter, 0> parameters{};
+  static void step(const double*, const FrictionLimit&, double, double&, double&, double&, double, double, double,
+                   double, double, double, double, double& mx, double& my, double& mz) {
+    mx = my = mz = 0.0;
+  }
+  static double energy_J(const double*, double, double) { return 0.0; }
+};
+
+}  // namespace soilunit::contact

@@ -1,0 +1,83 @@
+// The pair kernel of another engine's dialect (docs/physics.md §8): one
+// candidate pair per call, composed at compile time from one sub-model of
+// each kind (contact/submodels/registry.hpp), so a scene runs exactly the
+// arithmetic it names. Scalar only: the batched kernels implement the
+// report's law. Internal to forces.cpp.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "contact/submodels/submodel.hpp"
+#include "forces/pair_kernel.hpp"
+
+namespace soilunit::forces_detail {
+
+template <class Normal, class Damping, class Tangential, class Rolling, bool Affine>
+struct DialectPairKernel {
+  static std::uint8_t evaluate(const PairView& v, const PairColumns& pc, std::size_t k, PairResult& out) {
+    const auto [i, j, dx, dy, dz, r2] = separation_of(v, pc, k);
+    const double ri = v.pos[kPosStride * i + 3], rj = v.pos[kPosStride * j + 3];
+    const double sum = ri + rj;
+    constexpr bool kRollingHistory = Rolling::has_history;
+    if (r2 >= sum * sum) return apart_kernel<kRollingHistory, false>(v, pc, k, i, j, dx, dy, dz, r2, out);
+    const double inv_mass_sum = v.vel[kVelStride * i + 6] + v.vel[kVelStride * j + 6];
+    if (inv_mass_sum == 0.0) return apart_kernel<kRollingHistory, false>(v, pc, k, i, j, dx, dy, dz, r2, out);
+    const DialectPairParameters& c = v.dialect_table[v.species[i] * v.species_count + v.species[j]];
+    const double* vi = v.vel + kVelStride * i;
+    const double* vj = v.vel + kVelStride * j;
+
+    const double r = std::sqrt(r2);
+    const double nx = dx / r, ny = dy / r, nz = dz / r;
+    const double delta = sum - r;
+    double vrx = vj[0] - vi[0], vry = vj[1] - vi[1], vrz = vj[2] - vi[2];
+    if constexpr (Affine) {
+      const Mat3& g = v.velocity_gradient;
+      vrx += g(0, 0) * dx + g(0, 1) * dy + g(0, 2) * dz;
+      vry += g(1, 0) * dx + g(1, 1) * dy + g(1, 2) * dz;
+      vrz += g(2, 0) * dx + g(2, 1) * dy + g(2, 2) * dz;
+    }
+    const double vn = vrx * nx + vry * ny + vrz * nz;
+    // Sliding velocity of j relative to i at the contact; LAMMPS takes the
+    // full radii as lever arms here (and r - delta/2 for the torques).
+    const double wx = ri * vi[3] + rj * vj[3], wy = ri * vi[4] + rj * vj[4], wz = ri * vi[5] + rj * vj[5];
+    const double vtx = vrx - vn * nx + (ny * wz - nz * wy);
+    const double vty = vry - vn * ny + (nz * wx - nx * wz);
+    const double vtz = vrz - vn * nz + (nx * wy - ny * wx);
+
+    const double r_eff = ri * rj / sum;
+    const contact::DialectContact contact{delta, r_eff, 1.0 / inv_mass_sum};
+    const contact::ElasticNormal elastic = Normal::elastic(c.normal.data(), contact);
+    const double prefactor = Damping::prefactor(c.normal[1], contact, elastic);
+    double f_n = elastic.force_N - prefactor * vn;
+    if (v.clamp && f_n < 0.0) f_n = 0.0;
+    const contact::FrictionLimit limit{std::abs(f_n), prefactor};
+
+    double shx = pc.shear_x[k], shy = pc.shear_y[k], shz = pc.shear_z[k];
+    double ftx, fty, ftz;
+    Tangential::step(c.tangential.data(), limit, shx, shy, shz, nx, ny, nz, vtx, vty, vtz, v.dt, ftx, fty, ftz);
+    if constexpr (Tangential::has_history) pc.shear_x[k] = shx, pc.shear_y[k] = shy, pc.shear_z[k] = shz;
+
+    out.fx = f_n * nx + ftx;
+    out.fy = f_n * ny + fty;
+    out.fz = f_n * nz + ftz;
+    const double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
+    const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;  // n x f_t
+    out.tix = -arm_i * cx, out.tiy = -arm_i * cy, out.tiz = -arm_i * cz;
+    out.tjx = -arm_j * cx, out.tjy = -arm_j * cy, out.tjz = -arm_j * cz;
+    out.k_n = elastic.stiffness_N_m, out.c_n = prefactor;
+
+    if constexpr (kRollingHistory) {
+      double ax = pc.roll_x[k], ay = pc.roll_y[k], az = pc.roll_z[k];
+      double mx, my, mz;
+      Rolling::step(c.rolling.data(), limit, r_eff, ax, ay, az, nx, ny, nz, vi[3] - vj[3], vi[4] - vj[4],
+                    vi[5] - vj[5], v.dt, mx, my, mz);
+      pc.roll_x[k] = ax, pc.roll_y[k] = ay, pc.roll_z[k] = az;
+      out.tix += mx, out.tiy += my, out.tiz += mz;
+      out.tjx -= mx, out.tjy -= my, out.tjz -= mz;
+    }
+    return kTouching;
+  }
+};
+
+}  // namespace soilunit::forces_detail

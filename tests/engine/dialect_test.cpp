@@ -1,0 +1,184 @@
+// The engine dialects without another engine (label unit): the registry's
+// own consistency, the scene reader's and the model's refusals, and a
+// closed form for the lammps dialect's hooke law. The comparison with
+// LAMMPS itself is tests/engines/lammps_dialect_test.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "contact/submodels/registry.hpp"
+#include "core/error.hpp"
+#include "io/scene_config.hpp"
+#include "lab/lab_config.hpp"
+#include "measure/measure.hpp"
+#include "step/simulation.hpp"
+#include "../input_error_check.hpp"
+
+namespace soilunit {
+namespace {
+
+using json = nlohmann::json;
+using contact::SubModelKind;
+using test::expect_input_error;
+
+constexpr std::array<SubModelKind, 4> kKinds{SubModelKind::kNormal, SubModelKind::kDamping, SubModelKind::kTangential,
+                                             SubModelKind::kRolling};
+
+TEST(SubModelRegistry, NamesAndKeysAreUniqueAndFitTheSlots) {
+  for (SubModelKind kind : kKinds) {
+    const auto models = contact::registered_sub_models(Dialect::kLammps, kind);
+    ASSERT_FALSE(models.empty()) << contact::kind_name(kind);
+    std::set<std::string> names;
+    for (const contact::SubModelInfo& m : models) {
+      EXPECT_EQ(m.kind, kind) << m.name << " is listed under " << contact::kind_name(kind);
+      EXPECT_TRUE(names.insert(m.name).second) << "two " << contact::kind_name(kind) << " models named " << m.name;
+      EXPECT_LE(m.parameters.size(), kSubModelParameterSlots) << m.name;
+      std::set<std::string> keys;
+      for (const contact::SubModelParameter& p : m.parameters)
+        EXPECT_TRUE(keys.insert(p.key).second) << m.name << " lists " << p.key << " twice";
+      EXPECT_EQ(contact::find_sub_model(Dialect::kLammps, kind, m.name), int(&m - models.data()));
+    }
+  }
+  // Keys must not collide across the kinds a scene combines: a pair object holds them side by side.
+  std::set<std::string> normal_keys;
+  for (const auto& m : contact::registered_sub_models(Dialect::kLammps, SubModelKind::kNormal))
+    for (const auto& p : m.parameters) normal_keys.insert(p.key);
+  for (SubModelKind kind : {SubModelKind::kTangential, SubModelKind::kRolling})
+    for (const auto& m : contact::registered_sub_models(Dialect::kLammps, kind))
+      for (const auto& p : m.parameters) EXPECT_EQ(normal_keys.count(p.key), 0u) << p.key;
+  EXPECT_EQ(contact::find_sub_model(Dialect::kLammps, SubModelKind::kNormal, "jkr"), -1);
+  EXPECT_TRUE(contact::registered_sub_models(Dialect::kLsDyna, SubModelKind::kNormal).empty());
+}
+
+/// Two 5 mm spheres approaching head-on in the lammps dialect, hooke with
+/// velocity damping.
+json head_on_scene(double eta_n0_N_s_m) {
+  return {{"species", {{{"name", "grain"}, {"density_kg_m3", 2650}}}},
+          {"pair_defaults", {{"kn_N_m", 1e4}, {"eta_n0", eta_n0_N_s_m}, {"kt_N_m", 2857}, {"xgammat", 0.5}, {"mu_s", 0.4}}},
+          {"contact_law", {{"dialect", "lammps"}, {"damping", "velocity"}}},
+          {"domain", {{"origin_m", {-0.1, -0.1, -0.1}}, {"size_m", {0.2, 0.2, 0.2}}, {"periodic", {false, false, false}}}},
+          {"particles",
+           {{{"list",
+              {{{"position_m", {-0.00505, 0, 0}}, {"radius_m", 0.005}, {"velocity_m_s", {0.1, 0, 0}}},
+               {{"position_m", {0.00505, 0, 0}}, {"radius_m", 0.005}, {"velocity_m_s", {-0.1, 0, 0}}}}}}}},
+          {"time_step_s", 1e-7},
+          {"steps", 1}};
+}
+
+Scene parse(const json& scene) { return parse_scene(scene.dump(), "dialect.json", "."); }
+
+/// The unclamped linear spring–dashpot: e = exp(-pi zeta / sqrt(1 - zeta^2)),
+/// zeta = eta / (2 sqrt(k m_eff)) (the closed form of Eqn 2.4.5.2, which
+/// holds for any linear law).
+TEST(LammpsDialect, HookeRestitutionMatchesTheClosedForm) {
+  const double eta = 1.0;  // N s/m
+  Scene scene = parse(head_on_scene(eta));
+  Simulation sim(scene.model, scene.state);
+  const double m = 2650 * 4.0 / 3.0 * M_PI * std::pow(0.005, 3), m_eff = m / 2, k = 1e4;
+  const double zeta = eta / (2 * std::sqrt(k * m_eff));
+  const double expected = std::exp(-M_PI * zeta / std::sqrt(1 - zeta * zeta));
+  sim.run(30000);  // 3 ms: the 0.8 ms contact after 0.5 ms of approach
+  const ParticleArrays& p = sim.state().particles;
+  const double v_out = std::abs(p.vx[0] - p.vx[1]) / 2;
+  // Velocity Verlet with the dashpot on half-step velocities is first-order
+  // accurate in the dissipation; at 8,300 steps per contact its error is
+  // 8.5e-5 of e (measured), so 1e-3 leaves room, while a wrong dashpot scale
+  // cannot hide in it: zeta = 0.19 gives e = 0.545, and zeta 10% off moves e
+  // by 7%.
+  EXPECT_NEAR(v_out / 0.1, expected, 1e-3 * expected) << "zeta " << zeta;
+  // The stored energy after the contact: none (no overlap, no history).
+  EXPECT_EQ(elastic_energy_J(sim.model(), sim.state()), 0.0);
+}
+
+TEST(LammpsDialect, StoredEnergyIsTheSpringsAtMidContact) {
+  Scene scene = parse(head_on_scene(0.0));
+  Simulation sim(scene.model, scene.state);
+  sim.run(9000);  // 0.9 ms: in contact, before the rebound
+  const ParticleArrays& p = sim.state().particles;
+  const double delta = 0.01 - std::abs(p.x[1] - p.x[0]);
+  ASSERT_GT(delta, 0);
+  // Head-on: no sliding, so the normal spring alone, 1/2 k delta^2 (to rounding).
+  EXPECT_NEAR(elastic_energy_J(sim.model(), sim.state()), 0.5 * 1e4 * delta * delta, 1e-12);
+}
+
+TEST(LammpsDialect, AnUnlikePairNotGivenIsTheGeometricMeanOfTheSelfPairs) {
+  json scene = head_on_scene(1.0);
+  scene["species"].push_back({{"name", "steel"}, {"density_kg_m3", 7800}});
+  scene["pairs"] = {{{"species", {"steel", "steel"}}, {"kn_N_m", 4e4}, {"eta_n0", 4.0}, {"mu_s", 0.1}}};
+  for (json& particle : scene["particles"][0]["list"]) particle["species"] = "grain";
+  const Scene s = parse(scene);
+  const DialectPairParameters& unlike = s.model.dialect_pairs[0 * 2 + 1];
+  EXPECT_EQ(unlike.normal[0], std::sqrt(1e4 * 4e4));   // k_n: sqrt(1e4 4e4) = 2e4
+  EXPECT_EQ(unlike.normal[1], std::sqrt(1.0 * 4.0));   // eta_n0
+  EXPECT_EQ(unlike.tangential[2], std::sqrt(0.4 * 0.1));  // mu_s
+  EXPECT_EQ(unlike.tangential[0], 2857.0);  // k_t: both self pairs took pair_defaults
+  EXPECT_EQ(s.model.dialect_pairs[1 * 2 + 0].normal[0], unlike.normal[0]);
+}
+
+TEST(LammpsDialect, TheReaderRefusesWhatTheChosenModelsDoNotRead) {
+  json scene = head_on_scene(1.0);
+  scene["pair_defaults"]["k_roll_N_m"] = 100;  // rolling is "none"
+  expect_input_error([&] { parse(scene); }, {"dialect.json", "/pair_defaults/k_roll_N_m", "unknown key"});
+
+  scene = head_on_scene(1.0);
+  scene["pair_defaults"].erase("kt_N_m");
+  expect_input_error([&] { parse(scene); }, {"dialect.json", "kt_N_m", "linear_history", "give it"});
+
+  scene = head_on_scene(1.0);
+  scene["contact_law"]["tangential"] = "mindlin";
+  expect_input_error([&] { parse(scene); },
+                     {"/contact_law/tangential", "\"mindlin\"", "\"linear_history\" or \"linear_nohistory\""});
+
+  scene = head_on_scene(1.0);
+  scene["contact_law"]["clamp_normal_force"] = false;  // the lsdyna dialect's key
+  expect_input_error([&] { parse(scene); }, {"/contact_law/clamp_normal_force", "unknown key", "limit_damping"});
+
+  scene = head_on_scene(1.0);
+  scene["pair_defaults"]["kn_N_m"] = -5;
+  expect_input_error([&] { parse(scene); }, {"/pair_defaults/kn_N_m", "-5", "> 0"});
+
+  scene = head_on_scene(1.0);
+  scene["contact_law"]["dialect"] = "liggghts";
+  expect_input_error([&] { parse(scene); }, {"/contact_law/dialect", "\"liggghts\"", "\"lammps\""});
+}
+
+TEST(LammpsDialect, TheModelRefusesWallsAStepTooLongAndHertzWithoutAStep) {
+  json scene = head_on_scene(1.0);
+  scene["walls"] = {{{"type", "plane"}, {"point_m", {0, 0, -0.05}}, {"normal", {0, 0, 1}}}};
+  scene["pair_defaults"]["NormK"] = 1.0;  // not a lammps key: the reader stops first
+  expect_input_error([&] { parse(scene); }, {"NormK", "unknown key"});
+  scene["pair_defaults"].erase("NormK");
+  Scene with_wall = parse(scene);
+  expect_input_error([&] { Simulation(with_wall.model, with_wall.state); }, {"/walls", "no wall law"});
+
+  scene = head_on_scene(1.0);
+  scene["time_step_s"] = 1e-3;  // 0.2 pi sqrt(m_eff / k_n) = 1.65e-4 s
+  Scene too_long = parse(scene);
+  expect_input_error([&] { Simulation(too_long.model, too_long.state); }, {"/time_step_s", "critical step"});
+
+  scene = head_on_scene(1.0);
+  scene.erase("time_step_s");
+  scene["contact_law"]["normal"] = "hertz";
+  scene["pair_defaults"].erase("kn_N_m");
+  scene["pair_defaults"]["kn_Pa"] = 2e6;
+  Scene hertz = parse(scene);
+  expect_input_error([&] { Simulation(hertz.model, hertz.state); }, {"/time_step_s", "hertz", "give time_step_s"});
+}
+
+TEST(LammpsDialect, LabConfigsRefuseTheDialectByName) {
+  std::ifstream in(std::string(SOILUNIT_SOURCE_DIR) + "/configs/triaxial_periodic.json");
+  json config = json::parse(in);
+  config["contact_law"] = {{"dialect", "lammps"}};
+  expect_input_error([&] { lab::parse_lab_config(config.dump(), "lab.json"); },
+                     {"lab.json", "/contact_law/dialect", "lsdyna dialect only"});
+}
+
+}  // namespace
+}  // namespace soilunit
