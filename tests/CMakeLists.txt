@@ -65,10 +65,11 @@ soilunit_validation_test(test_membrane_validation lab/membrane_validation_test.c
 soilunit_validation_test(test_direct_shear_validation lab/direct_shear_validation_test.cpp)
 soilunit_validation_test(test_hard_cases_lab lab/hard_cases_validation_test.cpp)
 
-# Other engines run for real (Debian's lammps; scripts/setup.sh installs it):
+# Other engines run for real (Debian's lammps and liggghts; scripts/setup.sh installs them):
 # label "engines" (ctest -L engines; CI runs it).
 function(soilunit_engines_test name)
   soilunit_labelled_test(engines ${name} ${ARGN})
   target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
 endfunction()
 soilunit_engines_test(test_lammps_dialect engines/lammps_dialect_test.cpp)
+soilunit_engines_test(test_liggghts_dialect engines/liggghts_dialect_test.cpp)

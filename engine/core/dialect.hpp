@@ -16,7 +16,8 @@ namespace soilunit {
 
 enum class Dialect {
   kLsDyna,  ///< the report's law (LS-DYNA *CONTROL_DISCRETE_ELEMENT), the default
-  kLammps,  ///< LAMMPS pair granular, as the engine computes it
+  kLammps,    ///< LAMMPS pair granular, as the engine computes it
+  kLiggghts,  ///< LIGGGHTS pair gran, as the engine computes it
 };
 
 /// The sub-models a dialect scene uses: each an index into its kind's list in
@@ -26,8 +27,8 @@ struct SubModelChoice {
   std::uint8_t damping = 0;
   std::uint8_t tangential = 0;
   std::uint8_t rolling = 0;
-  /// Clamp the total normal force at zero (LAMMPS's limit_damping); off by
-  /// default, as in LAMMPS.
+  /// Clamp the total normal force at zero (LAMMPS's limit_damping,
+  /// LIGGGHTS's limitForce); off by default, as in both.
   bool limit_damping = false;
 };
 

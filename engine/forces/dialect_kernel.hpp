@@ -13,16 +13,28 @@
 
 namespace soilunit::forces_detail {
 
-template <class Normal, class Damping, class Tangential, class Rolling, bool Affine>
+template <class Registry, class Normal, class Damping, class Tangential, class Rolling, bool Affine>
 struct DialectPairKernel {
+  /// A candidate pair without contact: the history the models drop on
+  /// separation is cleared (it is already zero unless the pair touched at
+  /// the last step); what they keep stays for the next contact.
+  static std::uint8_t apart(const PairColumns& pc, std::size_t k) {
+    if (pc.touching[k] == kTouching) {
+      if constexpr (!contact::keeps_history_apart<Tangential>()) pc.shear_x[k] = pc.shear_y[k] = pc.shear_z[k] = 0.0;
+      if constexpr (Rolling::has_history && !contact::keeps_history_apart<Rolling>())
+        pc.roll_x[k] = pc.roll_y[k] = pc.roll_z[k] = 0.0;
+    }
+    return kApart;
+  }
+
   static std::uint8_t evaluate(const PairView& v, const PairColumns& pc, std::size_t k, PairResult& out) {
     const auto [i, j, dx, dy, dz, r2] = separation_of(v, pc, k);
     const double ri = v.pos[kPosStride * i + 3], rj = v.pos[kPosStride * j + 3];
     const double sum = ri + rj;
     constexpr bool kRollingHistory = Rolling::has_history;
-    if (r2 >= sum * sum) return apart_kernel<kRollingHistory, false>(v, pc, k, i, j, dx, dy, dz, r2, out);
+    if (r2 >= sum * sum) return apart(pc, k);
     const double inv_mass_sum = v.vel[kVelStride * i + 6] + v.vel[kVelStride * j + 6];
-    if (inv_mass_sum == 0.0) return apart_kernel<kRollingHistory, false>(v, pc, k, i, j, dx, dy, dz, r2, out);
+    if (inv_mass_sum == 0.0) return apart(pc, k);
     const DialectPairParameters& c = v.dialect_table[v.species[i] * v.species_count + v.species[j]];
     const double* vi = v.vel + kVelStride * i;
     const double* vj = v.vel + kVelStride * j;
@@ -40,7 +52,12 @@ struct DialectPairKernel {
     const double vn = vrx * nx + vry * ny + vrz * nz;
     // Sliding velocity of j relative to i at the contact; LAMMPS takes the
     // full radii as lever arms here (and r - delta/2 for the torques).
-    const double wx = ri * vi[3] + rj * vj[3], wy = ri * vi[4] + rj * vj[4], wz = ri * vi[5] + rj * vj[5];
+    const double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
+    const double lever_i = Registry::kFullRadiusLeverArms ? ri : arm_i;
+    const double lever_j = Registry::kFullRadiusLeverArms ? rj : arm_j;
+    const double wx = lever_i * vi[3] + lever_j * vj[3];
+    const double wy = lever_i * vi[4] + lever_j * vj[4];
+    const double wz = lever_i * vi[5] + lever_j * vj[5];
     const double vtx = vrx - vn * nx + (ny * wz - nz * wy);
     const double vty = vry - vn * ny + (nz * wx - nx * wz);
     const double vtz = vrz - vn * nz + (nx * wy - ny * wx);
@@ -48,10 +65,11 @@ struct DialectPairKernel {
     const double r_eff = ri * rj / sum;
     const contact::DialectContact contact{delta, r_eff, 1.0 / inv_mass_sum};
     const contact::ElasticNormal elastic = Normal::elastic(c.normal.data(), contact);
-    const double prefactor = Damping::prefactor(c.normal[1], contact, elastic);
-    double f_n = elastic.force_N - prefactor * vn;
+    const contact::Dashpots dashpots = Damping::dashpots(c.normal.data(), contact, elastic);
+    double f_n = elastic.force_N - dashpots.normal_N_s_m * vn;
     if (v.clamp && f_n < 0.0) f_n = 0.0;
-    const contact::FrictionLimit limit{std::abs(f_n), prefactor};
+    const contact::FrictionLimit limit{std::abs(f_n), dashpots.normal_N_s_m, elastic.force_N,
+                                       elastic.tangential_stiffness_N_m, dashpots.tangential_N_s_m};
 
     double shx = pc.shear_x[k], shy = pc.shear_y[k], shz = pc.shear_z[k];
     double ftx, fty, ftz;
@@ -61,18 +79,18 @@ struct DialectPairKernel {
     out.fx = f_n * nx + ftx;
     out.fy = f_n * ny + fty;
     out.fz = f_n * nz + ftz;
-    const double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
     const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;  // n x f_t
     out.tix = -arm_i * cx, out.tiy = -arm_i * cy, out.tiz = -arm_i * cz;
     out.tjx = -arm_j * cx, out.tjy = -arm_j * cy, out.tjz = -arm_j * cz;
-    out.k_n = elastic.stiffness_N_m, out.c_n = prefactor;
+    out.k_n = elastic.stiffness_N_m, out.c_n = dashpots.normal_N_s_m;
 
-    if constexpr (kRollingHistory) {
-      double ax = pc.roll_x[k], ay = pc.roll_y[k], az = pc.roll_z[k];
+    if constexpr (Rolling::resists) {
+      double ax = 0, ay = 0, az = 0;
+      if constexpr (kRollingHistory) ax = pc.roll_x[k], ay = pc.roll_y[k], az = pc.roll_z[k];
       double mx, my, mz;
       Rolling::step(c.rolling.data(), limit, r_eff, ax, ay, az, nx, ny, nz, vi[3] - vj[3], vi[4] - vj[4],
                     vi[5] - vj[5], v.dt, mx, my, mz);
-      pc.roll_x[k] = ax, pc.roll_y[k] = ay, pc.roll_z[k] = az;
+      if constexpr (kRollingHistory) pc.roll_x[k] = ax, pc.roll_y[k] = ay, pc.roll_z[k] = az;
       out.tix += mx, out.tiy += my, out.tiz += mz;
       out.tjx -= mx, out.tjy -= my, out.tjz -= mz;
     }

@@ -275,8 +275,8 @@ PairForceFn pick_dialect_forces(const SubModelChoice& c, bool affine) {
     return pick_among(typename Registry::Damping{}, c.damping, [&]<class D>() {
       return pick_among(typename Registry::Tangential{}, c.tangential, [&]<class T>() {
         return pick_among(typename Registry::Rolling{}, c.rolling, [&]<class R>() {
-          return affine ? &pair_forces<ScalarOwnerRange<DialectPairKernel<N, D, T, R, true>>>
-                        : &pair_forces<ScalarOwnerRange<DialectPairKernel<N, D, T, R, false>>>;
+          return affine ? &pair_forces<ScalarOwnerRange<DialectPairKernel<Registry, N, D, T, R, true>>>
+                        : &pair_forces<ScalarOwnerRange<DialectPairKernel<Registry, N, D, T, R, false>>>;
         });
       });
     });
@@ -285,8 +285,12 @@ PairForceFn pick_dialect_forces(const SubModelChoice& c, bool affine) {
 
 PairForceFn pick_pair_forces(const CompiledModel& model, bool affine) {
   const ContactLawOptions& law = model.spec.law;
-  PairForceFn chosen = law.dialect == Dialect::kLammps ? pick_dialect_forces<contact::LammpsSubModels>(law.sub_models, affine)
-                                                       : pick_report_forces(model.features, affine);
+  PairForceFn chosen = nullptr;
+  switch (law.dialect) {
+    case Dialect::kLsDyna: chosen = pick_report_forces(model.features, affine); break;
+    case Dialect::kLammps: chosen = pick_dialect_forces<contact::LammpsSubModels>(law.sub_models, affine); break;
+    case Dialect::kLiggghts: chosen = pick_dialect_forces<contact::LiggghtsSubModels>(law.sub_models, affine); break;
+  }
   if (!chosen) throw std::logic_error("compute_forces: the scene's sub-models are not registered");
   return chosen;
 }

@@ -77,7 +77,10 @@ DialectPairParameters complete(const Obj& o, const std::vector<Slot>& slots, con
 
 SubModelChoice read_sub_model_choice(const Obj& law, Dialect dialect) {
   SubModelChoice choice;
-  const std::array<const char*, 4> defaults{"hooke", "viscoelastic", "linear_history", "none"};
+  // The engines' own defaults (LAMMPS requires a tangential model; history is its usual one).
+  const std::array<const char*, 4> defaults =
+      dialect == Dialect::kLammps ? std::array<const char*, 4>{"hooke", "viscoelastic", "linear_history", "none"}
+                                  : std::array<const char*, 4>{"hooke/stiffness", "mass_scaled", "history", "none"};
   std::array<std::uint8_t*, 4> slots{&choice.normal, &choice.damping, &choice.tangential, &choice.rolling};
   for (std::size_t k = 0; k < kKinds.size(); ++k) {
     const char* key = contact::kind_name(kKinds[k]);
@@ -88,7 +91,7 @@ SubModelChoice read_sub_model_choice(const Obj& law, Dialect dialect) {
                                 " dialect; allowed: " + contact::sub_model_names(dialect, kKinds[k]));
     *slots[k] = std::uint8_t(index);
   }
-  choice.limit_damping = law.boolean("limit_damping", false);
+  choice.limit_damping = law.boolean(dialect == Dialect::kLammps ? "limit_damping" : "limitForce", false);
   return choice;
 }
 

@@ -14,8 +14,9 @@
 namespace soilunit::config {
 
 /// The dialect's part of "contact_law": normal, damping, tangential, rolling,
-/// limit_damping (each optional; LAMMPS's defaults: hooke, viscoelastic,
-/// linear_history, no rolling, no limit).
+/// and limit_damping (lammps) or limitForce (liggghts), each optional; the
+/// defaults: hooke, viscoelastic, linear_history, none (lammps);
+/// hooke/stiffness, mass_scaled, history, none (liggghts); no limit.
 SubModelChoice read_sub_model_choice(const Obj& law, Dialect dialect);
 
 /// root["pair_defaults"] and root["pairs"] under a dialect: each pair is

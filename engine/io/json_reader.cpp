@@ -216,16 +216,17 @@ ContactLawOptions read_contact_law(const Obj& root) {
   if (!root.has("contact_law")) return law;
   // The dialect decides which keys the rest may hold, so it is read first.
   const json& given = root.get("contact_law");
-  if (given.is_object() && given.contains("dialect") &&
-      !(given["dialect"] == "lsdyna" || given["dialect"] == "lammps"))
-    root.fail(root.at("contact_law") + "/dialect", given["dialect"].dump() +
-                                                       " is not allowed; dialect must be \"lsdyna\" (the default) or "
-                                                       "\"lammps\"");
-  const bool lammps = given.is_object() && given.contains("dialect") && given["dialect"] == "lammps";
-  if (lammps) {
-    const Obj o = root.object("contact_law", {"dialect", "normal", "damping", "tangential", "rolling", "limit_damping"},
-                              "contact_law (lammps dialect)");
-    law.dialect = Dialect::kLammps;
+  const json dialect = given.is_object() && given.contains("dialect") ? given["dialect"] : json("lsdyna");
+  if (!(dialect == "lsdyna" || dialect == "lammps" || dialect == "liggghts"))
+    root.fail(root.at("contact_law") + "/dialect", dialect.dump() +
+                                                       " is not allowed; dialect must be \"lsdyna\" (the default), "
+                                                       "\"lammps\" or \"liggghts\"");
+  if (dialect != "lsdyna") {
+    law.dialect = dialect == "lammps" ? Dialect::kLammps : Dialect::kLiggghts;
+    const char* limit_key = law.dialect == Dialect::kLammps ? "limit_damping" : "limitForce";
+    const Obj o = root.object("contact_law", {"dialect", "normal", "damping", "tangential", "rolling", limit_key},
+                              law.dialect == Dialect::kLammps ? "contact_law (lammps dialect)"
+                                                              : "contact_law (liggghts dialect)");
     law.sub_models = read_sub_model_choice(o, law.dialect);
     return law;
   }

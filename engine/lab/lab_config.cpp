@@ -200,8 +200,8 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
 
   c.law = read_contact_law(root);
   if (c.law.dialect != Dialect::kLsDyna)
-    root.fail("/contact_law/dialect", "the lab tests run the lsdyna dialect only so far; a lammps-dialect law runs "
-                                      "in scene files (soilunit run)");
+    root.fail("/contact_law/dialect", "the lab tests run the lsdyna dialect only so far; the lammps and liggghts "
+                                      "dialects run in scene files (soilunit run)");
   if (c.law.normal_law != NormalLaw::kLinear)
     root.fail("/contact_law/normal", "\"hertz_mindlin\" is not supported by the lab tests yet; use \"linear\" (the "
                                      "cell servo's stiffness estimate reads the linear law's per-pair constants)");

@@ -145,8 +145,8 @@ TEST(LammpsDialect, TheReaderRefusesWhatTheChosenModelsDoNotRead) {
   expect_input_error([&] { parse(scene); }, {"/pair_defaults/kn_N_m", "-5", "> 0"});
 
   scene = head_on_scene(1.0);
-  scene["contact_law"]["dialect"] = "liggghts";
-  expect_input_error([&] { parse(scene); }, {"/contact_law/dialect", "\"liggghts\"", "\"lammps\""});
+  scene["contact_law"]["dialect"] = "yade";
+  expect_input_error([&] { parse(scene); }, {"/contact_law/dialect", "\"yade\"", "\"lammps\" or \"liggghts\""});
 }
 
 TEST(LammpsDialect, TheModelRefusesWallsAStepTooLongAndHertzWithoutAStep) {
@@ -170,6 +170,24 @@ TEST(LammpsDialect, TheModelRefusesWallsAStepTooLongAndHertzWithoutAStep) {
   scene["pair_defaults"]["kn_Pa"] = 2e6;
   Scene hertz = parse(scene);
   expect_input_error([&] { Simulation(hertz.model, hertz.state); }, {"/time_step_s", "hertz", "give time_step_s"});
+}
+
+TEST(LiggghtsDialect, TheReaderTakesLiggghtsKeysAndRefusesLammpsOnes) {
+  json scene = head_on_scene(1.0);
+  scene["contact_law"] = {{"dialect", "liggghts"}, {"rolling", "epsd2"}, {"limitForce", true}};
+  scene["pair_defaults"] = {{"kn_N_m", 1e4}, {"kt_N_m", 2857}, {"gamman", 20}, {"gammat", 10}, {"coeffFrict", 0.4},
+                            {"coeffRollFrict", 0.05}};
+  const Scene s = parse(scene);
+  EXPECT_EQ(s.model.law.dialect, Dialect::kLiggghts);
+  EXPECT_TRUE(s.model.law.sub_models.limit_damping);
+  EXPECT_EQ(s.model.dialect_pairs[0].normal[1], 2857.0);  // kt belongs to hooke/stiffness
+  EXPECT_EQ(s.model.dialect_pairs[0].rolling[0], 0.05);
+
+  scene["contact_law"]["limit_damping"] = true;  // LAMMPS's name
+  expect_input_error([&] { parse(scene); }, {"/contact_law/limit_damping", "unknown key", "limitForce"});
+  scene["contact_law"].erase("limit_damping");
+  scene["contact_law"]["tangential"] = "linear_history";
+  expect_input_error([&] { parse(scene); }, {"/contact_law/tangential", "liggghts", "\"history\""});
 }
 
 TEST(LammpsDialect, LabConfigsRefuseTheDialectByName) {

@@ -42,6 +42,7 @@ struct Tables {
 std::span<const SubModelInfo> registered_sub_models(Dialect dialect, SubModelKind kind) {
   switch (dialect) {
     case Dialect::kLammps: return Tables<LammpsSubModels>::of(kind);
+    case Dialect::kLiggghts: return Tables<LiggghtsSubModels>::of(kind);
     case Dialect::kLsDyna: return {};  // the report's law: contact/law.inc and the coefficient table
   }
   return {};
@@ -84,6 +85,13 @@ const char* kind_name(SubModelKind kind) {
   return "?";
 }
 
-const char* dialect_name(Dialect dialect) { return dialect == Dialect::kLammps ? "lammps" : "lsdyna"; }
+const char* dialect_name(Dialect dialect) {
+  switch (dialect) {
+    case Dialect::kLammps: return "lammps";
+    case Dialect::kLiggghts: return "liggghts";
+    case Dialect::kLsDyna: return "lsdyna";
+  }
+  return "?";
+}
 
 }  // namespace soilunit::contact

@@ -9,17 +9,23 @@
 #include <string>
 #include <string_view>
 
-#include "contact/submodels/damping_mass_velocity.hpp"
-#include "contact/submodels/damping_tsuji.hpp"
-#include "contact/submodels/damping_velocity.hpp"
-#include "contact/submodels/damping_viscoelastic.hpp"
-#include "contact/submodels/normal_hertz.hpp"
-#include "contact/submodels/normal_hooke.hpp"
+#include "contact/submodels/lammps_damping_mass_velocity.hpp"
+#include "contact/submodels/lammps_damping_tsuji.hpp"
+#include "contact/submodels/lammps_damping_velocity.hpp"
+#include "contact/submodels/lammps_damping_viscoelastic.hpp"
+#include "contact/submodels/lammps_normal_hertz.hpp"
+#include "contact/submodels/lammps_normal_hooke.hpp"
+#include "contact/submodels/lammps_rolling_sds.hpp"
+#include "contact/submodels/lammps_tangential_linear_history.hpp"
+#include "contact/submodels/lammps_tangential_linear_nohistory.hpp"
+#include "contact/submodels/liggghts_damping_absolute_damping.hpp"
+#include "contact/submodels/liggghts_damping_mass_scaled.hpp"
+#include "contact/submodels/liggghts_normal_hooke_stiffness.hpp"
+#include "contact/submodels/liggghts_rolling_cdt.hpp"
+#include "contact/submodels/liggghts_rolling_epsd2.hpp"
+#include "contact/submodels/liggghts_tangential_history.hpp"
 #include "contact/submodels/rolling_none.hpp"
-#include "contact/submodels/rolling_sds.hpp"
 #include "contact/submodels/submodel.hpp"
-#include "contact/submodels/tangential_linear_history.hpp"
-#include "contact/submodels/tangential_linear_nohistory.hpp"
 
 namespace soilunit::contact {
 
@@ -30,6 +36,8 @@ struct SubModelList {
 
 /// LAMMPS pair granular (src/GRANULAR/pair_granular.cpp), as the engine computes it.
 struct LammpsSubModels {
+  /// The sliding velocity takes the full radii as lever arms (the torques R - delta/2).
+  static constexpr bool kFullRadiusLeverArms = true;
   using Normal = SubModelList<
       HookeNormal,
       HertzNormal>;
@@ -44,6 +52,23 @@ struct LammpsSubModels {
   using Rolling = SubModelList<
       NoRolling,
       SdsRolling>;
+};
+
+/// LIGGGHTS 3.8 pair gran (src/*_model_*.h), as the engine computes it.
+struct LiggghtsSubModels {
+  /// Lever arms R - delta/2 throughout (surface_model_default.h).
+  static constexpr bool kFullRadiusLeverArms = false;
+  using Normal = SubModelList<
+      LiggghtsHookeStiffnessNormal>;
+  using Damping = SubModelList<
+      LiggghtsMassScaledDamping,
+      LiggghtsAbsoluteDamping>;
+  using Tangential = SubModelList<
+      LiggghtsHistoryTangential>;
+  using Rolling = SubModelList<
+      NoRolling,
+      LiggghtsEpsd2Rolling,
+      LiggghtsCdtRolling>;
 };
 
 /// What readers and messages need of a registered sub-model.
@@ -69,7 +94,7 @@ std::string sub_model_names(Dialect dialect, SubModelKind kind);
 const SubModelInfo& chosen_sub_model(Dialect dialect, const SubModelChoice& choice, SubModelKind kind);
 /// "normal", "damping", ...
 const char* kind_name(SubModelKind kind);
-/// "lsdyna", "lammps".
+/// "lsdyna", "lammps", "liggghts".
 const char* dialect_name(Dialect dialect);
 
 }  // namespace soilunit::contact

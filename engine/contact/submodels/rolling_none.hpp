@@ -1,4 +1,5 @@
-// No rolling resistance (LAMMPS pair granular without a `rolling` keyword).
+// No rolling resistance (LAMMPS pair granular without a `rolling` keyword,
+// LIGGGHTS `rolling_friction off`).
 #pragma once
 
 #include "contact/submodels/submodel.hpp"
@@ -9,6 +10,7 @@ struct NoRolling {
   static constexpr const char* name = "none";
   static constexpr SubModelKind kind = SubModelKind::kRolling;
   static constexpr bool has_history = false;
+  static constexpr bool resists = false;  ///< the kernel skips rolling altogether
   static constexpr std::array<SubModelParameter, 0> parameters{};
   static void step(const double*, const FrictionLimit&, double, double&, double&, double&, double, double, double,
                    double, double, double, double, double& mx, double& my, double& mz) {

@@ -5,10 +5,12 @@
 // position: key, unit, allowed values), and its arithmetic for one contact:
 //   normal:     elastic(p, contact) -> ElasticNormal;
 //               energy_J(p, delta, r_eff); stiffness_N_m(p) where constant
-//   damping:    prefactor(eta_n0, contact, elastic): the normal dashpot
-//   tangential: has_history; step(p, limit, s, n, v_t, dt, f_t);
+//   damping:    dashpots(normal p, contact, elastic) -> Dashpots
+//   tangential: has_history, kept_apart (optional: the history survives
+//               separation); step(p, limit, s, n, v_t, dt, f_t);
 //               energy_J(p, |s|^2, r_eff); stiffness_N_m(p) where constant
-//   rolling:    has_history; step(p, limit, r_eff, h, n, w_i - w_j, dt,
+//   rolling:    has_history, resists, kept_apart (optional);
+//               step(p, limit, r_eff, h, n, w_i - w_j, dt,
 //               torque on i); energy_J(p, |h|^2, r_eff)
 // The registry (registry.hpp) lists the types of each dialect; the force
 // stage is compiled for the chosen combination, so a scene pays only for the
@@ -57,12 +59,31 @@ struct ElasticNormal {
   double force_N;           ///< repulsive > 0
   double stiffness_N_m;     ///< the normal model's current stiffness (LAMMPS's knfac)
   double contact_radius_m;  ///< a = sqrt(delta R_eff)
+  /// LIGGGHTS's normal models also set the tangential stiffness; 0 where the
+  /// tangential model has its own (LAMMPS).
+  double tangential_stiffness_N_m = 0.0;
 };
 
-/// Tangential and rolling sub-models read this of the contact's normal force.
+/// The dashpots a damping model gives [N s/m].
+struct Dashpots {
+  double normal_N_s_m;
+  double tangential_N_s_m = 0.0;  ///< LIGGGHTS's gamma_t; 0 where the tangential model scales eta_n (LAMMPS)
+};
+
+/// Whether a model keeps its history once the spheres part (kept_apart).
+template <class Model>
+constexpr bool keeps_history_apart() {
+  if constexpr (requires { Model::kept_apart; }) return Model::kept_apart;
+  return false;
+}
+
+/// What tangential and rolling sub-models read of the contact's normal part.
 struct FrictionLimit {
-  double normal_force_N;          ///< |F_N| that the Coulomb caps scale (LAMMPS's Fncrit)
-  double damping_prefactor_N_s_m; ///< the normal dashpot eta_n, which the tangential one scales
+  double normal_force_N;           ///< |F_N| that the Coulomb caps scale (LAMMPS's Fncrit)
+  double damping_prefactor_N_s_m;  ///< the normal dashpot eta_n, which LAMMPS's tangential one scales
+  double elastic_normal_force_N;   ///< the spring's part of F_N (LIGGGHTS's cdt rolling)
+  double tangential_stiffness_N_m; ///< ElasticNormal::tangential_stiffness_N_m
+  double tangential_damping_N_s_m; ///< Dashpots::tangential_N_s_m
 };
 
 }  // namespace soilunit::contact

@@ -10,10 +10,10 @@ struct VelocityDamping {
   static constexpr const char* name = "velocity";
   static constexpr SubModelKind kind = SubModelKind::kDamping;
   static constexpr std::array<SubModelParameter, 0> parameters{};
-  /// The normal dashpot eta_n [N s/m] from the normal model's eta_n0.
-  static double prefactor(double eta_n0, [[maybe_unused]] const DialectContact& c,
-                          [[maybe_unused]] const ElasticNormal& n) {
-    return eta_n0;
+  /// The normal dashpot eta_n from the normal model's eta_n0 (p[1]).
+  static Dashpots dashpots(const double* p, [[maybe_unused]] const DialectContact& c,
+                           [[maybe_unused]] const ElasticNormal& n) {
+    return {p[1]};
   }
 };
 

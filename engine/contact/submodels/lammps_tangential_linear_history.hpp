@@ -4,7 +4,7 @@
 // velocity uses the full radii as lever arms, as LAMMPS does.
 #pragma once
 
-#include "contact/submodels/history_spring.hpp"
+#include "contact/submodels/lammps_history_spring.hpp"
 #include "contact/submodels/submodel.hpp"
 
 namespace soilunit::contact {

@@ -6,7 +6,7 @@
 // 2.1.7.3), k_roll is a constant of the type pair, not k_T.
 #pragma once
 
-#include "contact/submodels/history_spring.hpp"
+#include "contact/submodels/lammps_history_spring.hpp"
 #include "contact/submodels/submodel.hpp"
 
 namespace soilunit::contact {
@@ -15,6 +15,7 @@ struct SdsRolling {
   static constexpr const char* name = "sds";
   static constexpr SubModelKind kind = SubModelKind::kRolling;
   static constexpr bool has_history = true;
+  static constexpr bool resists = true;
   static constexpr std::array<SubModelParameter, 3> parameters{{
       {"k_roll_N_m", "N/m", "the rolling stiffness k_roll", kPositiveValue},
       {"gamma_roll_N_s_m", "N s/m", "the rolling damping gamma_roll", kNonNegativeValue},

@@ -18,8 +18,9 @@ struct TsujiDamping {
     return 1.2728 - 4.2783 * e + 11.087 * e2 - 22.348 * e3 + 27.467 * (e2 * e2) - 18.022 * (e2 * e3) +
            4.8218 * (e3 * e3);
   }
-  static double prefactor(double e, const DialectContact& c, const ElasticNormal& n) {
-    return damping_ratio(e) * std::sqrt(c.m_eff_kg * n.stiffness_N_m);
+  /// p[1], the normal model's eta_n0, is e here.
+  static Dashpots dashpots(const double* p, const DialectContact& c, const ElasticNormal& n) {
+    return {damping_ratio(p[1]) * std::sqrt(c.m_eff_kg * n.stiffness_N_m)};
   }
 };
 

@@ -1,0 +1,19 @@
+// LIGGGHTS hooke/stiffness damping, `mass_scaled`: gamma_n and gamma_t in 1/s, times m_eff (LIGGGHTS's default)
+// (docs/physics.md §8.2). LIGGGHTS's `tangential_damping` stays on, its default.
+#pragma once
+
+#include "contact/submodels/submodel.hpp"
+
+namespace soilunit::contact {
+
+struct LiggghtsMassScaledDamping {
+  static constexpr const char* name = "mass_scaled";
+  static constexpr SubModelKind kind = SubModelKind::kDamping;
+  static constexpr std::array<SubModelParameter, 0> parameters{};
+  /// From the normal model's gamma_n (p[2]) and gamma_t (p[3]).
+  static Dashpots dashpots(const double* p, [[maybe_unused]] const DialectContact& c, const ElasticNormal&) {
+    return {c.m_eff_kg * p[2], c.m_eff_kg * p[3]};
+  }
+};
+
+}  // namespace soilunit::contact
