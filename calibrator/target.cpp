@@ -223,6 +223,10 @@ Target parse_target(const std::string& text, const std::string& source) {
     root.fail("/lab/triaxial", "missing: a target is calibrated with the triaxial test (give a \"triaxial\" "
                                "section, whose \"apparatus\" picks the periodic cell or the membrane; direct shear is "
                                "not a calibration test)");
+  if (t.lab.law.dialect != Dialect::kLsDyna)
+    root.fail("/lab/contact_law/dialect", "campaigns calibrate the lsdyna dialect only so far (the free parameters "
+                                          "are the report's coefficients); run a dialect's lab config with "
+                                          "`soilunit triaxial`");
   if (t.psd == "binary" && t.lab.specimen.grains.size() < 2)
     root.fail(root.at("psd"), "\"binary\" needs two grain classes in /lab/specimen/grains");
 

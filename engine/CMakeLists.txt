@@ -14,7 +14,8 @@ soilunit_layer(core
   SOURCES core/materials.cpp core/coefficients.cpp core/particles.cpp core/domain.cpp core/walls.cpp
   BELOW Eigen3::Eigen OpenMP::OpenMP_CXX soilunit_version)
 # Contact laws as stateless kernels, and the report's closed-form relations.
-soilunit_layer(contact SOURCES contact/relations.cpp contact/submodels/registry.cpp BELOW soilunit_core)
+soilunit_layer(contact SOURCES contact/relations.cpp contact/dialect_conversion.cpp contact/submodels/registry.cpp
+  BELOW soilunit_core)
 # The compiled model (immutable) and the state (mutable).
 soilunit_layer(model SOURCES model/state.cpp model/compile.cpp BELOW soilunit_contact)
 # The stages: neighbor search, forces, integration; measurements over the state.

@@ -64,6 +64,7 @@ soilunit_test(test_membrane lab/membrane_test.cpp)
 soilunit_validation_test(test_membrane_validation lab/membrane_validation_test.cpp)
 soilunit_validation_test(test_direct_shear_validation lab/direct_shear_validation_test.cpp)
 soilunit_validation_test(test_hard_cases_lab lab/hard_cases_validation_test.cpp)
+soilunit_validation_test(test_dialect_triaxial lab/dialect_triaxial_validation_test.cpp)
 
 # Other engines run for real (Debian's lammps and liggghts; scripts/setup.sh installs them):
 # label "engines" (ctest -L engines; CI runs it).

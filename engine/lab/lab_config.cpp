@@ -1,6 +1,7 @@
 #include "lab/lab_config.hpp"
 
 
+#include "io/dialect_reader.hpp"
 #include "io/json_reader.hpp"
 
 namespace soilunit::lab {
@@ -14,9 +15,10 @@ Keys stage_keys(std::initializer_list<std::string_view> extra) {
   return keys;
 }
 
-StageModel read_stage(const Obj& o, const SpeciesTable& table) {
+StageModel read_stage(const Obj& o, const SpeciesTable& table, const ContactLawOptions& law) {
   StageModel m;
-  m.pair_coefficients = read_pairs(o, table);
+  if (law.dialect == Dialect::kLsDyna) m.pair_coefficients = read_pairs(o, table);
+  else m.dialect_pairs = read_dialect_pairs(o, table, law);
   m.local_damping = o.number("local_damping", 0.0, {"local damping", 0.0, 1.0, true, false});
   return m;
 }
@@ -80,7 +82,7 @@ void read_triaxial(const Obj& root, const SpeciesTable& table, LabConfig& c) {
   if (c.apparatus == TriaxialApparatus::kPeriodicCell && c.packing_method != PackingMethod::kIsotropicPeriodic)
     root.fail("/packing/method", "the periodic-cell triaxial test needs \"isotropic_periodic\" packing (a "
                                  "\"gravity_cylinder\" specimen is tested with \"apparatus\": \"membrane\")");
-  c.test = read_stage(tx, table);
+  c.test = read_stage(tx, table, c.law);
   if (tx.has("confining_Pa")) c.confining_Pa = read_stresses(tx, "confining_Pa", "a confining stress");
   c.triaxial.max_axial_strain = tx.number("max_axial_strain", c.triaxial.max_axial_strain,
                                           {"the final axial strain", 0.0, 0.5, false, true});
@@ -107,7 +109,7 @@ void read_direct_shear(const Obj& root, const SpeciesTable& table, LabConfig& c)
                              stage_keys({"normal_stress_Pa", "inertial_number", "shear_speed_m_s", "max_displacement_m",
                                          "record_every_m", "flange_width_m", "gap_m", "loading"}),
                              "direct_shear");
-  c.test = read_stage(ds, table);
+  c.test = read_stage(ds, table, c.law);
   if (ds.has("normal_stress_Pa")) c.normal_stress_Pa = read_stresses(ds, "normal_stress_Pa", "a normal stress");
   DirectShearSettings& d = c.direct_shear;
   d.inertial_number = ds.number("inertial_number", d.inertial_number, {"the inertial number", 0.0, 0.1, false, true});
@@ -147,6 +149,7 @@ SimModel LabConfig::model_for(const StageModel& stage) const {
   m.source = source;
   m.species = species();
   m.pair_coefficients = stage.pair_coefficients;
+  m.dialect_pairs = stage.dialect_pairs;
   m.law = law;
   m.time_step_factor = time_step_factor;
   m.local_damping = stage.local_damping;
@@ -199,9 +202,6 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
     sp.fail(sp.at("grains"), "the volume fractions sum to " + format_number(fractions) + "; they must sum to 1");
 
   c.law = read_contact_law(root);
-  if (c.law.dialect != Dialect::kLsDyna)
-    root.fail("/contact_law/dialect", "the lab tests run the lsdyna dialect only so far; the lammps and liggghts "
-                                      "dialects run in scene files (soilunit run)");
   if (c.law.normal_law != NormalLaw::kLinear)
     root.fail("/contact_law/normal", "\"hertz_mindlin\" is not supported by the lab tests yet; use \"linear\" (the "
                                      "cell servo's stiffness estimate reads the linear law's per-pair constants)");
@@ -219,7 +219,7 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
                                          "kinetic_energy_tolerance", "inertial_number", "max_steps", "container",
                                          "gravity_m_s2"}),
                              "packing");
-  c.packing = read_stage(pk, table);
+  c.packing = read_stage(pk, table, c.law);
   const std::string method = pk.has("method") ? pk.string("method") : "isotropic_periodic";
   if (method == "isotropic_periodic") {
     c.packing_method = PackingMethod::kIsotropicPeriodic;
@@ -255,6 +255,13 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
     root.fail("/packing/method", "the direct shear test fills its box by \"gravity_cylinder\" packing");
   if (c.has_triaxial) read_triaxial(root, table, c);
   if (c.has_direct_shear) read_direct_shear(root, table, c);
+  // The dialects have no wall law yet: periodic packing and the periodic cell only.
+  if (c.law.dialect != Dialect::kLsDyna &&
+      (c.packing_method != PackingMethod::kIsotropicPeriodic || c.has_direct_shear ||
+       (c.has_triaxial && c.apparatus != TriaxialApparatus::kPeriodicCell)))
+    root.fail("/contact_law/dialect", std::string("the ") + (c.law.dialect == Dialect::kLammps ? "lammps" : "liggghts") +
+                                          " dialect runs the periodic lab tests only (\"isotropic_periodic\" "
+                                          "packing, the \"periodic_cell\" triaxial): the dialects have no wall law yet");
   return c;
 }
 

@@ -19,7 +19,8 @@ namespace soilunit::lab {
 
 /// Contact parameters and options of one stage (packing or test).
 struct StageModel {
-  std::vector<PairCoefficients> pair_coefficients;  ///< species^2, row-major
+  std::vector<PairCoefficients> pair_coefficients;  ///< species^2, row-major (the lsdyna dialect)
+  std::vector<DialectPairParameters> dialect_pairs;  ///< species^2, row-major, under another dialect
   double local_damping = 0;                         ///< Cundall non-viscous damping, reported when used
 };
 

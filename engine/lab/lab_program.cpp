@@ -1,8 +1,11 @@
 #include "lab/lab_program.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
+#include "contact/submodels/registry.hpp"
 #include "core/coefficients.hpp"
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
@@ -13,8 +16,26 @@
 namespace soilunit::lab {
 namespace {
 
-nlohmann::json coefficients_json(const std::vector<PairCoefficients>& pairs) {
+/// A stage's pair parameters as recorded in provenance: the coefficient
+/// table's keys, or under a dialect the chosen sub-models' keys.
+nlohmann::json coefficients_json(const LabConfig& config, const StageModel& stage) {
   nlohmann::json out = nlohmann::json::array();
+  if (config.law.dialect != Dialect::kLsDyna) {
+    for (const DialectPairParameters& p : stage.dialect_pairs) {
+      nlohmann::json pair = nlohmann::json::object();
+      const std::array<std::pair<contact::SubModelKind, const double*>, 3> slots{
+          {{contact::SubModelKind::kNormal, p.normal.data()},
+           {contact::SubModelKind::kTangential, p.tangential.data()},
+           {contact::SubModelKind::kRolling, p.rolling.data()}}};
+      for (const auto& [kind, values] : slots) {
+        const contact::SubModelInfo& info = contact::chosen_sub_model(config.law.dialect, config.law.sub_models, kind);
+        for (std::size_t q = 0; q < info.parameters.size(); ++q) pair[info.parameters[q].key] = values[q];
+      }
+      out.push_back(pair);
+    }
+    return out;
+  }
+  const std::vector<PairCoefficients>& pairs = stage.pair_coefficients;
   for (const PairCoefficients& c : pairs) {
     nlohmann::json pair = nlohmann::json::object();
     for (const PairCoefficientInfo& info : pair_coefficient_table()) pair[info.key] = c.*info.member;
@@ -78,7 +99,7 @@ PackResult pack_specimen(const LabConfig& config) {
       {"seed", config.specimen.seed},
       {"particles", config.specimen.particles},
       {"packing_method", cylinder ? "gravity_cylinder" : "isotropic_periodic"},
-      {"packing_pairs", coefficients_json(config.packing.pair_coefficients)},
+      {"packing_pairs", coefficients_json(config, config.packing)},
       {"packing_local_damping", config.packing.local_damping},
       {"converged", cylinder ? r.deposition.converged : r.compression.converged},
       {"steps", cylinder ? r.deposition.steps : r.compression.steps},

@@ -75,6 +75,21 @@ TEST(Target, ErrorsNameTheFileAndKey) {
   EXPECT_THROW(calibrator::parse_target(with_fractions(t), "bad.json"), InputError) << "verification needs fresh seeds";
 }
 
+TEST(Target, ACampaignRefusesAnEngineDialect) {
+  json t = tiny_target();
+  t["lab"]["contact_law"] = {{"dialect", "lammps"}};
+  const json pairs = {{"kn_N_m", 1e5}, {"eta_n0", 1.0}, {"kt_N_m", 9e4}, {"xgammat", 0.5}, {"mu_s", 0.3}};
+  t["lab"]["packing"]["pair_defaults"] = pairs;
+  t["lab"]["triaxial"]["pair_defaults"] = pairs;
+  try {
+    calibrator::parse_target(with_fractions(t), "dialect.json");
+    ADD_FAILURE() << "a lammps-dialect target was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/lab/contact_law/dialect"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lsdyna dialect only"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Target, OnlyTunableCoefficientsMayBeFreed) {
   // The tunable rows of the coefficient table, and nothing else.
   for (const char* key : {"ShearK", "NDAMP", "TDAMP", "mu_sliding", "mu_jamming", "mu_rolling"}) {

@@ -190,12 +190,21 @@ TEST(LiggghtsDialect, TheReaderTakesLiggghtsKeysAndRefusesLammpsOnes) {
   expect_input_error([&] { parse(scene); }, {"/contact_law/tangential", "liggghts", "\"history\""});
 }
 
-TEST(LammpsDialect, LabConfigsRefuseTheDialectByName) {
-  std::ifstream in(std::string(SOILUNIT_SOURCE_DIR) + "/configs/triaxial_periodic.json");
+TEST(LammpsDialect, LabConfigsNeedThePeriodicTests) {
+  std::ifstream in(std::string(SOILUNIT_SOURCE_DIR) + "/configs/triaxial_membrane.json");
   json config = json::parse(in);
   config["contact_law"] = {{"dialect", "lammps"}};
+  const json lammps_pairs = {{"kn_N_m", 1e5}, {"eta_n0", 1.0}, {"kt_N_m", 9e4}, {"xgammat", 0.5}, {"mu_s", 0.3}};
+  config["packing"]["pair_defaults"] = lammps_pairs;
+  config["triaxial"]["pair_defaults"] = lammps_pairs;
+  // The report's keys are refused by name under the dialect...
+  json report_keys = config;
+  report_keys["packing"]["pair_defaults"] = {{"NormK", 1.0}};
+  expect_input_error([&] { lab::parse_lab_config(report_keys.dump(), "lab.json"); },
+                     {"lab.json", "/packing/pair_defaults/NormK", "unknown key"});
+  // ...and the membrane (walls) is refused.
   expect_input_error([&] { lab::parse_lab_config(config.dump(), "lab.json"); },
-                     {"lab.json", "/contact_law/dialect", "lsdyna dialect only"});
+                     {"lab.json", "/contact_law/dialect", "periodic lab tests only"});
 }
 
 }  // namespace

@@ -1,0 +1,27 @@
+// The report's linear law in LAMMPS's terms, where the physics is the same
+// (docs/physics.md §8.4): for one species pair of spheres of given radii,
+// the lammps-dialect sub-models and parameters that give the same normal
+// spring and dashpot, tangential spring, dashpot and cap, and rolling
+// spring and cap. Exact only at those radii: the report's k_N follows each
+// contact's radii (NormK > 0), LAMMPS's k_n is one number per type pair.
+#pragma once
+
+#include <stdexcept>
+
+#include "core/dialect.hpp"
+#include "core/materials.hpp"
+
+namespace soilunit::contact {
+
+struct LammpsEquivalent {
+  SubModelChoice sub_models;    ///< hooke, velocity, linear_history, sds or none (registry indices)
+  DialectPairParameters pair;   ///< k_n, eta_n; k_t, x_gamma_t, mu_s; k_roll, 0, mu_roll
+};
+
+/// Throws std::invalid_argument where LAMMPS has no form for the
+/// coefficients: Hertz–Mindlin, capillary bridges, or TDAMP > 0 with
+/// NDAMP = 0 (LAMMPS scales the tangential dashpot by the normal one).
+LammpsEquivalent lammps_equivalent_of_report(const PairCoefficients& c, const Species& a, const Species& b,
+                                             double radius_a_m, double radius_b_m, const ContactLawOptions& law);
+
+}  // namespace soilunit::contact
