@@ -50,8 +50,9 @@ struct DialectPairKernel {
       vrz += g(2, 0) * dx + g(2, 1) * dy + g(2, 2) * dz;
     }
     const double vn = vrx * nx + vry * ny + vrz * nz;
-    // Sliding velocity of j relative to i at the contact; LAMMPS takes the
-    // full radii as lever arms here (and r - delta/2 for the torques).
+    // Sliding velocity of j relative to i at the contact: LAMMPS takes the
+    // full radii as lever arms here (and R - delta/2 for the torques),
+    // LIGGGHTS R - delta/2 throughout (Registry::kFullRadiusLeverArms).
     const double arm_i = ri - 0.5 * delta, arm_j = rj - 0.5 * delta;
     const double lever_i = Registry::kFullRadiusLeverArms ? ri : arm_i;
     const double lever_j = Registry::kFullRadiusLeverArms ? rj : arm_j;

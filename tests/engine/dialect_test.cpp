@@ -4,7 +4,11 @@
 // LAMMPS itself is tests/engines/lammps_dialect_test.cpp.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -17,6 +21,7 @@
 #include "core/error.hpp"
 #include "io/scene_config.hpp"
 #include "lab/lab_config.hpp"
+#include "lab/lab_program.hpp"
 #include "measure/measure.hpp"
 #include "step/simulation.hpp"
 #include "../input_error_check.hpp"
@@ -188,6 +193,55 @@ TEST(LiggghtsDialect, TheReaderTakesLiggghtsKeysAndRefusesLammpsOnes) {
   scene["contact_law"].erase("limit_damping");
   scene["contact_law"]["tangential"] = "linear_history";
   expect_input_error([&] { parse(scene); }, {"/contact_law/tangential", "liggghts", "\"history\""});
+}
+
+/// 400 spheres compressed isotropically in a periodic cell under a dialect
+/// for 15,000 steps (the gas has jammed, not yet settled): above
+/// kMinParallelItems, so the threaded force stage runs with the dialect's
+/// kernel, and the cell deforms (the affine kernels).
+std::vector<double> packed_positions(const json& law, const json& pairs, int threads) {
+  std::ifstream in(std::string(SOILUNIT_SOURCE_DIR) + "/configs/triaxial_periodic.json");
+  json config = json::parse(in);
+  config.erase("triaxial");
+  config["specimen"]["particles"] = 400;
+  config["contact_law"] = law;
+  config["packing"]["pair_defaults"] = pairs;
+  config["packing"]["max_steps"] = 15000;  // contacts have formed by then; convergence is not needed
+  const lab::LabConfig lab = lab::parse_lab_config(config.dump(), "pack.json");
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  const lab::PackResult r = lab::pack_specimen(lab);
+  omp_set_num_threads(saved);
+  EXPECT_GT(r.coordination, 1.0) << "the gas must have formed contacts for the check to mean anything";
+  const ParticleArrays& p = r.specimen.state.particles;
+  std::map<ParticleId, Index> by_id;
+  for (std::size_t i = 0; i < p.size(); ++i) by_id[p.id[i]] = Index(i);
+  std::vector<double> out;
+  for (auto [id, i] : by_id)
+    for (const auto* c : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) out.push_back((*c)[i]);
+  return out;
+}
+
+void expect_same_bits_on_1_to_3_threads(const json& law, const json& pairs) {
+  const std::vector<double> one = packed_positions(law, pairs, 1);
+  for (int threads : {2, 3}) {
+    const std::vector<double> other = packed_positions(law, pairs, threads);
+    ASSERT_EQ(one.size(), other.size());
+    EXPECT_EQ(0, std::memcmp(one.data(), other.data(), one.size() * sizeof(double))) << threads << " threads";
+  }
+}
+
+TEST(LammpsDialect, SameBitsOn1To3Threads) {
+  expect_same_bits_on_1_to_3_threads(
+      {{"dialect", "lammps"}, {"damping", "velocity"}, {"rolling", "sds"}, {"limit_damping", true}},
+      {{"kn_N_m", 108838}, {"eta_n0", 4.3}, {"kt_N_m", 97954}, {"xgammat", 0.54}, {"mu_s", 0.3},
+       {"k_roll_N_m", 97954}, {"gamma_roll_N_s_m", 0.0}, {"mu_roll", 0.1}});
+}
+
+TEST(LiggghtsDialect, SameBitsOn1To3Threads) {
+  expect_same_bits_on_1_to_3_threads({{"dialect", "liggghts"}, {"rolling", "epsd2"}},
+                                     {{"kn_N_m", 108838}, {"kt_N_m", 97954}, {"gamman", 5e4}, {"gammat", 2e4},
+                                      {"coeffFrict", 0.3}, {"coeffRollFrict", 0.1}});
 }
 
 TEST(LammpsDialect, LabConfigsNeedThePeriodicTests) {
