@@ -8,24 +8,39 @@
 
 namespace soilunit::contact {
 
-LammpsEquivalent lammps_equivalent_of_report(const PairCoefficients& c, const Species& a, const Species& b,
-                                             double radius_a_m, double radius_b_m, const ContactLawOptions& law) {
+namespace {
+
+/// The report's constants of one pair at these radii (Eqns 2.4.1.1,
+/// 2.4.1.2, 2.4.1.14).
+struct ReportConstants {
+  double k_n, k_t, eta_n, eta_t, m_eff, mu;
+};
+
+ReportConstants report_constants(const PairCoefficients& c, const Species& a, const Species& b, double radius_a_m,
+                                 double radius_b_m, const ContactLawOptions& law, const char* engine) {
   if (law.normal_law != NormalLaw::kLinear)
-    throw std::invalid_argument("only the report's linear law has a LAMMPS hooke equivalent");
+    throw std::invalid_argument(std::string("only the report's linear law has a ") + engine + " hooke equivalent");
   if (c.capillary_gamma_N_m > 0)
-    throw std::invalid_argument("LAMMPS pair granular has no capillary bridge (GAMMA_N_m > 0)");
-  if (c.tdamp > 0 && c.ndamp == 0)
-    throw std::invalid_argument("TDAMP > 0 with NDAMP = 0 has no LAMMPS form: its tangential dashpot is x_gamma_t "
-                                "times the normal one");
-  // Eqns 2.4.1.1, 2.4.1.2, 2.4.1.14 at these radii.
+    throw std::invalid_argument(std::string(engine) + "'s law has no capillary bridge (GAMMA_N_m > 0)");
   const double k_n = linear_normal_stiffness(c.norm_k > 0 ? c.norm_k : 0.0, c.norm_k > 0 ? 0.0 : -c.norm_k,
                                              a.bulk_modulus_Pa() * radius_a_m, b.bulk_modulus_Pa() * radius_b_m);
   auto mass = [](const Species& s, double r) { return s.density_kg_m3 * 4.0 / 3.0 * kPi * r * r * r; };
   const double ma = mass(a, radius_a_m), mb = mass(b, radius_b_m);
   const double m_eff = ma * mb / (ma + mb);
   const double k_t = c.shear_k * k_n;
-  const double eta_n = 2.0 * c.ndamp * std::sqrt(m_eff * k_n);
-  const double eta_t = 2.0 * c.tdamp * std::sqrt(m_eff * k_t);
+  return {k_n, k_t, 2.0 * c.ndamp * std::sqrt(m_eff * k_n), 2.0 * c.tdamp * std::sqrt(m_eff * k_t), m_eff,
+          combined_friction(c.mu_sliding, c.mu_jamming, law.friction_combination)};
+}
+
+}  // namespace
+
+LammpsEquivalent lammps_equivalent_of_report(const PairCoefficients& c, const Species& a, const Species& b,
+                                             double radius_a_m, double radius_b_m, const ContactLawOptions& law) {
+  const ReportConstants r = report_constants(c, a, b, radius_a_m, radius_b_m, law, "LAMMPS");
+  if (c.tdamp > 0 && c.ndamp == 0)
+    throw std::invalid_argument("TDAMP > 0 with NDAMP = 0 has no LAMMPS form: its tangential dashpot is x_gamma_t "
+                                "times the normal one");
+  const double k_n = r.k_n, k_t = r.k_t, eta_n = r.eta_n, eta_t = r.eta_t;
 
   LammpsEquivalent e;
   auto index = [](SubModelKind kind, const char* name) {
@@ -37,11 +52,28 @@ LammpsEquivalent lammps_equivalent_of_report(const PairCoefficients& c, const Sp
   e.sub_models.rolling = index(SubModelKind::kRolling, c.mu_rolling > 0 ? "sds" : "none");
   e.sub_models.limit_damping = law.clamp_normal_force;
   e.pair.normal = {k_n, eta_n, 0, 0};
-  e.pair.tangential = {k_t, eta_n > 0 ? eta_t / eta_n : 0.0, combined_friction(c.mu_sliding, c.mu_jamming,
-                                                                                 law.friction_combination), 0};
+  e.pair.tangential = {k_t, eta_n > 0 ? eta_t / eta_n : 0.0, r.mu, 0};
   // The report's rolling torque -k_T R_eff^2 theta, capped at mu_r F_N R_eff,
   // is sds with k_roll = k_T, no dashpot and mu_roll = mu_r (docs/physics.md §8.1).
   if (c.mu_rolling > 0) e.pair.rolling = {k_t, 0.0, c.mu_rolling, 0};
+  return e;
+}
+
+LiggghtsEquivalent liggghts_equivalent_of_report(const PairCoefficients& c, const Species& a, const Species& b,
+                                                 double radius_a_m, double radius_b_m, const ContactLawOptions& law) {
+  const ReportConstants r = report_constants(c, a, b, radius_a_m, radius_b_m, law, "LIGGGHTS");
+  LiggghtsEquivalent e;
+  auto index = [](SubModelKind kind, const char* name) {
+    return std::uint8_t(find_sub_model(Dialect::kLiggghts, kind, name));
+  };
+  e.sub_models.normal = index(SubModelKind::kNormal, "hooke/stiffness");
+  e.sub_models.damping = index(SubModelKind::kDamping, "mass_scaled");
+  e.sub_models.tangential = index(SubModelKind::kTangential, "history");
+  e.sub_models.rolling = index(SubModelKind::kRolling, c.mu_rolling > 0 ? "epsd2" : "none");
+  e.sub_models.limit_damping = law.clamp_normal_force;
+  e.pair.normal = {r.k_n, r.k_t, r.eta_n / r.m_eff, r.eta_t / r.m_eff};
+  e.pair.tangential = {r.mu, 0, 0, 0};
+  if (c.mu_rolling > 0) e.pair.rolling = {c.mu_rolling, 0, 0, 0};
   return e;
 }
 

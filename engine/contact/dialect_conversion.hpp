@@ -24,4 +24,16 @@ struct LammpsEquivalent {
 LammpsEquivalent lammps_equivalent_of_report(const PairCoefficients& c, const Species& a, const Species& b,
                                              double radius_a_m, double radius_b_m, const ContactLawOptions& law);
 
+/// The same in LIGGGHTS's terms: hooke/stiffness with k_n, k_t and the
+/// mass-scaled dashpots gamma_n = c_N / m_eff, gamma_t = c_T / m_eff;
+/// history with coeffFrict; epsd2 with coeffRollFrict where the pair rolls
+/// (its spring k_t R_eff^2 and cap mu_r |F_N| R_eff are the report's);
+/// limitForce for the clamp. Still different: LIGGGHTS decides sliding on
+/// the spring alone and drops the dashpot while sliding, and keeps the
+/// tangential history after separation (docs/physics.md §8.2). Throws as
+/// above for Hertz–Mindlin and capillary bridges.
+using LiggghtsEquivalent = LammpsEquivalent;
+LiggghtsEquivalent liggghts_equivalent_of_report(const PairCoefficients& c, const Species& a, const Species& b,
+                                                 double radius_a_m, double radius_b_m, const ContactLawOptions& law);
+
 }  // namespace soilunit::contact

@@ -1,9 +1,12 @@
 #include "export/library_export.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
+#include "contact/dialect_conversion.hpp"
 #include "contact/relations.hpp"
 #include "core/coefficients.hpp"
 #include "core/types.hpp"
@@ -194,78 +197,131 @@ std::vector<SphereType> sphere_types(const json& r) {
   return t;
 }
 
+/// The row's coefficients for species s: a number holds for every species,
+/// an array gives one per species, and a one-element array (the report's
+/// table gives one value for a binary soil) holds for every species too.
+PairCoefficients row_coefficients(const json& r, std::size_t s) {
+  PairCoefficients c;
+  for (const PairCoefficientInfo& info : pair_coefficient_table()) {
+    const json& v = field(r, info.row_key);
+    if (v.is_number()) c.*info.member = v.get<double>();
+    else if (v.is_array() && !v.empty() && v[std::min(s, v.size() - 1)].is_number())
+      c.*info.member = v[std::min(s, v.size() - 1)].get<double>();
+  }
+  return c;
+}
+
+/// pair_coeff lines of one soil unit in the lammps dialect: the report's
+/// law converted at each type's radius (contact::lammps_equivalent_of_report,
+/// docs/physics.md §8.4); unlike pairs mixed by the report's rules first.
 std::string lammps(const std::vector<library::SoilUnitRecord>& units) {
+  if (units.size() != 1) {
+    std::string ids;
+    for (const auto& u : units) ids += (ids.empty() ? "" : ", ") + std::to_string(u.id);
+    throw std::invalid_argument("--format lammps writes one soil unit (a LAMMPS input has one pair_style); " +
+                                std::to_string(units.size()) + " matched" +
+                                (ids.empty() ? std::string() : " (ids " + ids + ")") + ": narrow the filters");
+  }
+  const library::SoilUnitRecord& u = units.front();
+  const json& r = u.row;
+  const std::vector<SphereType> types = sphere_types(r);
+  std::vector<PairCoefficients> own;
+  bool rolling = false;
+  for (std::size_t t = 0; t < types.size(); ++t) {
+    own.push_back(row_coefficients(r, t));
+    rolling = rolling || own.back().mu_rolling > 0;
+  }
   std::ostringstream out;
+  out << "# soilunit soil unit " << u.id << " (" << u.source << "): " << r.value("density_state", "?") << ", "
+      << r.value("psd", "?") << "\n"
+      << "# The report's linear law in LAMMPS pair granular's terms at each type's radius (soilunit's\n"
+      << "# lammps dialect, docs/physics.md 8.4): hooke k_n eta_n (velocity damping), linear_history k_t\n"
+      << "# x_gamma_t mu (mu = sliding + jamming), sds k_roll 0 mu_roll, limit_damping for the clamp.\n"
+      << "# Still different from soilunit's lsdyna law: the sliding velocity's lever arms (R, not R - delta/2)\n"
+      << "# and k_N's dependence on each contact's radii (here one value per type pair).\n"
+      << "pair_style granular\n";
   char b[512];
-  for (const auto& u : units) {
-    const json& r = u.row;
-    const std::vector<SphereType> types = sphere_types(r);
-    out << "# soilunit soil unit " << u.id << " (" << u.source << "): " << r.value("density_state", "?") << "\n"
-        << "# pair_style granular, per type pair: hooke k_n eta_n, tangential linear_history k_t x_gamma_t mu,\n"
-        << "# rolling sds k_roll gamma_roll mu_roll. k_n from Eqn 2.4.1.1 (NormK K_i R_i K_j R_j / (K_i R_i + K_j R_j)),\n"
-        << "# eta_n = 2 NDAMP sqrt(m_eff k_n) for spheres of the type's radius; mu = sliding + jamming (mean over\n"
-        << "# the two types for unlike pairs; soilunit mixes geometrically). Not mapped: LAMMPS's sds rolling\n"
-        << "# spring differs from the report's elastic limit mu_r F_N / k_T; NormK < 0 (absolute k_N).\n"
-        << "pair_style granular\n";
-    const double normk = r.value("normk", 1.0), sheark = r.value("sheark", 2.0 / 7), ndamp = r.value("ndamp", 0.0),
-                 tdamp = r.value("tdamp", 0.0);
-    for (std::size_t a = 0; a < types.size(); ++a)
-      for (std::size_t c = a; c < types.size(); ++c) {
-        const SphereType& i = types[a];
-        const SphereType& j = types[c];
-        const double kri = i.young / (3 * (1 - 2 * i.poisson)) * i.radius_m;
-        const double krj = j.young / (3 * (1 - 2 * j.poisson)) * j.radius_m;
-        const double k_n = normk * kri * krj / (kri + krj);
-        const double mi = i.density * 4.0 / 3 * kPi * std::pow(i.radius_m, 3);
-        const double mj = j.density * 4.0 / 3 * kPi * std::pow(j.radius_m, 3);
-        const double m_eff = mi * mj / (mi + mj);
-        const double eta_n = 2 * ndamp * std::sqrt(m_eff * k_n);
-        const double x_gamma_t = ndamp > 0 ? tdamp * std::sqrt(sheark) / ndamp : 0.0;  // eta_t = x eta_n
-        const double mu = std::sqrt((i.mu_s + i.mu_j) * (j.mu_s + j.mu_j));
-        const double mu_r = std::sqrt(i.mu_r * j.mu_r);
-        std::snprintf(b, sizeof b,
-                      "pair_coeff %zu %zu hooke %.6g %.6g tangential linear_history %.6g %.6g %.6g rolling sds %.6g "
-                      "%.6g %.6g damping velocity\n",
-                      a + 1, c + 1, k_n, eta_n, sheark * k_n, x_gamma_t, mu, sheark * k_n, 0.0, mu_r);
+  for (std::size_t a = 0; a < types.size(); ++a)
+    for (std::size_t c = a; c < types.size(); ++c) {
+      const Species sa{"", types[a].density, types[a].young, types[a].poisson};
+      const Species sc{"", types[c].density, types[c].young, types[c].poisson};
+      const PairCoefficients pair = a == c ? own[a] : mix_pair_coefficients(own[a], own[c]);
+      contact::LammpsEquivalent e;
+      try {
+        e = contact::lammps_equivalent_of_report(pair, sa, sc, types[a].radius_m, types[c].radius_m,
+                                                 ContactLawOptions{});
+      } catch (const std::invalid_argument& error) {
+        throw std::invalid_argument("soil unit " + std::to_string(u.id) + ", type pair " + std::to_string(a + 1) +
+                                    "-" + std::to_string(c + 1) + ": " + error.what());
+      }
+      std::snprintf(b, sizeof b, "pair_coeff %zu %zu hooke %.9g %.9g damping velocity tangential linear_history %.9g "
+                    "%.9g %.9g", a + 1, c + 1, e.pair.normal[0], e.pair.normal[1], e.pair.tangential[0],
+                    e.pair.tangential[1], e.pair.tangential[2]);
+      out << b;
+      if (rolling) {
+        // sds on every pair once one rolls (pair granular mixes only like forms); mu_roll 0 resists nothing.
+        std::snprintf(b, sizeof b, " rolling sds %.9g 0 %.9g", e.pair.tangential[0], pair.mu_rolling);
         out << b;
       }
-  }
+      out << " limit_damping\n";
+    }
   return out.str();
 }
 
+/// The per-type-pair properties of one soil unit for LIGGGHTS's pair gran
+/// hooke/stiffness (soilunit's liggghts dialect): the report's law converted
+/// at each type's radius (contact::liggghts_equivalent_of_report).
 std::string liggghts(const std::vector<library::SoilUnitRecord>& units) {
-  std::ostringstream out;
-  for (const auto& u : units) {
-    const json& r = u.row;
-    const std::vector<SphereType> types = sphere_types(r);
-    const double ndamp = r.value("ndamp", 0.0);
-    const double e_n = contact::restitution_from_ndamp(ndamp);
-    out << "# soilunit soil unit " << u.id << " (" << u.source << "): " << r.value("density_state", "?") << "\n"
-        << "# LIGGGHTS 'hooke' derives k_n from E, nu and a characteristic velocity, not from Eqn 2.4.1.1: the\n"
-        << "# stiffness does not map exactly (use 'hooke/stiffness' with kn below for an exact k_n). Restitution\n"
-        << "# from NDAMP by Eqn 2.4.5.2; TDAMP and ShearK have no separate LIGGGHTS field (k_t = 2/7 k_n there).\n"
-        << "# mu = sliding + jamming; rolling friction epsd2.\n"
-        << "pair_style gran model hooke tangential history rolling_friction epsd2\n"
-        << "fix m1 all property/global youngsModulus peratomtype";
-    for (const SphereType& t : types) out << ' ' << t.young;
-    out << "\nfix m2 all property/global poissonsRatio peratomtype";
-    for (const SphereType& t : types) out << ' ' << t.poisson;
-    auto matrix = [&](const char* name, const std::function<double(const SphereType&, const SphereType&)>& f) {
-      out << "\nfix " << name << " all property/global " << name << " peratomtypepair " << types.size();
-      for (const SphereType& a : types)
-        for (const SphereType& b : types) out << ' ' << f(a, b);
-    };
-    matrix("coefficientRestitution", [&](const SphereType&, const SphereType&) { return e_n; });
-    matrix("coefficientFriction",
-           [](const SphereType& a, const SphereType& b) { return std::sqrt((a.mu_s + a.mu_j) * (b.mu_s + b.mu_j)); });
-    matrix("coefficientRollingFriction", [](const SphereType& a, const SphereType& b) { return std::sqrt(a.mu_r * b.mu_r); });
-    out << "\n# for hooke/stiffness: kn of type 1 pair = ";
-    if (!types.empty()) {
-      const double kr = types[0].young / (3 * (1 - 2 * types[0].poisson)) * types[0].radius_m;
-      out << r.value("normk", 1.0) * kr / 2 << " N/m";
-    }
-    out << '\n';
+  if (units.size() != 1)
+    throw std::invalid_argument("--format liggghts writes one soil unit (its properties are global); " +
+                                std::to_string(units.size()) + " matched: narrow the filters");
+  const library::SoilUnitRecord& u = units.front();
+  const json& r = u.row;
+  const std::vector<SphereType> types = sphere_types(r);
+  const std::size_t n = types.size();
+  std::vector<PairCoefficients> own;
+  bool rolling = false;
+  for (std::size_t t = 0; t < n; ++t) {
+    own.push_back(row_coefficients(r, t));
+    rolling = rolling || own.back().mu_rolling > 0;
   }
+  std::vector<contact::LiggghtsEquivalent> pairs(n * n);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t c = 0; c < n; ++c) {
+      const Species sa{"", types[a].density, types[a].young, types[a].poisson};
+      const Species sc{"", types[c].density, types[c].young, types[c].poisson};
+      const PairCoefficients pair = a == c ? own[a] : mix_pair_coefficients(own[a], own[c]);
+      try {
+        pairs[a * n + c] = contact::liggghts_equivalent_of_report(pair, sa, sc, types[a].radius_m, types[c].radius_m,
+                                                                   ContactLawOptions{});
+      } catch (const std::invalid_argument& error) {
+        throw std::invalid_argument("soil unit " + std::to_string(u.id) + ", type pair " + std::to_string(a + 1) +
+                                    "-" + std::to_string(c + 1) + ": " + error.what());
+      }
+    }
+  std::ostringstream out;
+  out.precision(9);
+  out << "# soilunit soil unit " << u.id << " (" << u.source << "): " << r.value("density_state", "?") << ", "
+      << r.value("psd", "?") << "\n"
+      << "# The report's linear law in LIGGGHTS pair gran's terms at each type's radius (soilunit's liggghts\n"
+      << "# dialect, docs/physics.md 8.2): hooke/stiffness kn, kt = ShearK kn, gamman = c_N / m_eff and\n"
+      << "# gammat = c_T / m_eff (1/s), coefficientFriction = sliding + jamming, epsd2 with the report's rolling\n"
+      << "# spring k_t R_eff^2 and cap. Still different: LIGGGHTS decides sliding on the spring alone, drops\n"
+      << "# the tangential dashpot while sliding, and keeps a pair's history after the spheres part.\n";
+  auto matrix = [&](const char* name, auto value) {
+    out << "fix " << name << " all property/global " << name << " peratomtypepair " << n;
+    for (const contact::LiggghtsEquivalent& e : pairs) out << ' ' << value(e);
+    out << '\n';
+  };
+  matrix("kn", [](const contact::LiggghtsEquivalent& e) { return e.pair.normal[0]; });
+  matrix("kt", [](const contact::LiggghtsEquivalent& e) { return e.pair.normal[1]; });
+  matrix("gamman", [](const contact::LiggghtsEquivalent& e) { return e.pair.normal[2]; });
+  matrix("gammat", [](const contact::LiggghtsEquivalent& e) { return e.pair.normal[3]; });
+  matrix("coefficientFriction", [](const contact::LiggghtsEquivalent& e) { return e.pair.tangential[0]; });
+  if (rolling)
+    matrix("coefficientRollingFriction", [](const contact::LiggghtsEquivalent& e) { return e.pair.rolling[0]; });
+  out << "pair_style gran model hooke/stiffness tangential history" << (rolling ? " rolling_friction epsd2" : "")
+      << " limitForce on\npair_coeff * *\n";
   return out.str();
 }
 

@@ -123,6 +123,14 @@ TEST(DialectTriaxial, ConversionKeepsTheReportsConstants) {
   EXPECT_NEAR(e.pair.rolling[0], 0.9 * k_n, 1e-12 * k_n);                                   // k_roll = k_T
   EXPECT_EQ(e.pair.rolling[2], 0.1);
   EXPECT_TRUE(e.sub_models.limit_damping);  // the report's clamp
+  // LIGGGHTS: the mass-scaled dashpots gamma = c / m_eff [1/s].
+  const contact::LiggghtsEquivalent g = contact::liggghts_equivalent_of_report(c, s, s, r, r, ContactLawOptions{});
+  EXPECT_NEAR(g.pair.normal[0], k_n, 1e-12 * k_n);
+  EXPECT_NEAR(g.pair.normal[1], 0.9 * k_n, 1e-12 * k_n);
+  EXPECT_NEAR(g.pair.normal[2], 2 * 0.7 * std::sqrt(k_n / m_eff), 1e-9 * std::sqrt(k_n / m_eff));
+  EXPECT_NEAR(g.pair.normal[3], 2 * 0.4 * std::sqrt(0.9 * k_n / m_eff), 1e-9 * std::sqrt(k_n / m_eff));
+  EXPECT_NEAR(g.pair.tangential[0], 0.4, 1e-15);
+  EXPECT_EQ(g.pair.rolling[0], 0.1);
 }
 
 }  // namespace
