@@ -1,6 +1,8 @@
 #include "contact/dialect_conversion.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "contact/kernels.hpp"
 #include "contact/submodels/registry.hpp"
@@ -44,7 +46,9 @@ LammpsEquivalent lammps_equivalent_of_report(const PairCoefficients& c, const Sp
 
   LammpsEquivalent e;
   auto index = [](SubModelKind kind, const char* name) {
-    return std::uint8_t(find_sub_model(Dialect::kLammps, kind, name));
+    const int k = find_sub_model(Dialect::kLammps, kind, name);
+    if (k < 0) throw std::logic_error(std::string("lammps_equivalent_of_report: ") + name + " is not registered");
+    return std::uint8_t(k);
   };
   e.sub_models.normal = index(SubModelKind::kNormal, "hooke");
   e.sub_models.damping = index(SubModelKind::kDamping, "velocity");
@@ -64,7 +68,9 @@ LiggghtsEquivalent liggghts_equivalent_of_report(const PairCoefficients& c, cons
   const ReportConstants r = report_constants(c, a, b, radius_a_m, radius_b_m, law, "LIGGGHTS");
   LiggghtsEquivalent e;
   auto index = [](SubModelKind kind, const char* name) {
-    return std::uint8_t(find_sub_model(Dialect::kLiggghts, kind, name));
+    const int k = find_sub_model(Dialect::kLiggghts, kind, name);
+    if (k < 0) throw std::logic_error(std::string("liggghts_equivalent_of_report: ") + name + " is not registered");
+    return std::uint8_t(k);
   };
   e.sub_models.normal = index(SubModelKind::kNormal, "hooke/stiffness");
   e.sub_models.damping = index(SubModelKind::kDamping, "mass_scaled");

@@ -1,6 +1,7 @@
 #include "lab/lab_config.hpp"
 
 
+#include "contact/submodels/registry.hpp"
 #include "io/dialect_reader.hpp"
 #include "io/json_reader.hpp"
 
@@ -202,6 +203,14 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
     sp.fail(sp.at("grains"), "the volume fractions sum to " + format_number(fractions) + "; they must sum to 1");
 
   c.law = read_contact_law(root);
+  // Lab configs derive the step from the normal stiffness (time_step_factor).
+  if (c.law.dialect != Dialect::kLsDyna &&
+      !contact::chosen_sub_model(c.law.dialect, c.law.sub_models, contact::SubModelKind::kNormal).stiffness_N_m)
+    root.fail("/contact_law/normal", std::string("\"") +
+                                         contact::chosen_sub_model(c.law.dialect, c.law.sub_models,
+                                                                   contact::SubModelKind::kNormal).name +
+                                         "\" has no constant stiffness to derive the lab tests' step from; use a "
+                                         "linear normal model (hooke, hooke/stiffness)");
   if (c.law.normal_law != NormalLaw::kLinear)
     root.fail("/contact_law/normal", "\"hertz_mindlin\" is not supported by the lab tests yet; use \"linear\" (the "
                                      "cell servo's stiffness estimate reads the linear law's per-pair constants)");

@@ -116,6 +116,11 @@ void validate_dialect(const SimModel& m) {
   if (m.dialect_pairs.size() != n * n)
     throw InputError(file, "/pairs", "need " + std::string(dialect) + " parameters for all " + std::to_string(n * n) +
                                          " species pairs");
+  try {
+    (void)contact::chosen_sub_model(m.law.dialect, m.law.sub_models, contact::SubModelKind::kDamping);
+  } catch (const std::out_of_range&) {
+    throw InputError(file, "/contact_law/damping", "no such sub-model in the " + std::string(dialect) + " dialect");
+  }
   const std::array<contact::SubModelKind, 3> kinds{contact::SubModelKind::kNormal, contact::SubModelKind::kTangential,
                                                    contact::SubModelKind::kRolling};
   for (std::size_t k = 0; k < n * n; ++k) {
@@ -240,9 +245,11 @@ TimeLimits dialect_time_limits(const SimModel& m, const std::vector<double>& sma
       const double ma = sphere_mass_kg(m.species[a], smallest[a]), mb = sphere_mass_kg(m.species[b], smallest[b]);
       if (normal.stiffness_N_m)
         t.critical_s = std::min(t.critical_s, 0.2 * kPi * std::sqrt(ma * mb / (ma + mb) / normal.stiffness_N_m(c.normal.data())));
-      if (tangential.stiffness_N_m)
-        t.spring_s = std::min(t.spring_s, contact::tangential_spring_stable_step_s(
-                                              1.0, tangential.stiffness_N_m(c.tangential.data()), ma, mb));
+      // The tangential spring: the tangential model's own, or the normal model's (LIGGGHTS).
+      const double k_t = tangential.stiffness_N_m           ? tangential.stiffness_N_m(c.tangential.data())
+                         : normal.tangential_stiffness_N_m ? normal.tangential_stiffness_N_m(c.normal.data())
+                                                           : 0.0;
+      if (k_t > 0) t.spring_s = std::min(t.spring_s, contact::tangential_spring_stable_step_s(1.0, k_t, ma, mb));
     }
   return t;
 }
@@ -254,8 +261,12 @@ Features detect_features(const SimModel& m, const Features& compiled_in) {
     f.capillary = f.capillary || (c.capillary_gamma_N_m > 0 && c.capillary_vol > 0);
   }
   f.hertz = m.law.dialect == Dialect::kLsDyna && m.law.normal_law == NormalLaw::kHertzMindlin;
-  if (m.law.dialect != Dialect::kLsDyna)
-    f.rolling = contact::chosen_sub_model(m.law.dialect, m.law.sub_models, contact::SubModelKind::kRolling).has_history;
+  if (m.law.dialect != Dialect::kLsDyna) {
+    const contact::SubModelInfo& rolling =
+        contact::chosen_sub_model(m.law.dialect, m.law.sub_models, contact::SubModelKind::kRolling);
+    f.rolling = rolling.has_history;
+    f.rolling_history_even = rolling.history_even;
+  }
   f.rolling = f.rolling || compiled_in.rolling;
   f.capillary = f.capillary || compiled_in.capillary;
   return f;

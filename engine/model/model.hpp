@@ -28,6 +28,10 @@ struct Features {
   bool rolling = false;    ///< some pair has mu_rolling > 0
   bool capillary = false;  ///< some pair has GAMMA > 0
   bool hertz = false;      ///< Hertz–Mindlin instead of the linear law
+  /// The rolling history keeps its sign when a pair's i and j swap (LAMMPS
+  /// sds: R_eff (w_i - w_j) x n is the same seen from either sphere); else
+  /// it flips, as the tangential one does (the report's angle, epsd2).
+  bool rolling_history_even = false;
 };
 
 /// Default fraction of the Cundall critical step (Eqn 2.4.1.4). Velocity

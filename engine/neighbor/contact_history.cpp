@@ -9,7 +9,7 @@ bool by_key(const SavedHistory& a, const SavedHistory& b) { return a.key < b.key
 
 }  // namespace
 
-std::vector<SavedHistory> save_pair_history(const SimState& s) {
+std::vector<SavedHistory> save_pair_history(const SimState& s, const Features& features) {
   const PairContacts& p = s.pairs;
   const bool rolling = !p.roll_x.empty();
   const bool bridges = !p.bridge.empty();
@@ -21,8 +21,8 @@ std::vector<SavedHistory> save_pair_history(const SimState& s) {
     if (!bridge && v == std::array<double, 6>{}) continue;
     const ParticleId a = s.particles.id[p.i[k]];
     const ParticleId b = s.particles.id[p.j[k]];
-    if (a > b)
-      for (double& x : v) x = -x;
+    if (a > b)  // stored as seen from the lower id
+      for (std::size_t c = 0; c < (features.rolling_history_even ? 3u : 6u); ++c) v[c] = -v[c];
     saved.push_back({pair_key(a, b), v, bridge});
   }
   std::sort(saved.begin(), saved.end(), by_key);
@@ -66,7 +66,8 @@ void carry_pair_history(PairContacts& pc, const OldPairs& old_pairs, bool same_p
   auto carry = [&](std::size_t k, double sign, const std::array<double, 6>& v, std::uint8_t bridge) {
     pc.touching[k] = 1;  // "history may be non-zero": the force kernel clears it on separation
     pc.shear_x[k] = sign * v[0], pc.shear_y[k] = sign * v[1], pc.shear_z[k] = sign * v[2];
-    if (rolling) pc.roll_x[k] = sign * v[3], pc.roll_y[k] = sign * v[4], pc.roll_z[k] = sign * v[5];
+    const double roll_sign = features.rolling_history_even ? 1.0 : sign;
+    if (rolling) pc.roll_x[k] = roll_sign * v[3], pc.roll_y[k] = roll_sign * v[4], pc.roll_z[k] = roll_sign * v[5];
     if (capillary) pc.bridge[k] = bridge;
   };
   if (same_particles && !old_pairs.j.empty()) {

@@ -28,7 +28,7 @@ struct SavedHistory {
 };
 
 /// The contacts' non-zero history, keyed by id pair, sorted.
-std::vector<SavedHistory> save_pair_history(const SimState& s);
+std::vector<SavedHistory> save_pair_history(const SimState& s, const Features& features);
 /// The wall contacts' non-zero history, keyed by (wall, id), sorted.
 std::vector<SavedHistory> save_wall_history(const SimState& s);
 /// The saved history of `key`, or nullptr.

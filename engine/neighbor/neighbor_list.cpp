@@ -203,7 +203,7 @@ void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
   PairContacts& pc = s.pairs;
   const bool same_particles = pc.ids_at_build.size() == n && pc.owner_offsets.size() == n + 1 &&
                               std::equal(pc.ids_at_build.begin(), pc.ids_at_build.end(), p.id.begin());
-  const std::vector<SavedHistory> saved_pairs = same_particles ? std::vector<SavedHistory>() : save_pair_history(s);
+  const std::vector<SavedHistory> saved_pairs = same_particles ? std::vector<SavedHistory>() : save_pair_history(s, model.features);
   const std::vector<SavedHistory> saved_walls = save_wall_history(s);
 
   // 2. Wrap into the periodic cell; refuse spheres outside a non-periodic box.

@@ -37,27 +37,29 @@ constexpr std::array<SubModelKind, 4> kKinds{SubModelKind::kNormal, SubModelKind
                                              SubModelKind::kRolling};
 
 TEST(SubModelRegistry, NamesAndKeysAreUniqueAndFitTheSlots) {
-  for (SubModelKind kind : kKinds) {
-    const auto models = contact::registered_sub_models(Dialect::kLammps, kind);
-    ASSERT_FALSE(models.empty()) << contact::kind_name(kind);
-    std::set<std::string> names;
-    for (const contact::SubModelInfo& m : models) {
-      EXPECT_EQ(m.kind, kind) << m.name << " is listed under " << contact::kind_name(kind);
-      EXPECT_TRUE(names.insert(m.name).second) << "two " << contact::kind_name(kind) << " models named " << m.name;
-      EXPECT_LE(m.parameters.size(), kSubModelParameterSlots) << m.name;
-      std::set<std::string> keys;
-      for (const contact::SubModelParameter& p : m.parameters)
-        EXPECT_TRUE(keys.insert(p.key).second) << m.name << " lists " << p.key << " twice";
-      EXPECT_EQ(contact::find_sub_model(Dialect::kLammps, kind, m.name), int(&m - models.data()));
+  for (Dialect dialect : {Dialect::kLammps, Dialect::kLiggghts}) {
+    const std::string d = contact::dialect_name(dialect);
+    std::set<std::string> all_keys;  // a pair object holds the chosen models' keys side by side
+    for (SubModelKind kind : kKinds) {
+      const auto models = contact::registered_sub_models(dialect, kind);
+      ASSERT_FALSE(models.empty()) << d << " " << contact::kind_name(kind);
+      std::set<std::string> names, kind_keys;
+      for (const contact::SubModelInfo& m : models) {
+        EXPECT_EQ(m.kind, kind) << d << ": " << m.name << " is listed under " << contact::kind_name(kind);
+        EXPECT_TRUE(names.insert(m.name).second) << d << ": two " << contact::kind_name(kind) << " models " << m.name;
+        EXPECT_LE(m.parameters.size(), kSubModelParameterSlots) << m.name;
+        std::set<std::string> keys;
+        for (const contact::SubModelParameter& p : m.parameters) {
+          EXPECT_TRUE(keys.insert(p.key).second) << m.name << " lists " << p.key << " twice";
+          kind_keys.insert(p.key);
+        }
+        EXPECT_EQ(contact::find_sub_model(dialect, kind, m.name), int(&m - models.data()));
+      }
+      // Models of one kind may share keys (only one is chosen); models of different kinds may not.
+      for (const std::string& key : kind_keys) EXPECT_EQ(all_keys.count(key), 0u) << d << ": " << key;
+      all_keys.insert(kind_keys.begin(), kind_keys.end());
     }
   }
-  // Keys must not collide across the kinds a scene combines: a pair object holds them side by side.
-  std::set<std::string> normal_keys;
-  for (const auto& m : contact::registered_sub_models(Dialect::kLammps, SubModelKind::kNormal))
-    for (const auto& p : m.parameters) normal_keys.insert(p.key);
-  for (SubModelKind kind : {SubModelKind::kTangential, SubModelKind::kRolling})
-    for (const auto& m : contact::registered_sub_models(Dialect::kLammps, kind))
-      for (const auto& p : m.parameters) EXPECT_EQ(normal_keys.count(p.key), 0u) << p.key;
   EXPECT_EQ(contact::find_sub_model(Dialect::kLammps, SubModelKind::kNormal, "jkr"), -1);
   EXPECT_TRUE(contact::registered_sub_models(Dialect::kLsDyna, SubModelKind::kNormal).empty());
 }

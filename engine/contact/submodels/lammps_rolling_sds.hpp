@@ -16,6 +16,10 @@ struct SdsRolling {
   static constexpr SubModelKind kind = SubModelKind::kRolling;
   static constexpr bool has_history = true;
   static constexpr bool resists = true;
+  /// Its displacement R_eff (w_i - w_j) x n is the same seen from j: it keeps
+  /// its sign when the pair's i and j swap (LAMMPS negates it when a pair
+  /// changes owner, by its default history transfer; soilunit does not).
+  static constexpr bool history_even = true;
   static constexpr std::array<SubModelParameter, 3> parameters{{
       {"k_roll_N_m", "N/m", "the rolling stiffness k_roll", kPositiveValue},
       {"gamma_roll_N_s_m", "N s/m", "the rolling damping gamma_roll", kNonNegativeValue},

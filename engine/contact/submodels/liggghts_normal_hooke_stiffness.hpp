@@ -21,6 +21,7 @@ struct LiggghtsHookeStiffnessNormal {
     return {p[0] * c.delta_m, p[0], std::sqrt(c.delta_m * c.r_eff_m), p[1]};
   }
   static double stiffness_N_m(const double* p) { return p[0]; }
+  static double tangential_stiffness_N_m(const double* p) { return p[1]; }
   static double energy_J(const double* p, double delta_m, double) { return 0.5 * p[0] * delta_m * delta_m; }
 };
 

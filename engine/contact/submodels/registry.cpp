@@ -8,8 +8,12 @@ namespace {
 
 template <class M>
 constexpr SubModelInfo info_of() {
-  SubModelInfo info{M::name, M::kind, std::span<const SubModelParameter>(M::parameters), false, nullptr, nullptr};
+  SubModelInfo info{M::name, M::kind, std::span<const SubModelParameter>(M::parameters), false, false, nullptr,
+                    nullptr, nullptr};
   if constexpr (requires { M::has_history; }) info.has_history = M::has_history;
+  if constexpr (requires { M::history_even; }) info.history_even = M::history_even;
+  if constexpr (requires { M::tangential_stiffness_N_m(nullptr); })
+    info.tangential_stiffness_N_m = &M::tangential_stiffness_N_m;
   if constexpr (requires { M::stiffness_N_m(nullptr); }) info.stiffness_N_m = &M::stiffness_N_m;
   if constexpr (requires { M::energy_J(nullptr, 0.0, 0.0); }) info.energy_J = &M::energy_J;
   return info;

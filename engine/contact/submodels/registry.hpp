@@ -77,8 +77,12 @@ struct SubModelInfo {
   SubModelKind kind;
   std::span<const SubModelParameter> parameters;
   bool has_history;  ///< keeps a displacement per contact (tangential, rolling)
+  bool history_even;  ///< that history keeps its sign when the pair's i and j swap
   /// Its stiffness where constant (for the time step), else null.
   double (*stiffness_N_m)(const double* p);
+  /// A normal model that also sets the tangential stiffness (LIGGGHTS): that
+  /// stiffness where constant, else null.
+  double (*tangential_stiffness_N_m)(const double* p);
   /// Its stored energy (normal: at overlap x; tangential, rolling: at
   /// squared displacement x), else null.
   double (*energy_J)(const double* p, double x, double r_eff_m);

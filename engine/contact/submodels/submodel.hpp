@@ -4,12 +4,13 @@
 // the parameters it reads from its slot of DialectPairParameters (by
 // position: key, unit, allowed values), and its arithmetic for one contact:
 //   normal:     elastic(p, contact) -> ElasticNormal;
-//               energy_J(p, delta, r_eff); stiffness_N_m(p) where constant
+//               energy_J(p, delta, r_eff); stiffness_N_m(p) where constant;
+//               tangential_stiffness_N_m(p) where it sets k_t (LIGGGHTS)
 //   damping:    dashpots(normal p, contact, elastic) -> Dashpots
 //   tangential: has_history, kept_apart (optional: the history survives
 //               separation); step(p, limit, s, n, v_t, dt, f_t);
 //               energy_J(p, |s|^2, r_eff); stiffness_N_m(p) where constant
-//   rolling:    has_history, resists, kept_apart (optional);
+//   rolling:    has_history, resists, kept_apart and history_even (optional);
 //               step(p, limit, r_eff, h, n, w_i - w_j, dt,
 //               torque on i); energy_J(p, |h|^2, r_eff)
 // The registry (registry.hpp) lists the types of each dialect; the force
