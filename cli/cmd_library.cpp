@@ -22,6 +22,9 @@
 #include "campaign.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "crosscheck.hpp"
+#include "decks/lammps_deck.hpp"
+#include "lab/lab_program.hpp"
 #include "export/library_export.hpp"
 #include "io/output.hpp"
 #include "library.hpp"
@@ -54,6 +57,7 @@ std::string first(const json& row, const char* key) {
 struct FilterArgs {
   std::string state, psd, source;
   std::optional<double> phi_min, phi_max, drel_min, drel_max;
+  std::string verified;
 
   void add_to(CLI::App* app) {
     app->add_option("--state", state, "density state (loose, loose-medium, medium-mono, ...)");
@@ -63,12 +67,15 @@ struct FilterArgs {
     app->add_option("--phi-max", phi_max, "highest phi_peak [deg]");
     app->add_option("--drel-min", drel_min, "lowest relative density [%]");
     app->add_option("--drel-max", drel_max, "highest relative density [%]");
+    app->add_option("--verified", verified, "only rows cross-checked in this engine (soilunit crosscheck)")
+        ->check(CLI::IsMember({"lammps"}));
   }
   library::SoilUnitFilter filter() const {
     library::SoilUnitFilter f;
     if (!state.empty()) f.density_state = state;
     if (!psd.empty()) f.psd = psd;
     if (!source.empty()) f.source = source;
+    if (!verified.empty()) f.verified_engine = verified;
     f.phi_min_deg = phi_min, f.phi_max_deg = phi_max, f.d_rel_min_pct = drel_min, f.d_rel_max_pct = drel_max;
     return f;
   }
@@ -130,6 +137,8 @@ void show(std::int64_t id, const std::string& db) {
   if (u->row.contains("uncertainty_std")) std::cout << "  uncertainty (std over seeds): " << u->row["uncertainty_std"].dump() << '\n';
   if (u->row.contains("goals")) std::cout << "  goals: " << u->row["goals"].dump() << '\n';
   if (u->row.contains("provenance")) std::cout << "  provenance: " << u->row["provenance"].dump() << '\n';
+  for (const library::CrosscheckRecord& c : lib.crosschecks(id))
+    std::cout << "  cross-check " << c.id << " (" << c.created_at << "): " << library::crosscheck_summary(c) << '\n';
   for (const library::CurveRecord& c : lib.curves(id)) {
     const json& s = c.series;
     const std::vector<double> q = s["q_Pa"].get<std::vector<double>>();
@@ -143,6 +152,36 @@ void show(std::int64_t id, const std::string& db) {
               << fmt("%.1f", 100 * ea[peak]) << "%, final q " << fmt("%.1f", q.back() / 1e3)
               << " kPa, final volumetric strain " << fmt("%.2f", 100 * ev.back()) << "%\n";
   }
+}
+
+/// `export ID --deck triaxial|specimen --format lammps --out DIR`: the
+/// row's specimen (packed by soilunit from its target and seed) and test,
+/// written whole into DIR or not at all.
+void export_deck(library::Library& lib, std::int64_t id, const std::string& deck, const std::string& format,
+                 const std::optional<std::uint64_t>& seed, const std::string& out) {
+  if (id < 0) throw InputError("", "export", "--deck needs one soil unit: give its ID (see `soilunit query`)");
+  if (format != "lammps")
+    throw InputError("", "--format", "\"" + format + "\": --deck writes LAMMPS decks (--format lammps) so far");
+  if (out.empty()) throw InputError("", "--out", "--deck needs --out DIR, the folder the deck is written to");
+  calibrator::SoilUnitLab made = calibrator::soil_unit_lab(lib, id);
+  made.config.specimen.seed = seed ? *seed : made.target.verification_seeds.front();
+  const lab::Specimen specimen = lab::pack_specimen(made.config).specimen;
+  decks::EngineDeck d = deck == "triaxial" ? decks::lammps_triaxial_deck(made.config, specimen)
+                                           : decks::lammps_specimen_deck(made.config, specimen);
+  std::string readme = "soilunit soil unit " + std::to_string(id) + " (" + made.unit.row.value("density_state", "?") +
+                       ", " + made.unit.row.value("psd", "?") + "), specimen seed " +
+                       std::to_string(made.config.specimen.seed) + ", " + std::to_string(specimen.state.particles.size()) +
+                       " spheres, for LAMMPS (29 Sep 2021 or later, GRANULAR package). Run from this folder:\n";
+  if (d.runs.empty()) readme += "  lmp -in in.specimen\n";
+  for (const decks::DeckRun& r : d.runs)
+    readme += "  lmp -in " + r.input + " -log " + r.log + "    # writes " + r.curve + "\n";
+  readme += "Curves: step, cell edges lx ly lz [m], virial stresses sxx syy szz [Pa, compression positive]; the first "
+            "row is the consolidated state. `soilunit crosscheck " + std::to_string(id) +
+            " --engine lammps` runs these and compares them with soilunit's own test (docs/decks.md).\n";
+  d.files.push_back({"README.txt", readme});
+  decks::write_deck(d, out);
+  std::cout << "wrote " << d.files.size() << " files to " << out << " (" << deck << " deck of soil unit " << id
+            << ", seed " << made.config.specimen.seed << ")\n";
 }
 
 void import_reference(const std::string& db, const std::string& file) {
@@ -220,7 +259,9 @@ void register_library_commands(CLI::App& app) {
   }
   {
     struct Args {
-      std::string db = kDefaultDb, format, out;
+      std::string db = kDefaultDb, format, out, deck;
+      std::int64_t id = -1;
+      std::optional<std::uint64_t> seed;
       FilterArgs filter;
     };
     auto a = std::make_shared<Args>();
@@ -229,11 +270,34 @@ void register_library_commands(CLI::App& app) {
         ->required()
         ->check(CLI::IsMember({"csv", "json", "markdown", "lsdyna", "liggghts", "lammps"}));
     c->add_option("--db", a->db, "library database")->capture_default_str();
-    c->add_option("--out", a->out, "output file (default: standard output)");
+    c->add_option("--out", a->out, "output file (default: standard output); with --deck, the deck's folder");
+    c->add_option("id", a->id, "one soil unit (instead of filters); needed by --deck");
+    c->add_option("--deck", a->deck, "a runnable deck of the row's test: triaxial (periodic cell) or specimen")
+        ->check(CLI::IsMember({"triaxial", "specimen"}));
+    c->add_option("--seed", a->seed, "--deck: the specimen's seed (default: the row's first verification seed)");
     a->filter.add_to(c);
     c->callback([a]() {
       library::Library lib(a->db);
-      const std::string text = export_units(lib.soil_units(a->filter.filter()), a->format);
+      if (!a->deck.empty()) {
+        export_deck(lib, a->id, a->deck, a->format, a->seed, a->out);
+        return;
+      }
+      if (a->id >= 0) {
+        const std::optional<library::SoilUnitRecord> u = lib.soil_unit(a->id);
+        if (!u) throw InputError(a->db, "", "no soil unit with id " + std::to_string(a->id) + " (see `soilunit query`)");
+        const std::string text = export_units({*u}, a->format, {{u->id, lib.crosschecks(u->id)}});
+        if (a->out.empty()) std::cout << text;
+        else {
+          AtomicFile file(a->out);
+          file.stream() << text;
+          file.commit();
+        }
+        return;
+      }
+      const std::vector<library::SoilUnitRecord> units = lib.soil_units(a->filter.filter());
+      CrosscheckIndex checks;
+      for (const library::SoilUnitRecord& u : units) checks[u.id] = lib.crosschecks(u.id);
+      const std::string text = export_units(units, a->format, checks);
       if (a->out.empty()) {
         std::cout << text;
       } else {

@@ -17,6 +17,7 @@ inline constexpr int kExitInputError = 2;       ///< bad scene file or option va
 inline constexpr int kExitSimulationError = 3;  ///< the run became unstable (SimulationError)
 inline constexpr int kExitOutputError = 4;      ///< a result file could not be written (OutputError)
 inline constexpr int kExitLibraryError = 5;     ///< the library database failed (LibraryError)
+inline constexpr int kExitEngineError = 6;      ///< another engine failed on a deck (decks::EngineRunError)
 
 /// `soilunit run CONFIG.json [--out DIR] [--threads N]` (cmd_run.cpp).
 void register_run_command(CLI::App& app);
@@ -30,5 +31,7 @@ void register_shear_command(CLI::App& app);
 void register_study_command(CLI::App& app);
 /// `soilunit calibrate|query|show|export|import-reference ...` (cmd_library.cpp).
 void register_library_commands(CLI::App& app);
+/// `soilunit crosscheck ...` (cmd_crosscheck.cpp).
+void register_crosscheck_command(CLI::App& app);
 
 }  // namespace soilunit

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
+#include "decks/engine_triaxial.hpp"
 #include "io/output.hpp"
 #include "sqlite_handle.hpp"
 
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   soilunit::register_shear_command(app);
   soilunit::register_study_command(app);
   soilunit::register_library_commands(app);
+  soilunit::register_crosscheck_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -37,6 +39,9 @@ int main(int argc, char** argv) {
   } catch (const soilunit::library::LibraryError& e) {
     std::cerr << "soilunit: library error: " << e.what() << '\n';
     return soilunit::kExitLibraryError;
+  } catch (const soilunit::decks::EngineRunError& e) {
+    std::cerr << "soilunit: engine error: " << e.what() << '\n';
+    return soilunit::kExitEngineError;
   } catch (const std::exception& e) {
     std::cerr << "soilunit: error: " << e.what() << '\n';
     return soilunit::kExitOtherError;

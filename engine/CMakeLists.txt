@@ -39,6 +39,11 @@ soilunit_layer(lab
           lab/lab_program.cpp lab/regular_packings.cpp lab/study.cpp lab/deposition.cpp lab/direct_shear.cpp
           lab/membrane.cpp lab/membrane_chamber.cpp lab/membrane_triaxial.cpp
   BELOW soilunit_io soilunit_measure soilunit_step)
+# Decks for other DEM engines, running them, reading their results back.
+soilunit_layer(decks
+  SOURCES decks/engine_deck.cpp decks/lammps_deck.cpp decks/engine_curve.cpp decks/engine_process.cpp
+          decks/engine_triaxial.cpp
+  BELOW soilunit_lab)
 
 # GCC 12 warns "may be used uninitialized" inside its own AVX-512 intrinsics
 # (the undefined pass-through operand of the unmasked forms; GCC PR 105593,
@@ -49,7 +54,7 @@ endif()
 
 # The whole engine, for what sits above it (calibrator, command line, tests).
 add_library(soilunit_engine INTERFACE)
-target_link_libraries(soilunit_engine INTERFACE soilunit_lab soilunit_scenes)
+target_link_libraries(soilunit_engine INTERFACE soilunit_lab soilunit_scenes soilunit_decks)
 
 # Everything the engine links, transitively, must be free of NLopt and SQLite.
 function(soilunit_collect_links target out)

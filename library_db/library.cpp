@@ -59,6 +59,25 @@ CREATE TABLE curves (
   series_json TEXT NOT NULL
 );
 )sql",
+    // 1 -> 2: cross-checks of soil units in other engines (issue 22).
+    R"sql(
+CREATE TABLE crosschecks (
+  id INTEGER PRIMARY KEY,
+  soil_unit_id INTEGER NOT NULL REFERENCES soil_units(id) ON DELETE CASCADE,
+  engine TEXT NOT NULL,
+  engine_version TEXT NOT NULL,
+  deck_hash TEXT NOT NULL,
+  delta_phi_peak_deg REAL NOT NULL,
+  delta_phi_cv_deg REAL NOT NULL,
+  delta_e0 REAL NOT NULL,
+  wall_s REAL NOT NULL,
+  result_json TEXT NOT NULL,
+  soilunit_version TEXT NOT NULL,
+  git_commit TEXT NOT NULL,
+  created_at TEXT NOT NULL
+);
+CREATE INDEX crosschecks_unit ON crosschecks (soil_unit_id, engine);
+)sql",
 };
 
 std::string now_utc() {
@@ -101,6 +120,15 @@ SoilUnitRecord read_unit(const Statement& s) {
 int current_schema_version() { return int(sizeof kMigrations / sizeof kMigrations[0]); }
 
 std::string canonical(const json& value) { return value.dump(); }  // nlohmann objects are key-sorted
+
+std::string crosscheck_summary(const CrosscheckRecord& c) {
+  char b[256];
+  const std::size_t seeds = c.result.contains("seeds") ? c.result["seeds"].size() : 0;
+  std::snprintf(b, sizeof b, ": dphi_peak %+.2f deg, dphi_cv %+.2f deg, de0 %+.4f (%zu seed%s, deck %s)",
+                c.delta_phi_peak_deg, c.delta_phi_cv_deg, c.delta_e0, seeds, seeds == 1 ? "" : "s",
+                c.deck_hash.c_str());
+  return (c.engine_version.empty() ? c.engine : c.engine_version) + b;
+}
 
 std::string hash_text(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
@@ -235,6 +263,7 @@ std::vector<SoilUnitRecord> Library::soil_units(const SoilUnitFilter& f) {
   if (f.phi_max_deg) sql += " AND phi_peak_deg <= :phi_max";
   if (f.d_rel_min_pct) sql += " AND relative_density_pct >= :drel_min";
   if (f.d_rel_max_pct) sql += " AND relative_density_pct <= :drel_max";
+  if (f.verified_engine) sql += " AND id IN (SELECT soil_unit_id FROM crosschecks WHERE engine = :engine)";
   sql += " ORDER BY id";
   Statement s = db_.prepare(sql);
   int k = 1;
@@ -245,6 +274,7 @@ std::vector<SoilUnitRecord> Library::soil_units(const SoilUnitFilter& f) {
   if (f.phi_max_deg) s.bind(k++, *f.phi_max_deg);
   if (f.d_rel_min_pct) s.bind(k++, *f.d_rel_min_pct);
   if (f.d_rel_max_pct) s.bind(k++, *f.d_rel_max_pct);
+  if (f.verified_engine) s.bind(k++, *f.verified_engine);
   std::vector<SoilUnitRecord> out;
   while (s.step()) out.push_back(read_unit(s));
   return out;
@@ -271,6 +301,37 @@ std::optional<SoilUnitRecord> Library::soil_unit_of_campaign(std::int64_t campai
   s.bind(1, campaign_id);
   if (!s.step()) return std::nullopt;
   return read_unit(s);
+}
+
+std::int64_t Library::store_crosscheck(const CrosscheckRecord& c) {
+  Transaction t(db_);
+  Statement s = db_.prepare(
+      "INSERT INTO crosschecks (soil_unit_id, engine, engine_version, deck_hash, delta_phi_peak_deg, "
+      "delta_phi_cv_deg, delta_e0, wall_s, result_json, soilunit_version, git_commit, created_at) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  s.bind(1, c.soil_unit_id).bind(2, c.engine).bind(3, c.engine_version).bind(4, c.deck_hash);
+  s.bind(5, c.delta_phi_peak_deg).bind(6, c.delta_phi_cv_deg).bind(7, c.delta_e0).bind(8, c.wall_s);
+  s.bind(9, canonical(c.result)).bind(10, std::string(version())).bind(11, std::string(git_commit()));
+  s.bind(12, now_utc()).run();
+  const std::int64_t id = db_.last_insert_id();
+  t.commit();
+  return id;
+}
+
+std::vector<CrosscheckRecord> Library::crosschecks(std::int64_t soil_unit_id) {
+  Statement s = db_.prepare(
+      "SELECT id, soil_unit_id, engine, engine_version, deck_hash, delta_phi_peak_deg, delta_phi_cv_deg, delta_e0, "
+      "wall_s, result_json, created_at FROM crosschecks WHERE soil_unit_id = ? ORDER BY id");
+  s.bind(1, soil_unit_id);
+  std::vector<CrosscheckRecord> out;
+  while (s.step()) {
+    CrosscheckRecord c;
+    c.id = s.integer(0), c.soil_unit_id = s.integer(1), c.engine = s.text(2), c.engine_version = s.text(3);
+    c.deck_hash = s.text(4), c.delta_phi_peak_deg = s.real(5), c.delta_phi_cv_deg = s.real(6);
+    c.delta_e0 = s.real(7), c.wall_s = s.real(8), c.result = json::parse(s.text(9)), c.created_at = s.text(10);
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 std::size_t Library::count_source(const std::string& source) {

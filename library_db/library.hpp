@@ -70,6 +70,22 @@ struct SoilUnitFilter {
   std::optional<std::string> density_state, psd, source;
   std::optional<double> phi_min_deg, phi_max_deg;        ///< on phi_peak_deg
   std::optional<double> d_rel_min_pct, d_rel_max_pct;    ///< on relative_density_pct
+  std::optional<std::string> verified_engine;            ///< has a cross-check in this engine ("lammps")
+};
+
+/// A soil unit's test rerun in another engine (issue 22): the differences
+/// engine - soilunit of the means over the same specimens, and the whole
+/// comparison (per seed and confinement) in `result`.
+struct CrosscheckRecord {
+  std::int64_t id = 0;
+  std::int64_t soil_unit_id = 0;
+  std::string engine;          ///< "lammps"
+  std::string engine_version;  ///< as the engine prints it: "LAMMPS 29 Sep 2021 - Update 2"
+  std::string deck_hash;       ///< FNV-1a of every deck file, in order
+  double delta_phi_peak_deg = 0, delta_phi_cv_deg = 0, delta_e0 = 0;
+  double wall_s = 0;           ///< the engine's runs
+  json result;
+  std::string created_at;
 };
 
 class Library {
@@ -98,12 +114,19 @@ class Library {
   std::vector<CurveRecord> curves(std::int64_t soil_unit_id);
   /// The soil unit a finished campaign stored (the latest, if several).
   std::optional<SoilUnitRecord> soil_unit_of_campaign(std::int64_t campaign_id);
+  /// Stores one cross-check (one transaction); returns its id.
+  std::int64_t store_crosscheck(const CrosscheckRecord& c);
+  std::vector<CrosscheckRecord> crosschecks(std::int64_t soil_unit_id);
   /// Soil units already stored from the report (import-reference is idempotent).
   std::size_t count_source(const std::string& source);
 
  private:
   Connection db_;
 };
+
+/// One line for people: "LAMMPS 29 Sep 2021 - Update 2: dphi_peak +0.30 deg,
+/// dphi_cv +0.69 deg, de0 -0.0003 (3 seeds)".
+std::string crosscheck_summary(const CrosscheckRecord& c);
 
 /// Canonical text of a JSON value (sorted keys, shortest round-trip numbers):
 /// equal parameter points give equal keys.

@@ -80,7 +80,7 @@ std::string csv(const std::vector<library::SoilUnitRecord>& units) {
   return out.str();
 }
 
-std::string markdown(const std::vector<library::SoilUnitRecord>& units) {
+std::string markdown(const std::vector<library::SoilUnitRecord>& units, const CrosscheckIndex& crosschecks) {
   // Table 3.4.4.1 layout: one column per soil unit, one row per property.
   std::ostringstream out;
   out << "| property |";
@@ -139,6 +139,18 @@ std::string markdown(const std::vector<library::SoilUnitRecord>& units) {
     for (const auto& u : units) out << " " << l.value(u.row) << " |";
     out << '\n';
   }
+  // The latest cross-check of each engine (soilunit crosscheck).
+  out << "| verified in another engine |";
+  for (const auto& u : units) {
+    const auto it = crosschecks.find(u.id);
+    std::map<std::string, const library::CrosscheckRecord*> latest;
+    if (it != crosschecks.end())
+      for (const library::CrosscheckRecord& c : it->second) latest[c.engine] = &c;
+    std::string cell;
+    for (const auto& [engine, c] : latest) cell += (cell.empty() ? "" : "; ") + library::crosscheck_summary(*c);
+    out << " " << (cell.empty() ? "-" : cell) << " |";
+  }
+  out << '\n';
   return out.str();
 }
 
@@ -347,10 +359,11 @@ json export_json(const std::vector<library::SoilUnitRecord>& units) {
   return out;
 }
 
-std::string export_units(const std::vector<library::SoilUnitRecord>& units, const std::string& format) {
+std::string export_units(const std::vector<library::SoilUnitRecord>& units, const std::string& format,
+                         const CrosscheckIndex& crosschecks) {
   if (format == "csv") return csv(units);
   if (format == "json") return export_json(units).dump(2) + "\n";
-  if (format == "markdown") return markdown(units);
+  if (format == "markdown") return markdown(units, crosschecks);
   if (format == "lsdyna") return lsdyna(units);
   if (format == "lammps") return lammps(units);
   return liggghts(units);

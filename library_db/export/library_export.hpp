@@ -4,6 +4,8 @@
 // map exactly onto another code is written as a comment in its output.
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,8 +17,13 @@ namespace soilunit {
 
 /// [{"id", "source", "created_at", ...row fields}] (round-trips through JSON).
 nlohmann::json export_json(const std::vector<library::SoilUnitRecord>& units);
-/// format: csv, json, markdown, lsdyna, liggghts, lammps.
-std::string export_units(const std::vector<library::SoilUnitRecord>& units, const std::string& format);
+/// Cross-checks of soil units in other engines, by soil unit id.
+using CrosscheckIndex = std::map<std::int64_t, std::vector<library::CrosscheckRecord>>;
+
+/// format: csv, json, markdown, lsdyna, liggghts, lammps. The markdown table
+/// ends with each unit's latest cross-check per engine, from `crosschecks`.
+std::string export_units(const std::vector<library::SoilUnitRecord>& units, const std::string& format,
+                         const CrosscheckIndex& crosschecks = {});
 /// The csv columns, in order (the reader of a round trip needs them).
 std::vector<std::string> csv_columns();
 

@@ -1,0 +1,90 @@
+#include "decks/engine_process.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <sys/wait.h>
+
+namespace soilunit::decks {
+namespace {
+
+/// Single-quoted for the shell.
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+bool on_path(const std::string& program) {
+  if (program.find('/') != std::string::npos) return ::access(program.c_str(), X_OK) == 0;
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');)
+    if (!dir.empty() && ::access((dir + "/" + program).c_str(), X_OK) == 0) return true;
+  return false;
+}
+
+/// Scans an engine's output for its version, its last error and our end mark.
+void scan(const std::filesystem::path& file, EngineRunResult& r) {
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) {
+    if (r.version.empty() && line.rfind("LAMMPS (", 0) == 0) {
+      const std::size_t close = line.find(')');
+      r.version = "LAMMPS " + line.substr(8, close == std::string::npos ? std::string::npos : close - 8);
+    }
+    if (line.find("ERROR") != std::string::npos && line.find("print \"SOILUNIT_ERROR") == std::string::npos)
+      r.last_error = line;
+    if (line == "SOILUNIT_DONE") r.completed = true;
+  }
+}
+
+}  // namespace
+
+EngineProgram engine_program(const std::string& engine, int ranks) {
+  if (engine != "lammps")
+    throw std::invalid_argument("engine \"" + engine + "\": soilunit writes decks it can run for lammps only");
+  const char* override_path = std::getenv("SOILUNIT_LAMMPS");
+  return {engine, override_path && *override_path ? override_path : "lmp", ranks < 1 ? 1 : ranks};
+}
+
+bool engine_installed(const EngineProgram& program, std::string* missing) {
+  if (!on_path(program.executable)) {
+    if (missing) *missing = program.executable;
+    return false;
+  }
+  if (program.ranks > 1 && !on_path("mpirun")) {
+    if (missing) *missing = "mpirun";
+    return false;
+  }
+  return true;
+}
+
+EngineRunResult run_engine(const EngineProgram& program, const std::filesystem::path& dir, const DeckRun& run) {
+  std::string command = "cd " + quoted(dir.string()) + " && ";
+  if (program.ranks > 1) {
+    command += "mpirun -np " + std::to_string(program.ranks) + " ";
+    // Open MPI refuses root without these (containers, CI machines).
+    if (::geteuid() == 0) command += "--allow-run-as-root --oversubscribe ";
+  }
+  command += quoted(program.executable) + " -in " + quoted(run.input) + " -log " + quoted(run.log) +
+             " > " + quoted(run.log + ".screen") + " 2>&1 < /dev/null";
+  const auto start = std::chrono::steady_clock::now();
+  const int status = std::system(command.c_str());
+  EngineRunResult r;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.exit_status = status == -1 ? -1 : (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
+  scan(dir / run.log, r);
+  EngineRunResult screen;
+  scan(dir / (run.log + ".screen"), screen);
+  if (r.last_error.empty()) r.last_error = screen.last_error;
+  if (r.version.empty()) r.version = screen.version;
+  r.completed = r.completed || screen.completed;
+  if (r.exit_status != 0) r.completed = false;
+  return r;
+}
+
+}  // namespace soilunit::decks

@@ -1,0 +1,46 @@
+#include "decks/engine_triaxial.hpp"
+
+#include "decks/lammps_deck.hpp"
+#include "lab/periodic_tests.hpp"
+
+namespace soilunit::decks {
+
+EngineTriaxialResult run_engine_triaxial(const EngineProgram& program, const lab::LabConfig& config,
+                                         const lab::Specimen& specimen, const std::filesystem::path& dir) {
+  std::string missing;
+  if (!engine_installed(program, &missing))
+    throw EngineRunError(program.engine + ": " + missing + " is not on PATH (scripts/setup.sh installs Debian's "
+                         "lammps and openmpi-bin; $SOILUNIT_LAMMPS names another executable)");
+  const EngineDeck deck = lammps_triaxial_deck(config, specimen);
+  write_deck(deck, dir);
+  const double solids = lab::solid_volume_m3(specimen.state);
+  const lab::GrainScale grains = lab::grain_scale(config.model_for(config.test), specimen.state);
+  EngineTriaxialResult out;
+  for (const DeckRun& run : deck.runs) {
+    const EngineRunResult r = run_engine(program, dir, run);
+    out.wall_s += r.wall_s;
+    if (out.version.empty()) out.version = r.version;
+    if (!r.completed)
+      throw EngineRunError(program.engine + " (" + program.executable + ") on " + (dir / run.input).string() +
+                           ": exit status " + std::to_string(r.exit_status) + ", " +
+                           (r.last_error.empty() ? std::string("no error line (see ") + (dir / run.log).string() + ")"
+                                                 : "its last error: " + r.last_error));
+    const double rate = config.triaxial.axial_strain_rate_1_s > 0
+                            ? config.triaxial.axial_strain_rate_1_s
+                            : lab::strain_rate_for_inertial_number(config.triaxial.inertial_number, grains,
+                                                                   run.confining_Pa);
+    EngineTriaxialCurve curve;
+    try {
+      curve = read_engine_triaxial_curve(dir / run.curve, solids, rate, grains);
+    } catch (const std::runtime_error& e) {
+      throw EngineRunError(program.engine + ": " + e.what());
+    }
+    out.tests.push_back(lab::test_properties(curve.run, run.confining_Pa));
+    out.void_ratio0.push_back(curve.void_ratio0);
+    out.curves.push_back(std::move(curve));
+  }
+  out.combined = lab::combine(out.tests);
+  return out;
+}
+
+}  // namespace soilunit::decks

@@ -1,0 +1,271 @@
+#include "decks/lammps_deck.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "contact/dialect_conversion.hpp"
+#include "contact/submodels/registry.hpp"
+#include "lab/periodic_tests.hpp"
+#include "measure/measure.hpp"
+
+namespace soilunit::decks {
+namespace {
+
+std::string number(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
+std::string confinement_name(double confining_Pa) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.0fPa", confining_Pa);
+  return b;
+}
+
+/// The pair_coeff arguments of one dialect pair: each chosen sub-model's
+/// name and parameters, in the registry's (LAMMPS's) order.
+std::string lammps_terms(const SubModelChoice& choice, const DialectPairParameters& p) {
+  using contact::SubModelKind;
+  const contact::SubModelInfo& normal = contact::chosen_sub_model(Dialect::kLammps, choice, SubModelKind::kNormal);
+  const contact::SubModelInfo& damping = contact::chosen_sub_model(Dialect::kLammps, choice, SubModelKind::kDamping);
+  const contact::SubModelInfo& tangential =
+      contact::chosen_sub_model(Dialect::kLammps, choice, SubModelKind::kTangential);
+  const contact::SubModelInfo& rolling = contact::chosen_sub_model(Dialect::kLammps, choice, SubModelKind::kRolling);
+  std::string s = normal.name;
+  for (std::size_t k = 0; k < normal.parameters.size(); ++k) s += " " + number(p.normal[k]);
+  s += std::string(" damping ") + damping.name + " tangential " + tangential.name;
+  for (std::size_t k = 0; k < tangential.parameters.size(); ++k) s += " " + number(p.tangential[k]);
+  if (std::string(rolling.name) != "none") {
+    s += std::string(" rolling ") + rolling.name;
+    for (std::size_t k = 0; k < rolling.parameters.size(); ++k) s += " " + number(p.rolling[k]);
+  }
+  if (choice.limit_damping) s += " limit_damping";
+  return s;
+}
+
+/// Cell edges, volumes and the affine response of the packed specimen
+/// under the test stage, as the servo of the deck needs them.
+struct TestScale {
+  double dt_s = 0;
+  double critical_dt_s = 0;
+  lab::GrainScale grains;
+  Vec3 response_Pa_s = Vec3::Zero();  ///< C_a dt + eta_a
+  double solid_volume_m3 = 0;
+};
+
+TestScale test_scale(const lab::LabConfig& config, const lab::Specimen& specimen) {
+  SimState state = specimen.state;
+  state.record_pair_forces = true;
+  Simulation sim(config.model_for(config.test), std::move(state));
+  sim.run(1);
+  TestScale t;
+  t.dt_s = sim.dt_s();
+  t.critical_dt_s = sim.model().critical_time_step_s;
+  t.grains = lab::grain_scale(sim.model().spec, sim.state());
+  const StressReport r = average_stress(sim.state(), sim.state().domain.volume_m3());
+  t.response_Pa_s = r.axial_stiffness_Pa * t.dt_s + r.axial_viscosity_Pa_s;
+  t.solid_volume_m3 = lab::solid_volume_m3(specimen.state);
+  return t;
+}
+
+void require_lammps_law(const lab::LabConfig& config) {
+  if (config.law.dialect == Dialect::kLiggghts)
+    throw std::invalid_argument(config.source + ": the liggghts dialect has no LAMMPS form (pair gran of LIGGGHTS "
+                                "is not pair granular); calibrate in the lammps or lsdyna dialect");
+}
+
+std::string deck_head(const lab::LabConfig& config, const lab::StageModel& stage, const std::string& data_file,
+                      double skin_m) {
+  std::ostringstream d;
+  d << "units si\natom_style sphere\natom_modify map array\nboundary p p p\ncomm_modify vel yes\n"
+    << "read_data " << data_file << "\npair_style granular\n";
+  for (const std::string& line : lammps_pair_coeff_lines(config, stage)) d << line << "\n";
+  d << "neighbor " << number(skin_m) << " bin\nneigh_modify delay 0 every 1 check yes\n";
+  return d.str();
+}
+
+double smallest_radius_m(const lab::LabConfig& config) {
+  double r = config.specimen.grains.front().radius_m;
+  for (const lab::GrainClass& g : config.specimen.grains) r = std::min(r, g.radius_m);
+  return r;
+}
+
+/// One confinement's input: consolidation, then shearing (see the header).
+std::string triaxial_input(const lab::LabConfig& config, const lab::Specimen& specimen, const TestScale& scale,
+                           double confining_Pa, const DeckRun& run, const std::string& data_file) {
+  const lab::TriaxialSettings& t = config.triaxial;
+  const double rate = t.axial_strain_rate_1_s > 0
+                          ? t.axial_strain_rate_1_s
+                          : lab::strain_rate_for_inertial_number(t.inertial_number, scale.grains, confining_Pa);
+  const double dt = scale.dt_s;
+  const Mat3& cell = specimen.state.domain.cell_m;
+  const double edge = std::max({cell(0, 0), cell(1, 1), cell(2, 2)});
+  // A wave crosses a grain in about dt_c / 2: sqrt(m / k) per contact.
+  const double critical = scale.critical_dt_s > 0 ? scale.critical_dt_s : dt / config.time_step_factor;
+  const double transit_steps = edge / scale.grains.mean_diameter_m * critical / (2 * dt);
+  const double gain = 1.0 / (8 * transit_steps);
+  const double integral_gain = gain / (10 / gain);
+  const auto steps_for = [&](double strain) { return std::uint64_t(std::ceil(strain / (rate * dt))); };
+  const std::uint64_t shear_steps = steps_for(t.max_axial_strain);
+  const std::uint64_t every = std::max<std::uint64_t>(1, steps_for(t.record_every_strain));
+  const lab::CompressionSettings& c = config.consolidation;
+  const std::uint64_t chunk = std::max<std::uint64_t>(c.check_every_steps, 10 * std::uint64_t(transit_steps));
+  const std::uint64_t chunks = std::max<std::uint64_t>(1, c.max_steps / chunk);
+
+  std::ostringstream d;
+  d << "# soilunit periodic triaxial test at " << number(confining_Pa) << " Pa (docs/decks.md)\n"
+    << deck_head(config, config.test, data_file, 0.4 * smallest_radius_m(config)) << "timestep " << number(dt)
+    << "\nfix move all nve/sphere\ncompute stress all pressure NULL virial\nthermo 1000\n"
+    << "thermo_style custom step ke c_stress[1] c_stress[2] c_stress[3] lx ly lz\n"
+    << "variable P equal " << number(confining_Pa) << "\n"
+    << "variable rate_cap equal " << number(5 * rate) << "\n";
+  // The servo: error / R per axis, its running mean (the integral), the capped rate.
+  const char* axes[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    d << "variable e" << axes[a] << " equal (c_stress[" << a + 1 << "]-v_P)/" << number(scale.response_Pa_s[a])
+      << "\n";
+  }
+  d << "variable servo_start equal 0\n";
+  const auto servo = [&](const char* fix_name) {
+    std::ostringstream s;
+    s << "fix " << fix_name << " all ave/time 1 1 1 v_ex v_ey v_ez ave running\n";
+    for (int a = 0; a < 3; ++a) {
+      const std::string x = axes[a];
+      s << "variable r" << x << " equal " << number(gain) << "*v_e" << x << "+" << number(integral_gain) << "*f_"
+        << fix_name << "[" << a + 1 << "]*(step-v_servo_start+1)\n"
+        << "variable L" << x << " equal v_r" << x << "+(v_rate_cap-v_r" << x << ")*(v_r" << x
+        << ">v_rate_cap)+(-v_rate_cap-v_r" << x << ")*(v_r" << x << "<-v_rate_cap)\n"
+        << "variable v" << x << " equal v_L" << x << "*l" << x << "\n"
+        // fix deform's variable style takes the change of edge since the run began.
+        << "variable d" << x << " equal l" << x << "-v_l" << x << "0+v_v" << x << "*dt\n";
+    }
+    return s.str();
+  };
+  d << "# consolidation: all three edges servo-controlled, in chunks of " << chunk << " steps\n"
+    << "variable servo_start equal $(step)\n"
+    << servo("integral_c") << "variable chunk loop " << chunks << "\nlabel consolidate\n"
+    << "variable lx0 equal $(lx)\nvariable ly0 equal $(ly)\nvariable lz0 equal $(lz)\n"
+    << "fix cell all deform 1 x variable v_dx v_vx y variable v_dy v_vy z variable v_dz v_vz remap v\n"
+    << "run " << chunk << "\nunfix cell\n"
+    << "if \"$(abs(c_stress[1]/v_P-1)) < " << number(c.stress_tolerance) << " && $(abs(c_stress[2]/v_P-1)) < "
+    << number(c.stress_tolerance) << " && $(abs(c_stress[3]/v_P-1)) < " << number(c.stress_tolerance)
+    << "\" then \"jump SELF consolidated\"\nnext chunk\njump SELF consolidate\n"
+    << "print \"SOILUNIT_ERROR consolidation at " << number(confining_Pa) << " Pa did not converge in "
+    << chunks * chunk << " steps\"\nquit 3\nlabel consolidated\nunfix integral_c\n";
+  const std::string row = " $(lx:%.15g) $(ly:%.15g) $(lz:%.15g) $(c_stress[1]:%.12g) $(c_stress[2]:%.12g) "
+                          "$(c_stress[3]:%.12g)";
+  // The consolidated state is the curve's first row, written while the
+  // stress compute is current (before the step counter restarts).
+  d << "# shearing: z at a constant engineering rate, x and y servo-held\n"
+    << "print \"# step lx_m ly_m lz_m sxx_Pa syy_Pa szz_Pa (virial, compression positive)\" file " << run.curve
+    << " screen no\nprint \"# consolidation_steps $(step)\" append " << run.curve << " screen no\n"
+    << "print \"0" << row << "\" append " << run.curve << " screen no\n"
+    << "reset_timestep 0\nvariable servo_start equal 0\n" << servo("integral_s")
+    << "variable lx0 equal $(lx)\nvariable ly0 equal $(ly)\n"
+    << "velocity all set 0 0 0\n"
+    << "velocity all ramp vz $(" << number(rate) << "*lz/2) $(-" << number(rate)
+    << "*lz/2) z $(zlo) $(zhi) units box\n"
+    << "fix cell all deform 1 x variable v_dx v_vx y variable v_dy v_vy z erate " << number(-rate) << " remap v\n"
+    << "fix curve all print " << every << " \"$(step)" << row << "\" append " << run.curve << " screen no\n"
+    << "run " << shear_steps << "\nprint \"SOILUNIT_DONE\"\n";
+  return d.str();
+}
+
+}  // namespace
+
+std::vector<std::string> lammps_pair_coeff_lines(const lab::LabConfig& config, const lab::StageModel& stage) {
+  require_lammps_law(config);
+  const std::size_t n = config.specimen.grains.size();
+  std::vector<std::string> lines;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a; b < n; ++b) {
+      const std::string head = "pair_coeff " + std::to_string(a + 1) + " " + std::to_string(b + 1) + " ";
+      if (config.law.dialect == Dialect::kLammps) {
+        lines.push_back(head + lammps_terms(config.law.sub_models, stage.dialect_pairs[a * n + b]));
+        continue;
+      }
+      const lab::GrainClass& ga = config.specimen.grains[a];
+      const lab::GrainClass& gb = config.specimen.grains[b];
+      contact::LammpsEquivalent e;
+      try {
+        e = contact::lammps_equivalent_of_report(stage.pair_coefficients[a * n + b], ga.material, gb.material,
+                                                 ga.radius_m, gb.radius_m, config.law);
+      } catch (const std::invalid_argument& error) {
+        throw std::invalid_argument(config.source + ": species pair " + ga.material.name + "-" + gb.material.name +
+                                    ": " + error.what());
+      }
+      // sds on every pair once one rolls: pair granular mixes only like forms
+      // (mu_roll 0 resists nothing).
+      if (e.sub_models.rolling == 0)
+        for (const PairCoefficients& other : stage.pair_coefficients)
+          if (other.mu_rolling > 0) {
+            e.sub_models.rolling = std::uint8_t(contact::find_sub_model(Dialect::kLammps, contact::SubModelKind::kRolling, "sds"));
+            e.pair.rolling = {e.pair.tangential[0], 0.0, 0.0, 0};
+            break;
+          }
+      lines.push_back(head + lammps_terms(e.sub_models, e.pair));
+    }
+  return lines;
+}
+
+std::string lammps_data_file(const lab::Specimen& specimen, const lab::LabConfig& config) {
+  const SimState& s = specimen.state;
+  const ParticleArrays& p = s.particles;
+  const Domain& d = s.domain;
+  std::ostringstream out;
+  out << "soilunit specimen (" << config.source << ", seed " << config.specimen.seed << "), SI units\n\n"
+      << p.size() << " atoms\n" << config.specimen.grains.size() << " atom types\n\n";
+  const char* axes[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a)
+    out << number(d.origin_m[a]) << " " << number(d.origin_m[a] + d.cell_m(a, a)) << " " << axes[a] << "lo "
+        << axes[a] << "hi\n";
+  out << "\nAtoms # sphere\n\n";
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t species = p.species[i];
+    out << i + 1 << " " << species + 1 << " " << number(2 * p.radius_m[i]) << " "
+        << number(config.specimen.grains[species].material.density_kg_m3) << " " << number(p.x[i]) << " "
+        << number(p.y[i]) << " " << number(p.z[i]) << "\n";
+  }
+  return out.str();
+}
+
+EngineDeck lammps_specimen_deck(const lab::LabConfig& config, const lab::Specimen& specimen) {
+  EngineDeck deck;
+  deck.engine = "lammps";
+  deck.files.push_back({"specimen.data", lammps_data_file(specimen, config)});
+  const TestScale scale = test_scale(config, specimen);
+  std::ostringstream in;
+  in << "# soilunit specimen with the test stage's contact law (docs/decks.md)\n"
+     << deck_head(config, config.test, "specimen.data", 0.4 * smallest_radius_m(config)) << "timestep "
+     << number(scale.dt_s) << "\nfix move all nve/sphere\ncompute stress all pressure NULL virial\n"
+     << "thermo_style custom step atoms ke c_stress[1] c_stress[2] c_stress[3] vol\nrun 0\n";
+  deck.files.push_back({"in.specimen", in.str()});
+  return deck;
+}
+
+EngineDeck lammps_triaxial_deck(const lab::LabConfig& config, const lab::Specimen& specimen) {
+  if (config.apparatus != lab::TriaxialApparatus::kPeriodicCell)
+    throw std::invalid_argument(config.source + ": the LAMMPS triaxial deck is the periodic cell's; this config's "
+                                "apparatus is " + lab::apparatus_name(config.apparatus));
+  const Domain& d = specimen.state.domain;
+  if (!(d.periodic[0] && d.periodic[1] && d.periodic[2]))
+    throw std::invalid_argument(config.source + ": the periodic triaxial deck needs a specimen packed in a periodic cell");
+  require_lammps_law(config);
+  EngineDeck deck;
+  deck.engine = "lammps";
+  deck.files.push_back({"specimen.data", lammps_data_file(specimen, config)});
+  const TestScale scale = test_scale(config, specimen);
+  for (double confining : config.confining_Pa) {
+    const std::string name = confinement_name(confining);
+    DeckRun run{confining, "in.triaxial_" + name, "curve_" + name + ".txt", "log_" + name + ".lammps"};
+    deck.files.push_back({run.input, triaxial_input(config, specimen, scale, confining, run, "specimen.data")});
+    deck.runs.push_back(run);
+  }
+  return deck;
+}
+
+}  // namespace soilunit::decks

@@ -1,0 +1,56 @@
+// Decks for LAMMPS (29 Sep 2021 and later; docs/decks.md): a soilunit
+// specimen as a data file, a lab stage's contact law as pair granular
+// coefficients per type pair, and the periodic triaxial test as one input
+// per confinement.
+//
+// The periodic test in LAMMPS: one fix deform holds the cell. Consolidation
+// servo-controls all three edges to the confinement, in chunks, until every
+// axial stress is within the config's tolerance; shearing then shortens z at
+// the config's constant engineering rate (erate) while x and y stay
+// servo-controlled. LAMMPS has no soilunit servo, so the deck writes one in
+// its variable language: each controlled edge moves at
+//   L_aa = g (sigma_aa - P) / R_a + g_i sum_steps (sigma_aa - P) / R_a,
+// capped at 5x the axial rate, with R_a = C_a dt + eta_a soilunit's affine
+// response estimate of the packed specimen (cell_servo.hpp). The cell
+// deforms with `remap v`: LAMMPS moves no sphere affinely, the flow enters
+// through the periodic images, so the gains are far lower than soilunit's
+// (a change of lateral strain rate reaches the middle of the cell after a
+// wave transit): g = 1 / (40 transit times in steps), integral time 4/g steps.
+// Shearing starts from the affine velocity field of the axial rate, as
+// soilunit's does (its velocities are peculiar to that field).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "decks/engine_deck.hpp"
+#include "lab/lab_config.hpp"
+#include "lab/specimen.hpp"
+
+namespace soilunit::decks {
+
+/// "pair_coeff I J ..." lines, one per type pair I <= J (types are the
+/// species + 1), for a stage of the config: its own coefficients in the
+/// lammps dialect, or the report's law converted per pair at the species'
+/// radii (contact::lammps_equivalent_of_report) in the lsdyna dialect.
+/// std::invalid_argument where LAMMPS has no form (liggghts dialect,
+/// Hertz–Mindlin, capillary bridges, TDAMP with NDAMP 0), naming the pair.
+std::vector<std::string> lammps_pair_coeff_lines(const lab::LabConfig& config, const lab::StageModel& stage);
+
+/// The specimen as a LAMMPS data file (atom_style sphere: id, type,
+/// diameter, density, x, y, z), its cell as the periodic box.
+std::string lammps_data_file(const lab::Specimen& specimen, const lab::LabConfig& config);
+
+/// The specimen deck: the data file and an input that reads it with the
+/// test stage's pair coefficients and reports the pressure of the packed
+/// state (0 steps): for users who run their own tests.
+EngineDeck lammps_specimen_deck(const lab::LabConfig& config, const lab::Specimen& specimen);
+
+/// The periodic triaxial deck: the data file and one input per confinement
+/// of the config (consolidation, then shearing to max_axial_strain), each
+/// writing its curve (step, cell edges [m], diagonal virial stresses [Pa],
+/// compression positive) every record_every_strain. Needs a periodic-cell
+/// apparatus; std::invalid_argument otherwise.
+EngineDeck lammps_triaxial_deck(const lab::LabConfig& config, const lab::Specimen& specimen);
+
+}  // namespace soilunit::decks
