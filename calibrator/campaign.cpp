@@ -308,7 +308,6 @@ class Campaign {
     const lab::LabConfig lab = apply_parameters(t_, all);
     const std::size_t ns = lab.specimen.grains.size();
     const std::vector<std::size_t> counts = lab::particles_per_class(lab.specimen);
-    const PairCoefficients& c0 = lab.test.pair_coefficients[0];
     json row;
     row["density_state"] = t_.density_state;
     row["psd"] = t_.psd;
@@ -336,15 +335,23 @@ class Campaign {
     row["young_2_Pa"] = ns > 1 ? json(lab.specimen.grains[1].material.youngs_modulus_Pa) : json(nullptr);
     row["poisson_1"] = lab.specimen.grains[0].material.poisson_ratio;
     row["poisson_2"] = ns > 1 ? json(lab.specimen.grains[1].material.poisson_ratio) : json(nullptr);
-    // The test stage's coefficients, each in the column and form the table gives.
-    for (const PairCoefficientInfo& info : pair_coefficient_table()) {
-      if (info.row_form == RowForm::kFirstPair) {
-        row[info.row_key] = c0.*info.member;
-        continue;
+    // The test stage's coefficients, each in the column and form the table
+    // gives; under an engine's dialect, its own parameters per species pair
+    // (the report's columns do not apply).
+    row["contact_law"] = lab::contact_law_json(lab);
+    if (lab.law.dialect != Dialect::kLsDyna) {
+      row["dialect_pairs"] = lab::coefficients_json(lab, lab.test);
+    } else {
+      const PairCoefficients& c0 = lab.test.pair_coefficients[0];
+      for (const PairCoefficientInfo& info : pair_coefficient_table()) {
+        if (info.row_form == RowForm::kFirstPair) {
+          row[info.row_key] = c0.*info.member;
+          continue;
+        }
+        json per_species = json::array();
+        for (std::size_t s = 0; s < ns; ++s) per_species.push_back(lab.test.pair_coefficients[s * ns + s].*info.member);
+        row[info.row_key] = per_species;
       }
-      json per_species = json::array();
-      for (std::size_t s = 0; s < ns; ++s) per_species.push_back(lab.test.pair_coefficients[s * ns + s].*info.member);
-      row[info.row_key] = per_species;
     }
     json q_peak = json::object(), q_ult = json::object();
     for (double sigma3 : lab.confining_Pa) {

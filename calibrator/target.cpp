@@ -3,8 +3,11 @@
 #include <nlopt.h>
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 #include <cstdio>
 
+#include "contact/submodels/registry.hpp"
 #include "core/coefficients.hpp"
 #include "io/json_reader.hpp"
 
@@ -13,13 +16,61 @@ namespace {
 
 using namespace config;
 
-/// The keys a target may free: the tunable rows of the coefficient table.
-std::vector<std::string> parameter_keys() {
+/// Where a dialect's free parameter lives: the kind's parameter array of a
+/// pair, and its index there (the chosen sub-model's parameter list).
+struct DialectSlot {
+  contact::SubModelKind kind;
+  std::size_t index;
+  const contact::SubModelParameter* parameter;
+};
+
+constexpr contact::SubModelKind kParameterKinds[] = {contact::SubModelKind::kNormal, contact::SubModelKind::kTangential,
+                                                     contact::SubModelKind::kRolling};
+
+std::optional<DialectSlot> dialect_slot(const ContactLawOptions& law, const std::string& key) {
+  for (contact::SubModelKind kind : kParameterKinds) {
+    const contact::SubModelInfo& info = contact::chosen_sub_model(law.dialect, law.sub_models, kind);
+    for (std::size_t q = 0; q < info.parameters.size(); ++q)
+      if (key == info.parameters[q].key) return DialectSlot{kind, q, &info.parameters[q]};
+  }
+  return std::nullopt;
+}
+
+double& dialect_value(DialectPairParameters& p, const DialectSlot& slot) {
+  switch (slot.kind) {
+    case contact::SubModelKind::kNormal: return p.normal[slot.index];
+    case contact::SubModelKind::kTangential: return p.tangential[slot.index];
+    default: return p.rolling[slot.index];
+  }
+}
+
+/// An unlike pair from the two self pairs, as the dialect reader mixes (and
+/// LAMMPS: the geometric mean of every coefficient).
+DialectPairParameters mix_dialect_pairs(const DialectPairParameters& a, const DialectPairParameters& b) {
+  DialectPairParameters m;
+  for (std::size_t q = 0; q < 4; ++q) {
+    m.normal[q] = std::sqrt(a.normal[q] * b.normal[q]);
+    m.tangential[q] = std::sqrt(a.tangential[q] * b.tangential[q]);
+    m.rolling[q] = std::sqrt(a.rolling[q] * b.rolling[q]);
+  }
+  return m;
+}
+
+/// The keys a target may free: the tunable rows of the coefficient table,
+/// or under a dialect every parameter of the chosen sub-models.
+std::vector<std::string> parameter_keys(const ContactLawOptions& law) {
   std::vector<std::string> keys;
+  if (law.dialect != Dialect::kLsDyna) {
+    for (contact::SubModelKind kind : kParameterKinds)
+      for (const contact::SubModelParameter& p : contact::chosen_sub_model(law.dialect, law.sub_models, kind).parameters)
+        keys.push_back(p.key);
+    return keys;
+  }
   for (const PairCoefficientInfo& info : pair_coefficient_table())
     if (info.tunable) keys.push_back(info.key);
   return keys;
 }
+
 const std::vector<std::string> kGoalProperties = {"D_rel_pct", "void_ratio", "phi_peak_deg", "phi_cv_deg", "psi_max_deg"};
 
 /// The coefficient `key` of c (a key parse_target accepted).
@@ -34,6 +85,10 @@ double current_value(const lab::LabConfig& lab, const FreeParameter& p) {
   const lab::StageModel& stage = p.stage == Stage::kPacking ? lab.packing : lab.test;
   const std::size_t n = lab.specimen.grains.size();
   const std::size_t s = p.species.value_or(0);
+  if (lab.law.dialect != Dialect::kLsDyna) {
+    DialectPairParameters d = stage.dialect_pairs[s * n + s];
+    return dialect_value(d, *dialect_slot(lab.law, p.key));
+  }
   PairCoefficients c = stage.pair_coefficients[s * n + s];
   return coefficient(c, p.key);
 }
@@ -49,7 +104,7 @@ FreeParameter read_free_parameter(const Obj& o, const Target& t,
   else if (rest.rfind("test.", 0) == 0) p.stage = Stage::kTest, rest = rest.substr(5);
   else
     o.fail(o.at("name"), "\"" + p.name + "\" is not allowed; a free parameter is \"packing.KEY\" or \"test.KEY\" "
-                                          "(optionally \"@species\"), KEY one of " + join(parameter_keys()));
+                                          "(optionally \"@species\"), KEY one of " + join(parameter_keys(t.lab.law)));
   if (const auto at = rest.find('@'); at != std::string::npos) {
     const std::string species = rest.substr(at + 1);
     rest = rest.substr(0, at);
@@ -57,15 +112,22 @@ FreeParameter read_free_parameter(const Obj& o, const Target& t,
     if (it == species_index.end()) o.fail(o.at("name"), "unknown species \"" + species + "\" in \"" + p.name + "\"");
     p.species = it->second;
   }
-  const PairCoefficientInfo* info = find_pair_coefficient(rest);
-  if (!info || !info->tunable)
-    o.fail(o.at("name"), "\"" + rest + "\" is not a calibratable key; allowed: " + join(parameter_keys()));
+  const ContactLawOptions& law = t.lab.law;
+  const PairCoefficientInfo* info = law.dialect == Dialect::kLsDyna ? find_pair_coefficient(rest) : nullptr;
+  const std::optional<DialectSlot> slot = law.dialect == Dialect::kLsDyna ? std::nullopt : dialect_slot(law, rest);
+  if ((law.dialect == Dialect::kLsDyna && (!info || !info->tunable)) || (law.dialect != Dialect::kLsDyna && !slot))
+    o.fail(o.at("name"), "\"" + rest + "\" is not a calibratable key" +
+                             (law.dialect == Dialect::kLsDyna
+                                  ? std::string()
+                                  : std::string(" of the ") + contact::dialect_name(law.dialect) +
+                                        " sub-models this lab config chose") +
+                             "; allowed: " + join(parameter_keys(law)));
   p.key = rest;
   for (const FreeParameter& q : t.free)
     if (q.name == p.name) o.fail(o.at("name"), "\"" + p.name + "\" is listed twice");
   const json& bounds = o.array("bounds");
   if (bounds.size() != 2) o.fail(o.at("bounds"), "expected [lower, upper], got " + bounds.dump());
-  const AllowedValues& allowed = info->allowed;
+  const AllowedValues& allowed = info ? info->allowed : slot->parameter->allowed;
   const Range range{p.key.c_str(), allowed.lo, allowed.hi, allowed.lo_closed, allowed.hi_closed};
   p.lower = o.checked_number(bounds[0], o.at("bounds") + "/0", range);
   p.upper = o.checked_number(bounds[1], o.at("bounds") + "/1", range);
@@ -183,6 +245,20 @@ lab::LabConfig apply_parameters(const Target& target, const std::map<std::string
   for (const FreeParameter& p : target.free) {
     const auto it = values.find(p.name);
     if (it == values.end()) continue;
+    if (lab.law.dialect != Dialect::kLsDyna) {
+      const DialectSlot slot = *dialect_slot(lab.law, p.key);
+      std::vector<DialectPairParameters>& pairs = (p.stage == Stage::kPacking ? lab.packing : lab.test).dialect_pairs;
+      if (!p.species) {
+        for (DialectPairParameters& d : pairs) dialect_value(d, slot) = it->second;
+        continue;
+      }
+      const std::size_t s = *p.species;
+      dialect_value(pairs[s * n + s], slot) = it->second;
+      for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = 0; b < n; ++b)
+          if (a != b && (a == s || b == s)) pairs[a * n + b] = mix_dialect_pairs(pairs[a * n + a], pairs[b * n + b]);
+      continue;
+    }
     std::vector<PairCoefficients>& pairs =
         (p.stage == Stage::kPacking ? lab.packing : lab.test).pair_coefficients;
     if (!p.species) {
@@ -223,10 +299,6 @@ Target parse_target(const std::string& text, const std::string& source) {
     root.fail("/lab/triaxial", "missing: a target is calibrated with the triaxial test (give a \"triaxial\" "
                                "section, whose \"apparatus\" picks the periodic cell or the membrane; direct shear is "
                                "not a calibration test)");
-  if (t.lab.law.dialect != Dialect::kLsDyna)
-    root.fail("/lab/contact_law/dialect", "campaigns calibrate the lsdyna dialect only so far (the free parameters "
-                                          "are the report's coefficients); run a dialect's lab config with "
-                                          "`soilunit triaxial`");
   if (t.psd == "binary" && t.lab.specimen.grains.size() < 2)
     root.fail(root.at("psd"), "\"binary\" needs two grain classes in /lab/specimen/grains");
 

@@ -33,5 +33,7 @@ void register_study_command(CLI::App& app);
 void register_library_commands(CLI::App& app);
 /// `soilunit crosscheck ...` (cmd_crosscheck.cpp).
 void register_crosscheck_command(CLI::App& app);
+/// `soilunit convert ...` (cmd_convert.cpp).
+void register_convert_command(CLI::App& app);
 
 }  // namespace soilunit

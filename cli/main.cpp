@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   soilunit::register_study_command(app);
   soilunit::register_library_commands(app);
   soilunit::register_crosscheck_command(app);
+  soilunit::register_convert_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -51,9 +51,13 @@ double cundall_critical_step_s(double density_kg_m3, double radius_m, double bul
 double tangential_dashpot_stable_step_s(double tdamp, double shear_k, double k_n, double m_i, double m_j) {
   if (!(tdamp > 0)) return std::numeric_limits<double>::infinity();
   const double m_eff = m_i * m_j / (m_i + m_j);
-  const double c_t = 2.0 * tdamp * std::sqrt(m_eff * shear_k * k_n);
+  return tangential_dashpot_stable_step_of_s(2.0 * tdamp * std::sqrt(m_eff * shear_k * k_n), m_i, m_j);
+}
+
+double tangential_dashpot_stable_step_of_s(double c_t_N_s_m, double m_i, double m_j) {
+  if (!(c_t_N_s_m > 0)) return std::numeric_limits<double>::infinity();
   const double w = 3.5 * (1.0 / m_i + 1.0 / m_j);
-  return kTangentialDashpotStability / (c_t * w);
+  return kTangentialDashpotStability / (c_t_N_s_m * w);
 }
 
 double tangential_spring_stable_step_s(double shear_k, double k_n, double m_i, double m_j) {

@@ -44,6 +44,9 @@ inline constexpr double kTangentialSpringStability = 1.0;
 double tangential_spring_stable_step_s(double shear_k, double k_n_N_m, double mass_i_kg, double mass_j_kg);
 double tangential_dashpot_stable_step_s(double tdamp, double shear_k, double k_n_N_m, double mass_i_kg,
                                         double mass_j_kg);
+/// The same limit from the tangential dashpot itself, c_t [N s/m] (the
+/// engine dialects give it in their own terms); infinite for c_t = 0.
+double tangential_dashpot_stable_step_of_s(double c_t_N_s_m, double mass_i_kg, double mass_j_kg);
 
 /// TDAMP/NDAMP that matches damped frequencies: 1 / sqrt(3.5 kappa) (Eqn 2.4.4.8), with the
 /// Mindlin/Hertz stiffness ratio kappa of two like spheres = 2(1 - nu)/(2 - nu).

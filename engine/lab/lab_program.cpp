@@ -14,10 +14,6 @@
 #include "measure/measure.hpp"
 
 namespace soilunit::lab {
-namespace {
-
-/// A stage's pair parameters as recorded in provenance: the coefficient
-/// table's keys, or under a dialect the chosen sub-models' keys.
 nlohmann::json coefficients_json(const LabConfig& config, const StageModel& stage) {
   nlohmann::json out = nlohmann::json::array();
   if (config.law.dialect != Dialect::kLsDyna) {
@@ -44,7 +40,16 @@ nlohmann::json coefficients_json(const LabConfig& config, const StageModel& stag
   return out;
 }
 
-}  // namespace
+nlohmann::json contact_law_json(const LabConfig& config) {
+  const ContactLawOptions& law = config.law;
+  nlohmann::json out = {{"dialect", contact::dialect_name(law.dialect)}};
+  if (law.dialect == Dialect::kLsDyna) return out;
+  for (contact::SubModelKind kind : {contact::SubModelKind::kNormal, contact::SubModelKind::kDamping,
+                                     contact::SubModelKind::kTangential, contact::SubModelKind::kRolling})
+    out[contact::kind_name(kind)] = contact::chosen_sub_model(law.dialect, law.sub_models, kind).name;
+  out[law.dialect == Dialect::kLammps ? "limit_damping" : "limitForce"] = law.sub_models.limit_damping;
+  return out;
+}
 
 namespace {
 

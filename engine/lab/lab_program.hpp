@@ -28,6 +28,14 @@ struct PackResult {
   double wall_s = 0;  ///< gas generation + compression
 };
 
+/// A stage's pair parameters as recorded in provenance and library rows, one
+/// object per species pair (row-major): the coefficient table's keys, or
+/// under a dialect the chosen sub-models' keys.
+nlohmann::json coefficients_json(const LabConfig& config, const StageModel& stage);
+/// The config's "contact_law" as a lab config writes it: the dialect and,
+/// under a dialect, its sub-models by name and the limit flag.
+nlohmann::json contact_law_json(const LabConfig& config);
+
 /// Random gas from config.specimen, with the packing-stage contact
 /// parameters either compressed isotropically to the packing pressure in a
 /// periodic cell, or deposited under gravity into config.container.

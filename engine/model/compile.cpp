@@ -229,14 +229,18 @@ TimeLimits report_time_limits(const CompiledModel& cm, const std::vector<double>
 /// A dialect: the same Cundall form, 0.2 pi sqrt(m_eff / k_n), over the
 /// species pairs in use at their smallest radius, where the normal model's
 /// stiffness is constant, and the tangential spring's limit where its is;
-/// infinite otherwise (then the scene must give time_step_s). The dashpots'
-/// limit is not modelled for dialects.
+/// infinite otherwise (then the scene must give time_step_s); and the
+/// tangential dashpot's limit where the damping model's dashpots do not
+/// depend on the overlap (as the report's law: at x_gamma_t ~ 1 the packing
+/// of a loose state chattered at the Cundall step and never settled).
 TimeLimits dialect_time_limits(const SimModel& m, const std::vector<double>& smallest) {
   const std::size_t n = m.species.size();
   const contact::SubModelInfo& normal = contact::chosen_sub_model(m.law.dialect, m.law.sub_models,
                                                                   contact::SubModelKind::kNormal);
   const contact::SubModelInfo& tangential = contact::chosen_sub_model(m.law.dialect, m.law.sub_models,
                                                                       contact::SubModelKind::kTangential);
+  const contact::SubModelInfo& damping = contact::chosen_sub_model(m.law.dialect, m.law.sub_models,
+                                                                   contact::SubModelKind::kDamping);
   TimeLimits t;
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b) {
@@ -250,6 +254,14 @@ TimeLimits dialect_time_limits(const SimModel& m, const std::vector<double>& sma
                          : normal.tangential_stiffness_N_m ? normal.tangential_stiffness_N_m(c.normal.data())
                                                            : 0.0;
       if (k_t > 0) t.spring_s = std::min(t.spring_s, contact::tangential_spring_stable_step_s(1.0, k_t, ma, mb));
+      if (damping.constant_dashpots) {
+        const contact::Dashpots d = damping.constant_dashpots(c.normal.data(), ma * mb / (ma + mb));
+        // LIGGGHTS names the tangential dashpot; LAMMPS scales the normal one.
+        const double c_t = d.tangential_N_s_m > 0 ? d.tangential_N_s_m
+                           : tangential.dashpot_ratio ? tangential.dashpot_ratio(c.tangential.data()) * d.normal_N_s_m
+                                                      : 0.0;
+        t.damping_s = std::min(t.damping_s, contact::tangential_dashpot_stable_step_of_s(c_t, ma, mb));
+      }
     }
   return t;
 }
@@ -309,8 +321,8 @@ CompiledModel compile_model(SimModel spec, const SimState& state, const Features
     if (m.time_step_s > dt_damp * (1 + 1e-12))
       throw InputError(m.source, "/time_step_s",
                        number(m.time_step_s) + " s is above the stability limit of the tangential dashpots, " +
-                           number(dt_damp) + " s (TDAMP too strong for this step); allowed: (0, " + number(dt_damp) +
-                           "] s, or lower TDAMP");
+                           number(dt_damp) + " s (the tangential dashpot, TDAMP or the dialect's x_gamma_t / gamma_t, is too strong "
+                           "for this step); allowed: (0, " + number(dt_damp) + "] s, or lower the tangential damping");
     if (m.time_step_s > dt_spring * (1 + 1e-12))
       throw InputError(m.source, "/time_step_s",
                        number(m.time_step_s) + " s is above the stability limit of the tangential springs, " +

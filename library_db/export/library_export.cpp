@@ -8,6 +8,7 @@
 
 #include "contact/dialect_conversion.hpp"
 #include "contact/relations.hpp"
+#include "contact/submodels/registry.hpp"
 #include "core/coefficients.hpp"
 #include "core/types.hpp"
 
@@ -65,6 +66,67 @@ std::vector<std::string> scalar_columns() {
 }
 const std::vector<std::string> kScalarColumns = scalar_columns();
 
+/// The engine dialect a row was calibrated in ("lsdyna" for the report's
+/// law, also for rows older than the contact_law field).
+std::string row_dialect(const json& r) {
+  return r.contains("contact_law") && r["contact_law"].is_object() ? r["contact_law"].value("dialect", "lsdyna")
+                                                                   : std::string("lsdyna");
+}
+
+/// Refuses a row whose law is another engine's: the report's cards and the
+/// conversions below take the report's coefficients.
+void require_report_law(const library::SoilUnitRecord& u, const char* format) {
+  const std::string d = row_dialect(u.row);
+  if (d != "lsdyna")
+    throw std::invalid_argument("soil unit " + std::to_string(u.id) + " was calibrated in the " + d +
+                                " dialect: its law has no " + format + " form here; export it with --format " + d +
+                                " (or --deck)");
+}
+
+/// pair_coeff lines of a row calibrated in the lammps dialect: its own
+/// sub-models and parameters per type pair, in pair granular's order.
+std::string lammps_dialect_row(const library::SoilUnitRecord& u) {
+  const json& r = u.row;
+  const json& law = r["contact_law"];
+  const json& pairs = r.value("dialect_pairs", json::array());
+  const std::size_t n = std::size_t(std::llround(std::sqrt(double(pairs.size()))));
+  if (n == 0 || n * n != pairs.size())
+    throw std::invalid_argument("soil unit " + std::to_string(u.id) + ": its dialect_pairs hold " +
+                                std::to_string(pairs.size()) + " pairs, not a species count squared");
+  std::ostringstream out;
+  out << "# soilunit soil unit " << u.id << " (" << u.source << "): " << r.value("density_state", "?") << ", "
+      << r.value("psd", "?") << "\n# calibrated in soilunit's lammps dialect: LAMMPS's own law, written as it is\n"
+      << "pair_style granular\n";
+  using contact::SubModelKind;
+  const std::pair<SubModelKind, const char*> kinds[] = {{SubModelKind::kNormal, "normal"},
+                                                        {SubModelKind::kDamping, "damping"},
+                                                        {SubModelKind::kTangential, "tangential"},
+                                                        {SubModelKind::kRolling, "rolling"}};
+  char b[64];
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t c = a; c < n; ++c) {
+      const json& p = pairs[a * n + c];
+      out << "pair_coeff " << a + 1 << " " << c + 1;
+      for (const auto& [kind, word] : kinds) {
+        const std::string name = law.value(word, "none");
+        const int k = contact::find_sub_model(Dialect::kLammps, kind, name);
+        if (k < 0)
+          throw std::invalid_argument("soil unit " + std::to_string(u.id) + ": " + word + " model \"" + name +
+                                      "\" is not a lammps sub-model");
+        if (kind == SubModelKind::kRolling && name == "none") continue;
+        out << (kind == SubModelKind::kNormal ? " " : std::string(" ") + word + " ") << name;
+        for (const contact::SubModelParameter& q :
+             contact::registered_sub_models(Dialect::kLammps, kind)[std::size_t(k)].parameters) {
+          std::snprintf(b, sizeof b, " %.17g", p.value(q.key, 0.0));
+          out << b;
+        }
+      }
+      if (law.value("limit_damping", false)) out << " limit_damping";
+      out << "\n";
+    }
+  return out.str();
+}
+
 std::string csv(const std::vector<library::SoilUnitRecord>& units) {
   std::ostringstream out;
   const std::vector<std::string> cols = csv_columns();
@@ -102,6 +164,7 @@ std::string markdown(const std::vector<library::SoilUnitRecord>& units, const Cr
     };
   };
   std::vector<Line> lines = {
+      {"contact law (engine dialect)", [](const json& r) { return row_dialect(r); }},
       {"PSD", [](const json& r) { return r.value("psd", "-"); }},
       {"R1 / R2 [mm]", [](const json& r) {
          std::string s = short_num(json(field(r, "radius_1_m").get<double>() * 1e3), "%.2f");
@@ -165,6 +228,7 @@ std::string lsdyna(const std::vector<library::SoilUnitRecord>& units) {
   std::ostringstream out;
   char b[256];
   for (const auto& u : units) {
+    require_report_law(u, "LS-DYNA");
     const json& r = u.row;
     out << "$ soilunit soil unit " << u.id << " (" << u.source << "): " << r.value("density_state", "?") << ", "
         << r.value("psd", "?") << "\n"
@@ -235,6 +299,8 @@ std::string lammps(const std::vector<library::SoilUnitRecord>& units) {
                                 (ids.empty() ? std::string() : " (ids " + ids + ")") + ": narrow the filters");
   }
   const library::SoilUnitRecord& u = units.front();
+  if (row_dialect(u.row) == "lammps") return lammps_dialect_row(u);
+  require_report_law(u, "LAMMPS");
   const json& r = u.row;
   const std::vector<SphereType> types = sphere_types(r);
   std::vector<PairCoefficients> own;
@@ -288,6 +354,7 @@ std::string liggghts(const std::vector<library::SoilUnitRecord>& units) {
     throw std::invalid_argument("--format liggghts writes one soil unit (its properties are global); " +
                                 std::to_string(units.size()) + " matched: narrow the filters");
   const library::SoilUnitRecord& u = units.front();
+  require_report_law(u, "LIGGGHTS");
   const json& r = u.row;
   const std::vector<SphereType> types = sphere_types(r);
   const std::size_t n = types.size();

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -75,19 +77,45 @@ TEST(Target, ErrorsNameTheFileAndKey) {
   EXPECT_THROW(calibrator::parse_target(with_fractions(t), "bad.json"), InputError) << "verification needs fresh seeds";
 }
 
-TEST(Target, ACampaignRefusesAnEngineDialect) {
+/// tiny_target() in the lammps dialect: the free parameters are LAMMPS's keys.
+json tiny_lammps_target() {
   json t = tiny_target();
-  t["lab"]["contact_law"] = {{"dialect", "lammps"}};
+  t["lab"]["contact_law"] = {{"dialect", "lammps"}, {"damping", "velocity"}};
   const json pairs = {{"kn_N_m", 1e5}, {"eta_n0", 1.0}, {"kt_N_m", 9e4}, {"xgammat", 0.5}, {"mu_s", 0.3}};
   t["lab"]["packing"]["pair_defaults"] = pairs;
   t["lab"]["triaxial"]["pair_defaults"] = pairs;
+  t["free"] = {{{"name", "packing.mu_s"}, {"bounds", {0.0, 1.0}}}, {{"name", "test.mu_s"}, {"bounds", {0.1, 1.0}}}};
+  return t;
+}
+
+TEST(Target, ALammpsDialectTargetFreesTheChosenSubModelsKeys) {
+  json t = tiny_lammps_target();
+  t["free"].push_back({{"name", "test.mu_s@b"}, {"bounds", {0.0, 0.9}}});
+  const calibrator::Target target = calibrator::parse_target(with_fractions(t), "t.json");
+  const lab::LabConfig lab =
+      calibrator::apply_parameters(target, {{"test.mu_s", 0.64}, {"test.mu_s@b", 0.36}, {"packing.mu_s", 0.2}});
+  const auto& pairs = lab.test.dialect_pairs;  // aa, ab, ba, bb; tangential = k_t, x_gamma_t, mu_s
+  EXPECT_DOUBLE_EQ(pairs[0].tangential[2], 0.64);
+  EXPECT_DOUBLE_EQ(pairs[3].tangential[2], 0.36);
+  // An unlike pair re-mixed as the dialect reader (and LAMMPS) mixes: geometric mean.
+  EXPECT_DOUBLE_EQ(pairs[1].tangential[2], std::sqrt(0.64 * 0.36));
+  EXPECT_DOUBLE_EQ(pairs[1].normal[0], 1e5);
+  for (const DialectPairParameters& p : lab.packing.dialect_pairs) EXPECT_DOUBLE_EQ(p.tangential[2], 0.2);
+  // The report's keys are not the dialect's.
+  t = tiny_lammps_target();
+  t["free"][1]["name"] = "test.mu_sliding";
   try {
     calibrator::parse_target(with_fractions(t), "dialect.json");
-    ADD_FAILURE() << "a lammps-dialect target was accepted";
+    ADD_FAILURE() << "a report key was accepted in the lammps dialect";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/lab/contact_law/dialect"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("lsdyna dialect only"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("dialect.json: /free/1/name"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lammps sub-models"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mu_s"), std::string::npos) << "lists the allowed keys: " << e.what();
   }
+  // Bounds within the parameter's own allowed values (mu_s >= 0).
+  t = tiny_lammps_target();
+  t["free"][1]["bounds"] = {-0.1, 1.0};
+  EXPECT_THROW(calibrator::parse_target(with_fractions(t), "bad.json"), InputError);
 }
 
 TEST(Target, OnlyTunableCoefficientsMayBeFreed) {
@@ -311,6 +339,39 @@ TEST_F(CampaignCli, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
 // engine's message and scored the finite penalty, the optimizer must go on to
 // its budget, and the verification must end the campaign with a clear error,
 // status "failed" and no soil unit.
+TEST_F(CampaignCli, ALammpsDialectCampaignStoresItsOwnParametersAndExportsThem) {
+  json t = tiny_lammps_target();
+  t["budget"] = {{"density_evaluations", 2}, {"strength_evaluations", 2}};
+  std::ofstream(dir_ / "lammps.json") << with_fractions(t);
+  ASSERT_EQ(run("lammps.db", "lammps.log", "lammps.json"), 0) << read("lammps.log");
+  library::Library lib((dir_ / "lammps.db").string());
+  const std::vector<library::SoilUnitRecord> units = lib.soil_units();
+  ASSERT_EQ(units.size(), 1u);
+  const json& row = units[0].row;
+  EXPECT_EQ(row["contact_law"]["dialect"], "lammps");
+  EXPECT_EQ(row["contact_law"]["damping"], "velocity");
+  ASSERT_EQ(row["dialect_pairs"].size(), 4u);
+  EXPECT_FALSE(row.contains("sliding_friction")) << "the report's columns do not apply";
+  // The calibrated mu_s is the verification point's.
+  double mu_s = -1;
+  for (const library::EvaluationRecord& e : lib.evaluations(*units[0].campaign_id))
+    if (e.stage == "verify" && e.params.contains("test")) mu_s = e.params["test"]["test.mu_s"].get<double>();
+  EXPECT_DOUBLE_EQ(row["dialect_pairs"][0]["mu_s"].get<double>(), mu_s);
+  // Exported in its own law; the report's cards refuse it.
+  const std::string id = std::to_string(units[0].id);
+  const std::string exe = std::string("\"") + SOILUNIT_BINARY + "\" ";
+  const std::string db = " --db \"" + (dir_ / "lammps.db").string() + "\"";
+  const std::string out = " > \"" + (dir_ / "export.txt").string() + "\" 2>&1";
+  ASSERT_EQ(std::system((exe + "export " + id + " --format lammps" + db + out).c_str()), 0) << read("export.txt");
+  char mu[32];
+  std::snprintf(mu, sizeof mu, " %.17g", mu_s);
+  EXPECT_NE(read("export.txt").find("pair_coeff 1 2 hooke 100000 1 damping velocity tangential linear_history 90000 0.5"),
+            std::string::npos) << read("export.txt");
+  EXPECT_NE(read("export.txt").find(mu), std::string::npos) << mu << "\n" << read("export.txt");
+  EXPECT_NE(std::system((exe + "export " + id + " --format lsdyna" + db + out).c_str()), 0);
+  EXPECT_NE(read("export.txt").find("calibrated in the lammps dialect"), std::string::npos) << read("export.txt");
+}
+
 TEST_F(CampaignCli, UnstableRunsArePenalisedAndNoSoilUnitIsStoredFromThem) {
   json t = tiny_target();
   t["name"] = "too-small";

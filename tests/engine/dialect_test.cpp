@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "contact/relations.hpp"
 #include "contact/submodels/registry.hpp"
 #include "core/error.hpp"
 #include "io/scene_config.hpp"
@@ -177,6 +178,40 @@ TEST(LammpsDialect, TheModelRefusesWallsAStepTooLongAndHertzWithoutAStep) {
   scene["pair_defaults"]["kn_Pa"] = 2e6;
   Scene hertz = parse(scene);
   expect_input_error([&] { Simulation(hertz.model, hertz.state); }, {"/time_step_s", "hertz", "give time_step_s"});
+}
+
+TEST(LammpsDialect, AStrongTangentialDashpotLowersTheStepAsTheReportsLawDoes) {
+  // The report's loose packing stage (NDAMP = TDAMP = 1, ShearK 0.9) at
+  // R = 2.5 mm, converted: eta_n0 = 2 sqrt(m_eff k_n), x_gamma_t =
+  // sqrt(ShearK). Its dashpot limit binds below f dt_c, in both laws alike.
+  const double r = 0.0025, m = 2650 * 4.0 / 3.0 * M_PI * r * r * r, k_n = 108838.38383838386, shear_k = 0.9;
+  const double eta_n0 = 2 * std::sqrt(m / 2 * k_n), xgammat = std::sqrt(shear_k);
+  json lammps = head_on_scene(eta_n0);
+  lammps.erase("time_step_s");
+  lammps["time_step_factor"] = 0.2;
+  lammps["pair_defaults"] = {{"kn_N_m", k_n}, {"eta_n0", eta_n0}, {"kt_N_m", shear_k * k_n}, {"xgammat", xgammat},
+                             {"mu_s", 1.0}};
+  for (json& p : lammps["particles"][0]["list"]) p["radius_m"] = r;
+  lammps["particles"][0]["list"][0]["position_m"] = {-0.00255, 0, 0};
+  lammps["particles"][0]["list"][1]["position_m"] = {0.00255, 0, 0};
+  json report = lammps;
+  report.erase("contact_law");
+  report["pair_defaults"] = {{"NormK", 1.0}, {"ShearK", shear_k}, {"NDAMP", 1.0}, {"TDAMP", 1.0}, {"mu_sliding", 1.0}};
+  report["species"][0]["youngs_modulus_Pa"] = 1.724e8;
+  report["species"][0]["poisson_ratio"] = 0.17;
+  const Scene a = parse(lammps), b = parse(report);
+  const Simulation in_lammps(a.model, a.state), in_report(b.model, b.state);
+  EXPECT_TRUE(in_lammps.model().time_step_limited_by_damping);
+  EXPECT_TRUE(in_report.model().time_step_limited_by_damping);
+  EXPECT_DOUBLE_EQ(in_lammps.model().dt_s,
+                   contact::tangential_dashpot_stable_step_of_s(xgammat * eta_n0, m, m));
+  // The same limit to rounding: c_t = x_gamma_t eta_n0 is the report's 2 TDAMP sqrt(m_eff k_t).
+  EXPECT_NEAR(in_lammps.model().dt_s, in_report.model().dt_s, 1e-12 * in_report.model().dt_s);
+  // Asked for explicitly, a longer step is refused with the reason.
+  lammps.erase("time_step_factor");
+  lammps["time_step_s"] = 1.2 * in_lammps.model().dt_s;
+  const Scene too_long = parse(lammps);
+  expect_input_error([&] { Simulation(too_long.model, too_long.state); }, {"/time_step_s", "tangential dashpot"});
 }
 
 TEST(LiggghtsDialect, TheReaderTakesLiggghtsKeysAndRefusesLammpsOnes) {

@@ -26,6 +26,8 @@ struct LinearHistoryTangential {
     history_spring_step(spring, sx, sy, sz, nx, ny, nz, vx, vy, vz, dt, fx, fy, fz);
   }
   static double stiffness_N_m(const double* p) { return p[0]; }
+  /// Its dashpot as a multiple of the normal one.
+  static double dashpot_ratio(const double* p) { return p[1]; }
   /// s2: the squared displacement |s|^2.
   static double energy_J(const double* p, double s2, double) { return 0.5 * p[0] * s2; }
 };

@@ -17,6 +17,8 @@ struct LinearNoHistoryTangential {
       {"xgammat", "-", "the tangential damping x_gamma_t, a multiple of eta_n", kNonNegativeValue},
       {"mu_s", "-", "the sliding friction coefficient mu_s", kNonNegativeValue},
   }};
+  /// Its dashpot as a multiple of the normal one.
+  static double dashpot_ratio(const double* p) { return p[0]; }
   static void step(const double* p, const FrictionLimit& n, double&, double&, double&, double, double, double,
                    double vx, double vy, double vz, double, double& fx, double& fy, double& fz) {
     const double speed = std::sqrt(vx * vx + vy * vy + vz * vz);

@@ -10,6 +10,8 @@ struct LiggghtsMassScaledDamping {
   static constexpr const char* name = "mass_scaled";
   static constexpr SubModelKind kind = SubModelKind::kDamping;
   static constexpr std::array<SubModelParameter, 0> parameters{};
+  /// Its dashpots do not depend on the overlap (the time step's dashpot limit can be known).
+  static constexpr bool constant_dashpots = true;
   /// From the normal model's gamma_n (p[2]) and gamma_t (p[3]).
   static Dashpots dashpots(const double* p, [[maybe_unused]] const DialectContact& c, const ElasticNormal&) {
     return {c.m_eff_kg * p[2], c.m_eff_kg * p[3]};

@@ -9,13 +9,18 @@ namespace {
 template <class M>
 constexpr SubModelInfo info_of() {
   SubModelInfo info{M::name, M::kind, std::span<const SubModelParameter>(M::parameters), false, false, nullptr,
-                    nullptr, nullptr};
+                    nullptr, nullptr, nullptr, nullptr};
   if constexpr (requires { M::has_history; }) info.has_history = M::has_history;
   if constexpr (requires { M::history_even; }) info.history_even = M::history_even;
   if constexpr (requires { M::tangential_stiffness_N_m(nullptr); })
     info.tangential_stiffness_N_m = &M::tangential_stiffness_N_m;
   if constexpr (requires { M::stiffness_N_m(nullptr); }) info.stiffness_N_m = &M::stiffness_N_m;
   if constexpr (requires { M::energy_J(nullptr, 0.0, 0.0); }) info.energy_J = &M::energy_J;
+  if constexpr (requires { M::constant_dashpots; })
+    info.constant_dashpots = [](const double* p, double m_eff_kg) {
+      return M::dashpots(p, DialectContact{0.0, 0.0, m_eff_kg}, ElasticNormal{0.0, 0.0, 0.0});
+    };
+  if constexpr (requires { M::dashpot_ratio(nullptr); }) info.dashpot_ratio = &M::dashpot_ratio;
   return info;
 }
 

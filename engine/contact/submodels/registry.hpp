@@ -86,6 +86,12 @@ struct SubModelInfo {
   /// Its stored energy (normal: at overlap x; tangential, rolling: at
   /// squared displacement x), else null.
   double (*energy_J)(const double* p, double x, double r_eff_m);
+  /// A damping model whose dashpots do not depend on the overlap: them, from
+  /// the normal model's parameters, for a pair of effective mass m_eff; else null.
+  Dashpots (*constant_dashpots)(const double* normal_p, double m_eff_kg);
+  /// A tangential model whose dashpot is a multiple of the normal one
+  /// (LAMMPS's x_gamma_t): that multiple; else null.
+  double (*dashpot_ratio)(const double* p);
 };
 
 /// The sub-models of one kind of a dialect, in index order.
