@@ -3,8 +3,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "contact/dialect_conversion.hpp"
 #include "core/error.hpp"
+#include "decks/lammps_deck.hpp"
 #include "lab/lab_config.hpp"
 
 namespace soilunit::calibrator {
@@ -19,13 +19,7 @@ json lammps_pair(const contact::LammpsEquivalent& e, bool rolling) {
             {"kt_N_m", e.pair.tangential[0]},
             {"xgammat", e.pair.tangential[1]},
             {"mu_s", e.pair.tangential[2]}};
-  if (rolling) {
-    // sds on every pair once one rolls (one rolling model per config); k_roll
-    // = k_t as the conversion gives, mu_roll 0 where this pair does not roll.
-    p["k_roll_N_m"] = e.pair.tangential[0];
-    p["gamma_roll_N_s_m"] = 0.0;
-    p["mu_roll"] = e.pair.rolling[2];
-  }
+  if (rolling) p.update({{"k_roll_N_m", e.pair.rolling[0]}, {"gamma_roll_N_s_m", e.pair.rolling[1]}, {"mu_roll", e.pair.rolling[2]}});
   return p;
 }
 
@@ -33,26 +27,24 @@ json convert_stage(const json& stage, const lab::LabConfig& config, const lab::S
                    const std::string& source, const std::string& path) {
   json out = stage;
   const std::size_t n = config.specimen.grains.size();
-  json pairs = json::array();
+  std::vector<contact::LammpsEquivalent> pairs;
+  try {
+    // sds on every pair of both stages once one rolls (one rolling model per config).
+    pairs = decks::lammps_equivalents(config, model, rolling);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(source, path, error.what());
+  }
+  json list = json::array();
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a; b < n; ++b) {
-      const lab::GrainClass& ga = config.specimen.grains[a];
-      const lab::GrainClass& gb = config.specimen.grains[b];
-      contact::LammpsEquivalent e;
-      try {
-        e = contact::lammps_equivalent_of_report(model.pair_coefficients[a * n + b], ga.material, gb.material,
-                                                 ga.radius_m, gb.radius_m, config.law);
-      } catch (const std::invalid_argument& error) {
-        throw InputError(source, path, "species pair " + ga.material.name + "-" + gb.material.name + ": " + error.what());
-      }
-      json p = lammps_pair(e, rolling);
+      json p = lammps_pair(pairs[a * n + b], rolling);
       if (a == 0 && b == 0) out["pair_defaults"] = p;
-      p["species"] = {ga.material.name, gb.material.name};
-      pairs.push_back(p);
+      p["species"] = {config.specimen.grains[a].material.name, config.specimen.grains[b].material.name};
+      list.push_back(p);
     }
   // Every pair explicitly: an unlike pair's k_n follows both radii, not the
   // geometric mean LAMMPS would mix.
-  if (n > 1) out["pairs"] = pairs;
+  if (n > 1) out["pairs"] = list;
   else out.erase("pairs");
   return out;
 }

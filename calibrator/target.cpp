@@ -277,7 +277,8 @@ lab::LabConfig apply_parameters(const Target& target, const std::map<std::string
 Target parse_target(const std::string& text, const std::string& source) {
   const json doc = parse_strict(text, source);
   const Obj root(source, doc, "",
-                 {"description", "name", "density_state", "psd", "lab", "free", "goals", "budget", "optimizer", "seeds"},
+                 {"description", "name", "density_state", "psd", "lab", "free", "goals", "budget", "optimizer", "seeds",
+                  "crosscheck"},
                  "a calibration target");
   Target t;
   t.source = source;
@@ -307,8 +308,20 @@ Target parse_target(const std::string& text, const std::string& source) {
   read_budget(root, t);
   read_seeds(root, t);
   t.lab.specimen.seed = t.calibration_seeds.front();
+  if (root.has("crosscheck")) {
+    const json& engines = root.array("crosscheck");
+    for (std::size_t k = 0; k < engines.size(); ++k) {
+      const std::string at = root.at("crosscheck") + "/" + std::to_string(k);
+      if (!engines[k].is_string() || engines[k].get<std::string>() != "lammps")
+        root.fail(at, engines[k].dump() + " is not allowed; the engines soilunit cross-checks in: \"lammps\"");
+      if (t.lab.law.dialect == Dialect::kLiggghts)
+        root.fail(at, "a liggghts-dialect target has no LAMMPS form to cross-check");
+      t.crosscheck_engines.push_back(engines[k].get<std::string>());
+    }
+  }
   json canonical = doc;
   canonical.erase("description");
+  canonical.erase("crosscheck");
   t.canonical_text = canonical.dump();
   return t;
 }

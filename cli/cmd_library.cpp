@@ -47,7 +47,25 @@ std::string cell(const json& row, const char* key, const char* format) {
   return fmt(format, row[key].get<double>());
 }
 
+/// A dialect row's parameter `key` over its species' self pairs ("0.5/0.3").
+std::string self_pairs(const json& row, const char* key) {
+  const json& pairs = row["dialect_pairs"];
+  const std::size_t n = std::size_t(std::llround(std::sqrt(double(pairs.size()))));
+  std::string out;
+  for (std::size_t s = 0; s < n; ++s) {
+    const json& v = pairs[s * n + s];
+    out += (out.empty() ? "" : "/") + (v.contains(key) ? fmt("%g", v[key].get<double>()) : std::string("-"));
+  }
+  return out.empty() ? "-" : out;
+}
+
+/// The query table's friction columns: the report's, or a dialect's own
+/// (mu_s and mu_roll of LAMMPS's sub-models; no jamming term there).
 std::string first(const json& row, const char* key) {
+  if (row.contains("dialect_pairs") && row["dialect_pairs"].is_array()) {
+    const std::string k = key;
+    return k == "sliding_friction" ? self_pairs(row, "mu_s") : k == "rolling_friction" ? self_pairs(row, "mu_roll") : "-";
+  }
   if (!row.contains(key) || !row[key].is_array() || row[key].empty()) return "-";
   std::string out;
   for (const json& v : row[key]) out += (out.empty() ? "" : "/") + fmt("%g", v.get<double>());
@@ -118,6 +136,22 @@ void calibrate(const std::string& target_path, const std::string& db, int thread
             << (all_met ? "all goals met" : "some goals missed: widen the bounds or raise the budget") << "\n\n"
             << "stored soil unit " << r.soil_unit_id << " in " << db << ":\n";
   print_table({*lib.soil_unit(r.soil_unit_id)}, std::cout);
+  // The target's cross-checks, as its last stage: each engine once per row.
+  for (const std::string& engine : target.crosscheck_engines) {
+    bool done = false;
+    for (const library::CrosscheckRecord& c : lib.crosschecks(r.soil_unit_id)) done = done || c.engine == engine;
+    if (done) {
+      std::cout << "\nsoil unit " << r.soil_unit_id << " is already cross-checked in " << engine << " (show lists it)\n";
+      continue;
+    }
+    calibrator::CrosscheckOptions o;
+    o.engine = engine;
+    o.work_dir = "crosscheck_unit_" + std::to_string(r.soil_unit_id) + "_" + engine;
+    std::cout << '\n';
+    const calibrator::CrosscheckOutcome c = calibrator::crosscheck_soil_unit(lib, r.soil_unit_id, o, std::cout);
+    std::cout << "  " << c.engine_version << ": dphi_peak " << fmt("%+.2f", c.delta_phi_peak_deg) << " deg, de0 "
+              << fmt("%+.4f", c.delta_e0) << "; stored with soil unit " << r.soil_unit_id << "\n";
+  }
   std::cout << "\nnext:\n"
             << "  ./build/soilunit show " << r.soil_unit_id << " --db " << db << '\n'
             << "  ./build/soilunit query --db " << db << '\n'

@@ -53,7 +53,8 @@ struct TestScale {
   double dt_s = 0;
   double critical_dt_s = 0;
   lab::GrainScale grains;
-  Vec3 response_Pa_s = Vec3::Zero();  ///< C_a dt + eta_a
+  Vec3 stiffness_Pa = Vec3::Zero();  ///< C_a, the affine stiffness of the contact network
+  Vec3 viscosity_Pa_s = Vec3::Zero();  ///< eta_a, the affine dashpot viscosity
   double solid_volume_m3 = 0;
 };
 
@@ -67,7 +68,8 @@ TestScale test_scale(const lab::LabConfig& config, const lab::Specimen& specimen
   t.critical_dt_s = sim.model().critical_time_step_s;
   t.grains = lab::grain_scale(sim.model().spec, sim.state());
   const StressReport r = average_stress(sim.state(), sim.state().domain.volume_m3());
-  t.response_Pa_s = r.axial_stiffness_Pa * t.dt_s + r.axial_viscosity_Pa_s;
+  t.stiffness_Pa = r.axial_stiffness_Pa;
+  t.viscosity_Pa_s = r.axial_viscosity_Pa_s;
   t.solid_volume_m3 = lab::solid_volume_m3(specimen.state);
   return t;
 }
@@ -107,8 +109,17 @@ std::string triaxial_input(const lab::LabConfig& config, const lab::Specimen& sp
   // A wave crosses a grain in about dt_c / 2: sqrt(m / k) per contact.
   const double critical = scale.critical_dt_s > 0 ? scale.critical_dt_s : dt / config.time_step_factor;
   const double transit_steps = edge / scale.grains.mean_diameter_m * critical / (2 * dt);
-  const double gain = 1.0 / (8 * transit_steps);
-  const double integral_gain = gain / (10 / gain);
+  // L = e / tau + sum_steps(e) dt / (4 tau^2), e = (sigma - P) / C: the
+  // error closes in tau if the network responded affinely (it responds
+  // softer, so slower), the integral carries a steady rate after 4 tau.
+  const double tau_s = 3 * transit_steps * dt;
+  const double gain = 1.0 / tau_s, integral_gain = dt / (4 * tau_s * tau_s);
+  // Consolidation deforms affinely (remap x), so it takes soilunit's own law:
+  // L = g (sigma - P) / (C dt + eta), g the config's consolidation gain.
+  Vec3 consolidation_gain;
+  for (int a = 0; a < 3; ++a)
+    consolidation_gain[a] = config.consolidation.gain * scale.stiffness_Pa[a] /
+                            (scale.stiffness_Pa[a] * dt + scale.viscosity_Pa_s[a]);
   const auto steps_for = [&](double strain) { return std::uint64_t(std::ceil(strain / (rate * dt))); };
   const std::uint64_t shear_steps = steps_for(t.max_axial_strain);
   const std::uint64_t every = std::max<std::uint64_t>(1, steps_for(t.record_every_strain));
@@ -120,23 +131,46 @@ std::string triaxial_input(const lab::LabConfig& config, const lab::Specimen& sp
   d << "# soilunit periodic triaxial test at " << number(confining_Pa) << " Pa (docs/decks.md)\n"
     << deck_head(config, config.test, data_file, 0.4 * smallest_radius_m(config)) << "timestep " << number(dt)
     << "\nfix move all nve/sphere\ncompute stress all pressure NULL virial\nthermo 1000\n"
-    << "thermo_style custom step ke c_stress[1] c_stress[2] c_stress[3] lx ly lz\n"
+    // The unbalanced-force ratio of soilunit's stop rule, estimated: the mean
+    // |net force| over the mean contact force, the latter from the stress,
+    // 3 p V / (N_c d) (Love-Weber with branch vectors of one mean diameter).
+    << "compute contacts all contact/atom\ncompute contact_count all reduce sum c_contacts\n"
+    << "variable net_force atom sqrt(fx*fx+fy*fy+fz*fz)\ncompute net_force_mean all reduce ave v_net_force\n"
+    << "variable unbalanced equal c_net_force_mean*c_contact_count*" << number(scale.grains.mean_diameter_m)
+    << "/(2*(c_stress[1]+c_stress[2]+c_stress[3])*vol)\n"
+    // thermo at every run's end keeps the computes current for the checks between runs.
+    << "thermo_style custom step ke c_stress[1] c_stress[2] c_stress[3] lx ly lz c_contact_count c_net_force_mean "
+       "v_unbalanced\n"
     << "variable P equal " << number(confining_Pa) << "\n"
-    << "variable rate_cap equal " << number(5 * rate) << "\n";
+    // The cap on a servo-held edge: consolidation as soilunit's, an inertial
+    // number at P (quasi-static: a faster one compacts the specimen more);
+    // shearing five times the axial rate (lab/periodic_tests.cpp).
+    // While the mean stress is below 5% of P (a gas), gas_rate_factor times that, as soilunit's.
+    << "variable rate_cap equal "
+    << number(lab::strain_rate_for_inertial_number(config.consolidation.inertial_number, scale.grains, confining_Pa))
+    << "*(1+" << number(config.consolidation.gas_rate_factor - 1) << "*((c_stress[1]+c_stress[2]+c_stress[3])/3<"
+    << number(0.05 * confining_Pa) << "))\n";
   // The servo: error / R per axis, its running mean (the integral), the capped rate.
   const char* axes[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
-    d << "variable e" << axes[a] << " equal (c_stress[" << a + 1 << "]-v_P)/" << number(scale.response_Pa_s[a])
+    d << "variable e" << axes[a] << " equal (c_stress[" << a + 1 << "]-v_P)/" << number(scale.stiffness_Pa[a])
       << "\n";
   }
   d << "variable servo_start equal 0\n";
-  const auto servo = [&](const char* fix_name) {
+  // The integral only while shearing: consolidation ends at rest (as
+  // soilunit's, cell_servo.hpp), and an integral wound up along its ramp
+  // overshot the confinement by half and compacted the specimen.
+  const auto servo = [&](const char* fix_name, bool integral, const Vec3& proportional) {
     std::ostringstream s;
+    // Also what makes LAMMPS tally the virial on every step, which the
+    // servo's variables read.
     s << "fix " << fix_name << " all ave/time 1 1 1 v_ex v_ey v_ez ave running\n";
     for (int a = 0; a < 3; ++a) {
       const std::string x = axes[a];
-      s << "variable r" << x << " equal " << number(gain) << "*v_e" << x << "+" << number(integral_gain) << "*f_"
-        << fix_name << "[" << a + 1 << "]*(step-v_servo_start+1)\n"
+      s << "variable r" << x << " equal " << number(proportional[a]) << "*v_e" << x;
+      if (integral)
+        s << "+" << number(integral_gain) << "*f_" << fix_name << "[" << a + 1 << "]*(step-v_servo_start+1)";
+      s << "\n"
         << "variable L" << x << " equal v_r" << x << "+(v_rate_cap-v_r" << x << ")*(v_r" << x
         << ">v_rate_cap)+(-v_rate_cap-v_r" << x << ")*(v_r" << x << "<-v_rate_cap)\n"
         << "variable v" << x << " equal v_L" << x << "*l" << x << "\n"
@@ -147,12 +181,13 @@ std::string triaxial_input(const lab::LabConfig& config, const lab::Specimen& sp
   };
   d << "# consolidation: all three edges servo-controlled, in chunks of " << chunk << " steps\n"
     << "variable servo_start equal $(step)\n"
-    << servo("integral_c") << "variable chunk loop " << chunks << "\nlabel consolidate\n"
+    << servo("integral_c", false, consolidation_gain) << "variable chunk loop " << chunks << "\nlabel consolidate\n"
     << "variable lx0 equal $(lx)\nvariable ly0 equal $(ly)\nvariable lz0 equal $(lz)\n"
-    << "fix cell all deform 1 x variable v_dx v_vx y variable v_dy v_vy z variable v_dz v_vz remap v\n"
+    << "fix cell all deform 1 x variable v_dx v_vx y variable v_dy v_vy z variable v_dz v_vz remap x\n"
     << "run " << chunk << "\nunfix cell\n"
     << "if \"$(abs(c_stress[1]/v_P-1)) < " << number(c.stress_tolerance) << " && $(abs(c_stress[2]/v_P-1)) < "
     << number(c.stress_tolerance) << " && $(abs(c_stress[3]/v_P-1)) < " << number(c.stress_tolerance)
+    << " && $(v_unbalanced) < " << number(c.unbalanced_force_tolerance)
     << "\" then \"jump SELF consolidated\"\nnext chunk\njump SELF consolidate\n"
     << "print \"SOILUNIT_ERROR consolidation at " << number(confining_Pa) << " Pa did not converge in "
     << chunks * chunk << " steps\"\nquit 3\nlabel consolidated\nunfix integral_c\n";
@@ -164,7 +199,8 @@ std::string triaxial_input(const lab::LabConfig& config, const lab::Specimen& sp
     << "print \"# step lx_m ly_m lz_m sxx_Pa syy_Pa szz_Pa (virial, compression positive)\" file " << run.curve
     << " screen no\nprint \"# consolidation_steps $(step)\" append " << run.curve << " screen no\n"
     << "print \"0" << row << "\" append " << run.curve << " screen no\n"
-    << "reset_timestep 0\nvariable servo_start equal 0\n" << servo("integral_s")
+    << "reset_timestep 0\nvariable servo_start equal 0\nvariable rate_cap equal " << number(5 * rate) << "\n"
+    << servo("integral_s", true, Vec3::Constant(gain))
     << "variable lx0 equal $(lx)\nvariable ly0 equal $(ly)\n"
     << "velocity all set 0 0 0\n"
     << "velocity all ramp vz $(" << number(rate) << "*lz/2) $(-" << number(rate)
@@ -177,37 +213,52 @@ std::string triaxial_input(const lab::LabConfig& config, const lab::Specimen& sp
 
 }  // namespace
 
-std::vector<std::string> lammps_pair_coeff_lines(const lab::LabConfig& config, const lab::StageModel& stage) {
-  require_lammps_law(config);
+std::vector<contact::LammpsEquivalent> lammps_equivalents(const lab::LabConfig& config, const lab::StageModel& stage,
+                                                           bool sds_everywhere) {
   const std::size_t n = config.specimen.grains.size();
-  std::vector<std::string> lines;
+  std::vector<contact::LammpsEquivalent> out(n * n);
+  const int sds = contact::find_sub_model(Dialect::kLammps, contact::SubModelKind::kRolling, "sds");
   for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = a; b < n; ++b) {
-      const std::string head = "pair_coeff " + std::to_string(a + 1) + " " + std::to_string(b + 1) + " ";
-      if (config.law.dialect == Dialect::kLammps) {
-        lines.push_back(head + lammps_terms(config.law.sub_models, stage.dialect_pairs[a * n + b]));
-        continue;
-      }
+    for (std::size_t b = 0; b < n; ++b) {
       const lab::GrainClass& ga = config.specimen.grains[a];
       const lab::GrainClass& gb = config.specimen.grains[b];
-      contact::LammpsEquivalent e;
+      contact::LammpsEquivalent& e = out[a * n + b];
       try {
         e = contact::lammps_equivalent_of_report(stage.pair_coefficients[a * n + b], ga.material, gb.material,
                                                  ga.radius_m, gb.radius_m, config.law);
       } catch (const std::invalid_argument& error) {
-        throw std::invalid_argument(config.source + ": species pair " + ga.material.name + "-" + gb.material.name +
-                                    ": " + error.what());
+        throw std::invalid_argument("species pair " + ga.material.name + "-" + gb.material.name + ": " + error.what());
       }
-      // sds on every pair once one rolls: pair granular mixes only like forms
-      // (mu_roll 0 resists nothing).
-      if (e.sub_models.rolling == 0)
-        for (const PairCoefficients& other : stage.pair_coefficients)
-          if (other.mu_rolling > 0) {
-            e.sub_models.rolling = std::uint8_t(contact::find_sub_model(Dialect::kLammps, contact::SubModelKind::kRolling, "sds"));
-            e.pair.rolling = {e.pair.tangential[0], 0.0, 0.0, 0};
-            break;
-          }
-      lines.push_back(head + lammps_terms(e.sub_models, e.pair));
+      // k_roll = k_t, no dashpot, mu_roll 0: a rolling model that resists nothing.
+      if (sds_everywhere && e.sub_models.rolling != sds) {
+        e.sub_models.rolling = std::uint8_t(sds);
+        e.pair.rolling = {e.pair.tangential[0], 0.0, 0.0, 0};
+      }
+    }
+  return out;
+}
+
+std::vector<std::string> lammps_pair_coeff_lines(const lab::LabConfig& config, const lab::StageModel& stage) {
+  require_lammps_law(config);
+  const std::size_t n = config.specimen.grains.size();
+  std::vector<contact::LammpsEquivalent> report;
+  if (config.law.dialect == Dialect::kLsDyna) {
+    // sds on every pair once one rolls: pair granular mixes only like forms.
+    bool rolls = false;
+    for (const PairCoefficients& c : stage.pair_coefficients) rolls = rolls || c.mu_rolling > 0;
+    try {
+      report = lammps_equivalents(config, stage, rolls);
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument(config.source + ": " + error.what());
+    }
+  }
+  std::vector<std::string> lines;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a; b < n; ++b) {
+      const std::string head = "pair_coeff " + std::to_string(a + 1) + " " + std::to_string(b + 1) + " ";
+      lines.push_back(head + (config.law.dialect == Dialect::kLammps
+                                  ? lammps_terms(config.law.sub_models, stage.dialect_pairs[a * n + b])
+                                  : lammps_terms(report[a * n + b].sub_models, report[a * n + b].pair)));
     }
   return lines;
 }

@@ -4,18 +4,20 @@
 // per confinement.
 //
 // The periodic test in LAMMPS: one fix deform holds the cell. Consolidation
-// servo-controls all three edges to the confinement, in chunks, until every
-// axial stress is within the config's tolerance; shearing then shortens z at
+// servo-controls all three edges to the confinement (remap x: affine, as
+// soilunit's), in chunks, until every axial stress is within the config's
+// tolerance and an estimate of the unbalanced-force ratio below its own;
+// shearing (remap v) then shortens z at
 // the config's constant engineering rate (erate) while x and y stay
 // servo-controlled. LAMMPS has no soilunit servo, so the deck writes one in
-// its variable language: each controlled edge moves at
-//   L_aa = g (sigma_aa - P) / R_a + g_i sum_steps (sigma_aa - P) / R_a,
-// capped at 5x the axial rate, with R_a = C_a dt + eta_a soilunit's affine
-// response estimate of the packed specimen (cell_servo.hpp). The cell
-// deforms with `remap v`: LAMMPS moves no sphere affinely, the flow enters
-// through the periodic images, so the gains are far lower than soilunit's
-// (a change of lateral strain rate reaches the middle of the cell after a
-// wave transit): g = 1 / (40 transit times in steps), integral time 4/g steps.
+// its variable language (docs/decks.md, "The servo"): while consolidating,
+// soilunit's own law L = g (sigma - P) / (C dt + eta); while shearing,
+//   L_aa = e / tau + sum_steps(e) dt / (4 tau^2),  e = (sigma_aa - P) / C_a,
+// tau three wave transits of the cell (remap v: a change of lateral rate
+// reaches the middle of the cell after a transit). C_a and eta_a are
+// soilunit's affine estimates for the packed specimen; the caps are
+// soilunit's (consolidation: the strain rate of its inertial number at P,
+// gas_rate_factor times that below 5% of P; shearing: 5x the axial rate).
 // Shearing starts from the affine velocity field of the axial rate, as
 // soilunit's does (its velocities are peculiar to that field).
 #pragma once
@@ -23,11 +25,20 @@
 #include <string>
 #include <vector>
 
+#include "contact/dialect_conversion.hpp"
 #include "decks/engine_deck.hpp"
 #include "lab/lab_config.hpp"
 #include "lab/specimen.hpp"
 
 namespace soilunit::decks {
+
+/// A stage of a config in the report's law, in LAMMPS's terms per species
+/// pair (n^2, row-major; contact::lammps_equivalent_of_report at the two
+/// species' radii); sds_everywhere gives every pair sds (k_roll = k_t, mu_roll
+/// 0 where the pair does not roll), as pair granular needs once one pair
+/// rolls. std::invalid_argument naming the pair where LAMMPS has no form.
+std::vector<contact::LammpsEquivalent> lammps_equivalents(const lab::LabConfig& config, const lab::StageModel& stage,
+                                                           bool sds_everywhere);
 
 /// "pair_coeff I J ..." lines, one per type pair I <= J (types are the
 /// species + 1), for a stage of the config: its own coefficients in the

@@ -181,6 +181,29 @@ TEST_F(Crosscheck, AMissingEngineOrARowWithoutCampaignIsAClearError) {
   EXPECT_TRUE(lib.crosschecks(id).empty());
 }
 
+TEST_F(Crosscheck, ATargetAsksForTheCrosscheckAsItsLastStageOncePerEngine) {
+  json target = json::parse(kTarget);
+  target["budget"] = {{"density_evaluations", 1}, {"strength_evaluations", 2}};
+  std::ofstream(dir_ / "plain.json") << target.dump();
+  target["crosscheck"] = {"lammps"};
+  std::ofstream(dir_ / "checked.json") << target.dump();
+  ASSERT_EQ(run(lammps(), "calibrate plain.json --db lib.db"), 0) << log();
+  // The same campaign (crosscheck is not part of its identity): only the cross-check runs.
+  ASSERT_EQ(run(lammps(), "calibrate checked.json --db lib.db"), 0) << log();
+  EXPECT_NE(log().find("LAMMPS 1 Jan 2000 - stand-in: dphi_peak"), std::string::npos) << log();
+  ASSERT_EQ(run(lammps(), "calibrate checked.json --db lib.db"), 0) << log();
+  EXPECT_NE(log().find("already cross-checked in lammps"), std::string::npos) << log();
+  library::Library lib(db());
+  EXPECT_EQ(lib.campaigns().size(), 1u);
+  const std::vector<library::SoilUnitRecord> units = lib.soil_units();
+  ASSERT_EQ(units.size(), 1u);
+  EXPECT_EQ(lib.crosschecks(units[0].id).size(), 1u);
+  target["crosscheck"] = {"ls-dyna"};
+  std::ofstream(dir_ / "bad.json") << target.dump();
+  EXPECT_EQ(run(lammps(), "calibrate bad.json --db lib.db"), 2) << log();
+  EXPECT_NE(log().find("bad.json: /crosscheck/0"), std::string::npos) << log();
+}
+
 TEST_F(Crosscheck, ExportDeckWritesTheRowsSpecimenAndTest) {
   const std::int64_t id = calibrated_row();
   ASSERT_EQ(run("", "export " + std::to_string(id) + " --deck triaxial --format lammps --out deck --db lib.db"), 0)

@@ -10,6 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include <sqlite3.h>
+
 #include "export/library_export.hpp"
 #include "library.hpp"
 
@@ -52,6 +54,40 @@ TEST_F(LibraryTest, NewFileIsMigratedToTheCurrentSchemaInWalMode) {
   // Reopening runs no migration twice.
   library::Library again(path_);
   EXPECT_EQ(again.schema_version(), library::current_schema_version());
+}
+
+TEST_F(LibraryTest, AVersionOneFileGainsTheCrosscheckTableAndKeepsItsRows) {
+  std::int64_t id = 0;
+  {
+    library::Library lib(path_);
+    library::SoilUnitRecord u;
+    u.source = "soilunit";
+    u.row = sample_row("loose", 22.0, 7.0);
+    id = lib.store_soil_unit(u, {});
+  }
+  // Back to schema 1 as a file written before cross-checks existed.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE crosschecks; PRAGMA user_version = 1;", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  library::Library lib(path_);
+  EXPECT_EQ(lib.schema_version(), 2);
+  ASSERT_TRUE(lib.soil_unit(id).has_value());
+  EXPECT_TRUE(lib.crosschecks(id).empty());
+  library::CrosscheckRecord c;
+  c.soil_unit_id = id, c.engine = "lammps", c.engine_version = "LAMMPS 29 Sep 2021 - Update 2", c.deck_hash = "00ff";
+  c.delta_phi_peak_deg = 0.3, c.delta_phi_cv_deg = -0.1, c.delta_e0 = 0.002, c.wall_s = 12;
+  c.result = {{"seeds", {3, 4, 5}}};
+  lib.store_crosscheck(c);
+  const std::vector<library::CrosscheckRecord> back = lib.crosschecks(id);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(library::crosscheck_summary(back[0]),
+            "LAMMPS 29 Sep 2021 - Update 2: dphi_peak +0.30 deg, dphi_cv -0.10 deg, de0 +0.0020 (3 seeds, deck 00ff)");
+  library::SoilUnitFilter verified;
+  verified.verified_engine = "lammps";
+  EXPECT_EQ(lib.soil_units(verified).size(), 1u);
+  verified.verified_engine = "liggghts";
+  EXPECT_TRUE(lib.soil_units(verified).empty());
 }
 
 TEST_F(LibraryTest, ConcurrentOpenersOfANewFileMigrateItOnce) {

@@ -10,9 +10,10 @@
 // <= 0.4 deg, |de0| <= 0.0004, against a seed-to-seed scatter of phi_peak of
 // about 1.5 deg at this size. The bounds, 1.5 deg and 0.002, are the
 // scatter of one seed and five times the e0 differences: a deck that
-// lost a coefficient, a unit or the stress servo fails them (the servo
-// alone, made five times slower, moved phi_peak by 1.1 deg and let the
-// lateral stress drift 30% off the confinement).
+// lost a coefficient, a unit or the stress servo fails them (a servo twenty
+// times slower let the lateral stress reach 2.4 P and moved phi_peak by
+// 2.7 deg on 2,000 spheres at I = 4e-3; expect_servo_held checks the
+// stress itself).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -73,9 +74,9 @@ class CrosscheckLammps : public ::testing::Test {
       std::istringstream row(line);
       double step, lx, ly, lz, sxx, syy, szz;
       ASSERT_TRUE(row >> step >> lx >> ly >> lz >> sxx >> syy >> szz) << line;
-      // Consolidated to the config's 1%; then within 10% while shearing (400
-      // spheres: the stress of one axis fluctuates by a few % as chains buckle).
-      const double allowed = rows == 0 ? 0.01 : 0.10;
+      // Consolidated to the config's 1%; then within 5% while shearing (400
+      // spheres at I = 5e-4: within 0.3% measured; 2,000 at 4e-3: 8% early on).
+      const double allowed = rows == 0 ? 0.01 : 0.05;
       EXPECT_NEAR(sxx / confining_Pa, 1.0, allowed) << curve << " row " << rows;
       EXPECT_NEAR(syy / confining_Pa, 1.0, allowed) << curve << " row " << rows;
       ++rows;
