@@ -36,12 +36,23 @@ std::string lammps_terms(const SubModelChoice& choice, const DialectPairParamete
       contact::chosen_sub_model(Dialect::kLammps, choice, SubModelKind::kTangential);
   const contact::SubModelInfo& rolling = contact::chosen_sub_model(Dialect::kLammps, choice, SubModelKind::kRolling);
   std::string s = normal.name;
-  for (std::size_t k = 0; k < normal.parameters.size(); ++k) s += " " + number(p.normal[k]);
-  s += std::string(" damping ") + damping.name + " tangential " + tangential.name;
-  for (std::size_t k = 0; k < tangential.parameters.size(); ++k) s += " " + number(p.tangential[k]);
+  // Appended piece by piece (GCC 12 misreads " " + std::string as an overlapping copy).
+  const auto values = [&s](const double* v, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) {
+      s += ' ';
+      s += number(v[k]);
+    }
+  };
+  values(p.normal.data(), normal.parameters.size());
+  s += " damping ";
+  s += damping.name;
+  s += " tangential ";
+  s += tangential.name;
+  values(p.tangential.data(), tangential.parameters.size());
   if (std::string(rolling.name) != "none") {
-    s += std::string(" rolling ") + rolling.name;
-    for (std::size_t k = 0; k < rolling.parameters.size(); ++k) s += " " + number(p.rolling[k]);
+    s += " rolling ";
+    s += rolling.name;
+    values(p.rolling.data(), rolling.parameters.size());
   }
   if (choice.limit_damping) s += " limit_damping";
   return s;

@@ -6,10 +6,11 @@
 // law, but a granular assembly is chaotic: rounding differences (and the
 // deck's servo, which is not soilunit's) part the runs once contacts
 // rearrange, so they compare as two closely related realisations of one
-// soil. Measured on 400 spheres (five specimens, 70 and 100 kPa): |dphi_peak|
-// <= 0.4 deg, |de0| <= 0.0004, against a seed-to-seed scatter of phi_peak of
-// about 1.5 deg at this size. The bounds, 1.5 deg and 0.002, are the
-// scatter of one seed and five times the e0 differences: a deck that
+// soil. Measured on these 400-sphere tests (seeds 1-3 in both laws, and on
+// two ranks; 2026-12-18): |dphi_peak| <= 0.45 deg, |de0| <= 0.0002, against
+// a seed-to-seed scatter of phi_peak of about 1.5 deg at this size. The
+// bounds, 1.5 deg and 0.002, are the scatter of one seed and ten times the
+// e0 differences: a deck that
 // lost a coefficient, a unit or the stress servo fails them (a servo twenty
 // times slower let the lateral stress reach 2.4 P and moved phi_peak by
 // 2.7 deg on 2,000 spheres at I = 4e-3; expect_servo_held checks the
