@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "decks/engine_triaxial.hpp"
-#include "decks/lammps_deck.hpp"
 #include "lab/lab_program.hpp"
 
 namespace soilunit::calibrator {
@@ -41,6 +40,9 @@ CrosscheckOutcome crosscheck_lab(const lab::LabConfig& config, const CrosscheckO
   const std::vector<std::uint64_t> seeds =
       options.seeds.empty() ? std::vector<std::uint64_t>{config.specimen.seed} : options.seeds;
   const decks::EngineProgram program = decks::engine_program(options.engine, options.ranks);
+  // Before any run: a missing engine or a test without a deck ends here, not after soilunit's tests.
+  decks::require_engine(program);
+  decks::require_lammps_triaxial(config);
   CrosscheckOutcome out;
   json per_seed = json::array();
   std::string all_decks;
@@ -66,7 +68,7 @@ CrosscheckOutcome crosscheck_lab(const lab::LabConfig& config, const CrosscheckO
     // The engine's.
     const std::filesystem::path dir = options.work_dir / ("seed_" + std::to_string(seed));
     const decks::EngineTriaxialResult e = decks::run_engine_triaxial(program, c, packed.specimen, dir);
-    for (const decks::DeckFile& f : decks::lammps_triaxial_deck(c, packed.specimen).files) all_decks += f.name + "\n" + f.text;
+    all_decks += e.deck_text;
     double engine_steps = 0;
     for (const decks::EngineTriaxialCurve& curve : e.curves)
       engine_steps += n * double(curve.consolidation_steps + curve.run.steps);

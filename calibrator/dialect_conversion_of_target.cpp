@@ -100,6 +100,15 @@ json lammps_dialect_of(const json& doc, const std::string& source) {
       throw InputError(source, path, "\"" + name + "\" has no lammps-dialect key: LAMMPS has one friction coefficient "
                                      "(mu_s = mu_sliding + mu_jamming) and no NDAMP, TDAMP or ShearK of its own; free "
                                      "mu_sliding or mu_rolling");
+    if (renamed != name && name.find("mu_sliding") != std::string::npos) {
+      // mu_s is mu_sliding + mu_jamming: the bounds of mu_sliding are not mu_s's unless jamming is 0.
+      const lab::StageModel& stage = name.rfind("packing.", 0) == 0 ? config.packing : config.test;
+      for (const PairCoefficients& c : stage.pair_coefficients)
+        if (c.mu_jamming != 0)
+          throw InputError(source, path, "\"" + name + "\" becomes mu_s = mu_sliding + mu_jamming, and this stage's "
+                                         "mu_jamming is " + std::to_string(c.mu_jamming) + ": set mu_jamming 0 (or "
+                                         "give the bounds of the sum) before converting");
+    }
     if (renamed.find("mu_roll") != std::string::npos && !rolling)
       throw InputError(source, path, "\"" + name + "\": no stage rolls (mu_rolling 0 everywhere), so the converted "
                                      "config has no rolling model to tune; give mu_rolling > 0 in a stage");

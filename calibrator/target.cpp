@@ -44,18 +44,6 @@ double& dialect_value(DialectPairParameters& p, const DialectSlot& slot) {
   }
 }
 
-/// An unlike pair from the two self pairs, as the dialect reader mixes (and
-/// LAMMPS: the geometric mean of every coefficient).
-DialectPairParameters mix_dialect_pairs(const DialectPairParameters& a, const DialectPairParameters& b) {
-  DialectPairParameters m;
-  for (std::size_t q = 0; q < 4; ++q) {
-    m.normal[q] = std::sqrt(a.normal[q] * b.normal[q]);
-    m.tangential[q] = std::sqrt(a.tangential[q] * b.tangential[q]);
-    m.rolling[q] = std::sqrt(a.rolling[q] * b.rolling[q]);
-  }
-  return m;
-}
-
 /// The keys a target may free: the tunable rows of the coefficient table,
 /// or under a dialect every parameter of the chosen sub-models.
 std::vector<std::string> parameter_keys(const ContactLawOptions& law) {
@@ -256,7 +244,12 @@ lab::LabConfig apply_parameters(const Target& target, const std::map<std::string
       dialect_value(pairs[s * n + s], slot) = it->second;
       for (std::size_t a = 0; a < n; ++a)
         for (std::size_t b = 0; b < n; ++b)
-          if (a != b && (a == s || b == s)) pairs[a * n + b] = mix_dialect_pairs(pairs[a * n + a], pairs[b * n + b]);
+          // Only the freed parameter, as LAMMPS mixes it (the geometric mean):
+          // the unlike pairs' other parameters may be their own (convert
+          // writes k_n at both radii).
+          if (a != b && (a == s || b == s))
+            dialect_value(pairs[a * n + b], slot) =
+                std::sqrt(dialect_value(pairs[a * n + a], slot) * dialect_value(pairs[b * n + b], slot));
       continue;
     }
     std::vector<PairCoefficients>& pairs =
@@ -316,6 +309,9 @@ Target parse_target(const std::string& text, const std::string& source) {
         root.fail(at, engines[k].dump() + " is not allowed; the engines soilunit cross-checks in: \"lammps\"");
       if (t.lab.law.dialect == Dialect::kLiggghts)
         root.fail(at, "a liggghts-dialect target has no LAMMPS form to cross-check");
+      if (t.lab.apparatus != lab::TriaxialApparatus::kPeriodicCell ||
+          t.lab.packing_method != lab::PackingMethod::kIsotropicPeriodic)
+        root.fail(at, "soilunit writes LAMMPS decks of the periodic cell only; this target's test is not one");
       t.crosscheck_engines.push_back(engines[k].get<std::string>());
     }
   }

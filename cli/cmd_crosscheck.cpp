@@ -73,7 +73,7 @@ void register_crosscheck_command(CLI::App& app) {
   c->add_option("--np", a->ranks, "MPI ranks of the engine (mpirun -np K)")->check(CLI::Range(1, 4096));
   c->add_option("--seeds", a->seeds, "specimen seeds (default: the row's verification seeds)")->delimiter(',');
   c->add_option("--db", a->db, "library database")->capture_default_str();
-  c->add_option("--work", a->work, "folder for the decks and engine logs (default: crosscheck_<id>_<engine>)");
+  c->add_option("--work", a->work, "folder for the decks and engine logs (default: crosscheck_unit_<ID>_<engine>, or crosscheck_<config>_<engine>)");
   c->add_option("--threads", a->threads, "OpenMP threads of soilunit's own runs")->check(CLI::Range(1, 1024));
   c->callback([a]() { crosscheck(*a); });
 }

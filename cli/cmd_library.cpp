@@ -23,6 +23,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "crosscheck.hpp"
+#include "decks/engine_triaxial.hpp"
 #include "decks/lammps_deck.hpp"
 #include "lab/lab_program.hpp"
 #include "export/library_export.hpp"
@@ -120,6 +121,11 @@ void print_table(const std::vector<library::SoilUnitRecord>& units, std::ostream
 void calibrate(const std::string& target_path, const std::string& db, int threads) {
   if (threads > 0) omp_set_num_threads(threads);
   const calibrator::Target target = calibrator::load_target(target_path);
+  // A cross-check the target asks for must be possible before the campaign spends its budget.
+  for (const std::string& engine : target.crosscheck_engines) {
+    decks::require_engine(decks::engine_program(engine, 1));
+    decks::require_lammps_triaxial(target.lab);
+  }
   library::Library lib(db);
   const calibrator::CampaignResult r = calibrator::run_campaign(target, lib, std::cout);
   std::cout << "\nevaluations of campaign " << r.campaign_id << ":\n";

@@ -18,7 +18,14 @@ EngineTriaxialCurve read_engine_triaxial_curve(const std::filesystem::path& file
   std::string line;
   double h0 = 0, v0 = 0;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (line.rfind("# consolidation_steps ", 0) == 0) out.consolidation_steps = std::stoull(line.substr(22));
+    if (line.rfind("# consolidation_steps ", 0) == 0) {
+      char* end = nullptr;
+      const unsigned long long steps = std::strtoull(line.c_str() + 22, &end, 10);
+      if (end == line.c_str() + 22 || (*end != '\0' && *end != '\r'))
+        throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": expected a step count, got \"" +
+                                 line + "\"");
+      out.consolidation_steps = steps;
+    }
     const std::size_t hash = line.find('#');
     if (hash != std::string::npos) line.resize(hash);
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -37,6 +44,12 @@ EngineTriaxialCurve read_engine_triaxial_curve(const std::filesystem::path& file
     if (!numbers || v.size() != 7)
       throw std::runtime_error(file.string() + ":" + std::to_string(number) +
                                ": expected 7 numbers (step lx ly lz sxx syy szz), got \"" + line + "\"");
+    if (!(step >= 0) || !std::isfinite(step) || step != std::floor(step))
+      throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": the step " + std::to_string(step) +
+                               " is not a whole number >= 0");
+    // One row per step: LAMMPS's fix print also writes at its setup, after
+    // the consolidated row the deck printed itself; the first one counts.
+    if (!out.run.curve.empty() && std::uint64_t(step) == out.run.steps) continue;
     for (double x : {l[0], l[1], l[2], s[0], s[1], s[2]})
       if (!std::isfinite(x))
         throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": a value is not finite: \"" +

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -48,7 +49,10 @@ EngineProgram engine_program(const std::string& engine, int ranks) {
   if (engine != "lammps")
     throw std::invalid_argument("engine \"" + engine + "\": soilunit writes decks it can run for lammps only");
   const char* override_path = std::getenv("SOILUNIT_LAMMPS");
-  return {engine, override_path && *override_path ? override_path : "lmp", ranks < 1 ? 1 : ranks};
+  std::string executable = override_path && *override_path ? override_path : "lmp";
+  // A path is made absolute: the engine runs in the deck's folder.
+  if (executable.find('/') != std::string::npos) executable = std::filesystem::absolute(executable).string();
+  return {engine, executable, ranks < 1 ? 1 : ranks};
 }
 
 bool engine_installed(const EngineProgram& program, std::string* missing) {
@@ -64,7 +68,9 @@ bool engine_installed(const EngineProgram& program, std::string* missing) {
 }
 
 EngineRunResult run_engine(const EngineProgram& program, const std::filesystem::path& dir, const DeckRun& run) {
-  std::string command = "cd " + quoted(dir.string()) + " && ";
+  // A kept folder may hold an earlier run's files: they must not answer for this one.
+  for (const std::string& stale : {run.log, run.log + ".screen", run.curve}) std::filesystem::remove(dir / stale);
+  std::string command = "cd -- " + quoted(dir.string()) + " && ";
   if (program.ranks > 1) {
     command += "mpirun -np " + std::to_string(program.ranks) + " ";
     // Open MPI refuses root without these (containers, CI machines).
@@ -81,6 +87,12 @@ EngineRunResult run_engine(const EngineProgram& program, const std::filesystem::
   EngineRunResult screen;
   scan(dir / (run.log + ".screen"), screen);
   if (r.last_error.empty()) r.last_error = screen.last_error;
+  if (r.last_error.empty()) {
+    // No ERROR line (the shell's "not found", a crash): the screen's last line says what happened.
+    std::ifstream in(dir / (run.log + ".screen"));
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty()) r.last_error = line;
+  }
   if (r.version.empty()) r.version = screen.version;
   r.completed = r.completed || screen.completed;
   if (r.exit_status != 0) r.completed = false;

@@ -5,17 +5,30 @@
 
 namespace soilunit::decks {
 
-EngineTriaxialResult run_engine_triaxial(const EngineProgram& program, const lab::LabConfig& config,
-                                         const lab::Specimen& specimen, const std::filesystem::path& dir) {
+void require_engine(const EngineProgram& program) {
   std::string missing;
   if (!engine_installed(program, &missing))
     throw EngineRunError(program.engine + ": " + missing + " is not on PATH (scripts/setup.sh installs Debian's "
                          "lammps and openmpi-bin; $SOILUNIT_LAMMPS names another executable)");
+}
+
+void require_lammps_triaxial(const lab::LabConfig& config) {
+  if (config.apparatus != lab::TriaxialApparatus::kPeriodicCell ||
+      config.packing_method != lab::PackingMethod::kIsotropicPeriodic)
+    throw std::invalid_argument(config.source + ": soilunit writes LAMMPS decks of the periodic cell only (apparatus " +
+                                lab::apparatus_name(config.apparatus) + ")");
+  lammps_pair_coeff_lines(config, config.test);
+}
+
+EngineTriaxialResult run_engine_triaxial(const EngineProgram& program, const lab::LabConfig& config,
+                                         const lab::Specimen& specimen, const std::filesystem::path& dir) {
+  require_engine(program);
   const EngineDeck deck = lammps_triaxial_deck(config, specimen);
   write_deck(deck, dir);
   const double solids = lab::solid_volume_m3(specimen.state);
   const lab::GrainScale grains = lab::grain_scale(config.model_for(config.test), specimen.state);
   EngineTriaxialResult out;
+  for (const DeckFile& f : deck.files) out.deck_text += f.name + "\n" + f.text;
   for (const DeckRun& run : deck.runs) {
     const EngineRunResult r = run_engine(program, dir, run);
     out.wall_s += r.wall_s;

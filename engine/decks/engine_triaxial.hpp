@@ -31,7 +31,15 @@ struct EngineTriaxialResult {
   lab::CombinedProperties combined;
   std::string version;
   double wall_s = 0;  ///< the engine's runs
+  std::string deck_text;  ///< every file's name and text, in order (what a deck hash is of)
 };
+
+/// EngineRunError unless the program (and mpirun, for ranks > 1) is on PATH.
+void require_engine(const EngineProgram& program);
+
+/// std::invalid_argument unless the config's triaxial test has a LAMMPS
+/// deck (periodic cell, a law LAMMPS can express): checked before any run.
+void require_lammps_triaxial(const lab::LabConfig& config);
 
 /// Writes lammps_triaxial_deck(config, specimen) into `dir` and runs it.
 EngineTriaxialResult run_engine_triaxial(const EngineProgram& program, const lab::LabConfig& config,

@@ -66,7 +66,6 @@ struct TestScale {
   lab::GrainScale grains;
   Vec3 stiffness_Pa = Vec3::Zero();  ///< C_a, the affine stiffness of the contact network
   Vec3 viscosity_Pa_s = Vec3::Zero();  ///< eta_a, the affine dashpot viscosity
-  double solid_volume_m3 = 0;
 };
 
 TestScale test_scale(const lab::LabConfig& config, const lab::Specimen& specimen) {
@@ -80,8 +79,12 @@ TestScale test_scale(const lab::LabConfig& config, const lab::Specimen& specimen
   t.grains = lab::grain_scale(sim.model().spec, sim.state());
   const StressReport r = average_stress(sim.state(), sim.state().domain.volume_m3());
   t.stiffness_Pa = r.axial_stiffness_Pa;
+  for (int a = 0; a < 3; ++a)
+    if (!(r.axial_stiffness_Pa[a] > 0) || !std::isfinite(r.axial_stiffness_Pa[a]))
+      throw std::invalid_argument(config.source + ": the specimen has no contact network to scale the deck's servo "
+                                  "by (affine stiffness " + number(r.axial_stiffness_Pa[a]) + " Pa on axis " +
+                                  std::to_string(a) + "); write decks of packed specimens");
   t.viscosity_Pa_s = r.axial_viscosity_Pa_s;
-  t.solid_volume_m3 = lab::solid_volume_m3(specimen.state);
   return t;
 }
 
@@ -148,7 +151,7 @@ std::string triaxial_input(const lab::LabConfig& config, const lab::Specimen& sp
     << "compute contacts all contact/atom\ncompute contact_count all reduce sum c_contacts\n"
     << "variable net_force atom sqrt(fx*fx+fy*fy+fz*fz)\ncompute net_force_mean all reduce ave v_net_force\n"
     << "variable unbalanced equal c_net_force_mean*c_contact_count*" << number(scale.grains.mean_diameter_m)
-    << "/(2*(c_stress[1]+c_stress[2]+c_stress[3])*vol)\n"
+    << "/(2*(c_stress[1]+c_stress[2]+c_stress[3])*vol+1e-300)\n"
     // thermo at every run's end keeps the computes current for the checks between runs.
     << "thermo_style custom step ke c_stress[1] c_stress[2] c_stress[3] lx ly lz c_contact_count c_net_force_mean "
        "v_unbalanced\n"
@@ -213,12 +216,16 @@ std::string triaxial_input(const lab::LabConfig& config, const lab::Specimen& sp
     << "reset_timestep 0\nvariable servo_start equal 0\nvariable rate_cap equal " << number(5 * rate) << "\n"
     << servo("integral_s", true, Vec3::Constant(gain))
     << "variable lx0 equal $(lx)\nvariable ly0 equal $(ly)\n"
-    << "velocity all set 0 0 0\n"
+    // The affine field of the axial rate added to what consolidation left
+    // (soilunit's velocities are peculiar to that field and carry over).
     << "velocity all ramp vz $(" << number(rate) << "*lz/2) $(-" << number(rate)
-    << "*lz/2) z $(zlo) $(zhi) units box\n"
+    << "*lz/2) z $(zlo) $(zhi) sum yes units box\n"
     << "fix cell all deform 1 x variable v_dx v_vx y variable v_dy v_vy z erate " << number(-rate) << " remap v\n"
     << "fix curve all print " << every << " \"$(step)" << row << "\" append " << run.curve << " screen no\n"
-    << "run " << shear_steps << "\nprint \"SOILUNIT_DONE\"\n";
+    << "run " << shear_steps << "\n";
+  // The final state, as soilunit records it, when the last chunk is short.
+  if (shear_steps % every != 0) d << "print \"$(step)" << row << "\" append " << run.curve << " screen no\n";
+  d << "print \"SOILUNIT_DONE\"\n";
   return d.str();
 }
 

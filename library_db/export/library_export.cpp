@@ -117,7 +117,11 @@ std::string lammps_dialect_row(const library::SoilUnitRecord& u) {
         out << (kind == SubModelKind::kNormal ? " " : std::string(" ") + word + " ") << name;
         for (const contact::SubModelParameter& q :
              contact::registered_sub_models(Dialect::kLammps, kind)[std::size_t(k)].parameters) {
-          std::snprintf(b, sizeof b, " %.17g", p.value(q.key, 0.0));
+          if (!p.contains(q.key) || !p[q.key].is_number())
+            throw std::invalid_argument("soil unit " + std::to_string(u.id) + ", type pair " + std::to_string(a + 1) +
+                                        "-" + std::to_string(c + 1) + ": dialect_pairs has no " + q.key + " for " +
+                                        name);
+          std::snprintf(b, sizeof b, " %.17g", p[q.key].get<double>());
           out << b;
         }
       }

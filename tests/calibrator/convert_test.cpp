@@ -57,8 +57,19 @@ TEST(Convert, BinaryTargetsPairsAreTheConversionAtEachPairsRadii) {
 }
 
 TEST(Convert, WhatLammpsCannotExpressIsRefusedWithItsPath) {
+  // medium-mono frees mu_sliding with mu_jamming 1: mu_s would be their sum,
+  // outside the bounds given for mu_sliding.
   try {
     calibrator::lammps_dialect_of(shipped("medium-mono.json"), "medium-mono.json");
+    ADD_FAILURE() << "mu_sliding with jamming became mu_s with the same bounds";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("medium-mono.json: /free/2/name"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mu_jamming is 1"), std::string::npos) << e.what();
+  }
+  json no_jamming = shipped("medium-mono.json");
+  no_jamming["lab"]["triaxial"]["pair_defaults"]["mu_jamming"] = 0.0;
+  try {
+    calibrator::lammps_dialect_of(no_jamming, "medium-mono.json");
     ADD_FAILURE() << "mu_jamming has no lammps key";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("medium-mono.json: /free/3/name"), std::string::npos) << e.what();

@@ -12,8 +12,10 @@
 
 #include "contact/dialect_conversion.hpp"
 #include "decks/engine_curve.hpp"
+#include "decks/engine_triaxial.hpp"
 #include "decks/lammps_deck.hpp"
 #include "lab/lab_config.hpp"
+#include "lab/lab_program.hpp"
 #include "lab/periodic_tests.hpp"
 
 namespace soilunit {
@@ -135,7 +137,8 @@ TEST(LammpsDeck, LammpsDialectWritesTheConfigsOwnParameters) {
 
 TEST(LammpsDeck, TriaxialDeckHasOneInputPerConfinementAtTheConfigsRate) {
   const lab::LabConfig config = lab::parse_lab_config(kBinary, "binary.json");
-  const lab::Specimen specimen = gas_specimen(config);
+  // A packed specimen: the servo is scaled by its contact network.
+  const lab::Specimen specimen = lab::pack_specimen(config).specimen;
   const decks::EngineDeck deck = decks::lammps_triaxial_deck(config, specimen);
   ASSERT_EQ(deck.runs.size(), 2u);
   EXPECT_EQ(deck.runs[0].input, "in.triaxial_70000Pa");
@@ -162,6 +165,16 @@ TEST(LammpsDeck, RefusesWhatLammpsCannotRun) {
   lab::LabConfig membrane = lab::parse_lab_config(kBinary, "binary.json");
   membrane.apparatus = lab::TriaxialApparatus::kMembrane;
   EXPECT_THROW(decks::lammps_triaxial_deck(membrane, gas_specimen(membrane)), std::invalid_argument);
+  EXPECT_THROW(decks::require_lammps_triaxial(membrane), std::invalid_argument);
+  // A gas has no contact network to scale the servo by.
+  const lab::LabConfig config = lab::parse_lab_config(kBinary, "binary.json");
+  try {
+    decks::lammps_triaxial_deck(config, gas_specimen(config));
+    ADD_FAILURE() << "a deck of a gas was written";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("binary.json: the specimen has no contact network"), std::string::npos)
+        << e.what();
+  }
   std::string capillary = kBinary;
   capillary.replace(capillary.find("\"mu_rolling\": 0.1"), 0, "\"GAMMA_N_m\": 0.07, \"VOL\": 1e-10, ");
   const lab::LabConfig wet = lab::parse_lab_config(capillary, "wet.json");
@@ -207,6 +220,18 @@ TEST_F(CurveFile, StrainsStressesAndVoidRatioFollowFromTheRows) {
   EXPECT_DOUBLE_EQ(p.inertial_number, 0.5 * 0.005 * std::sqrt(2650 / p.p_Pa));
 }
 
+TEST_F(CurveFile, ARepeatedStepKeepsItsFirstRow) {
+  // LAMMPS's fix print writes at its setup too: step 0 twice, the second
+  // after the shearing velocities were set. The deck's own first row counts.
+  const fs::path f = write("0 0.02 0.02 0.02 70000 70000 70000\n0 0.02 0.02 0.02 70000 70000 90000\n"
+                           "100 0.02 0.02 0.019 70000 70000 150000\n");
+  lab::GrainScale g;
+  const decks::EngineTriaxialCurve c = decks::read_engine_triaxial_curve(f, 1e-6, 0.5, g);
+  ASSERT_EQ(c.run.curve.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.run.curve[0].q_Pa, 0.0);
+  EXPECT_DOUBLE_EQ(c.run.curve[1].q_Pa, 80000.0);
+}
+
 TEST_F(CurveFile, MalformedDivergedOrShortCurvesNameTheFileAndLine) {
   lab::GrainScale g;
   const auto message = [&](const std::string& text) {
@@ -224,6 +249,10 @@ TEST_F(CurveFile, MalformedDivergedOrShortCurvesNameTheFileAndLine) {
   EXPECT_NE(m.find("diverged"), std::string::npos) << m;
   m = message("# only a header\n0 0.02 0.02 0.02 70000 70000 70000\n");
   EXPECT_NE(m.find("1 curve rows"), std::string::npos) << m;
+  m = message("# consolidation_steps many\n0 0.02 0.02 0.02 70000 70000 70000\n");
+  EXPECT_NE(m.find(":1: expected a step count"), std::string::npos) << m;
+  m = message("0 0.02 0.02 0.02 70000 70000 70000\n-5 0.02 0.02 0.02 70000 70000 70000\n");
+  EXPECT_NE(m.find(":2: the step"), std::string::npos) << m;
 }
 
 }  // namespace
