@@ -78,8 +78,8 @@ CrosscheckOutcome crosscheck_lab(const lab::LabConfig& config, const CrosscheckO
     per_seed.push_back({{"seed", seed}, {"soilunit", a}, {"engine", b}, {"deck", dir.string()}});
     const char* keys[4] = {"phi_peak_deg", "phi_cv_deg", "psi_max_deg", "e0_mean"};
     for (int k = 0; k < 4; ++k) {
-      sums[0][k] += a[keys[k]].get<double>() / double(seeds.size());
-      sums[1][k] += b[keys[k]].get<double>() / double(seeds.size());
+      sums[0][k] += a[keys[k]].get<double>();
+      sums[1][k] += b[keys[k]].get<double>();
     }
     costs[0][0] += own_wall, costs[0][1] += own_steps, costs[1][0] += e.wall_s, costs[1][1] += engine_steps;
     log << "  seed " << seed << ": phi_peak " << fmt("%.2f", a["phi_peak_deg"].get<double>()) << " (soilunit) "
@@ -88,6 +88,9 @@ CrosscheckOutcome crosscheck_lab(const lab::LabConfig& config, const CrosscheckO
         << fmt("%.1f", e.wall_s) << " s in " << options.engine << "\n";
     log.flush();
   }
+  // Means as the campaign's row takes them (sum, then divide): the same seeds give the row's own bits.
+  for (auto& engine : sums)
+    for (double& x : engine) x /= double(seeds.size());
   out.delta_phi_peak_deg = sums[1][0] - sums[0][0];
   out.delta_phi_cv_deg = sums[1][1] - sums[0][1];
   out.delta_psi_max_deg = sums[1][2] - sums[0][2];
