@@ -164,7 +164,7 @@ std::string triaxial_input(const lab::LabConfig& config, const lab::Specimen& sp
     << number(lab::strain_rate_for_inertial_number(config.consolidation.inertial_number, scale.grains, confining_Pa))
     << "*(1+" << number(config.consolidation.gas_rate_factor - 1) << "*((c_stress[1]+c_stress[2]+c_stress[3])/3<"
     << number(0.05 * confining_Pa) << "))\n";
-  // The servo: error / R per axis, its running mean (the integral), the capped rate.
+  // The servo: e = (sigma - P) / C per axis, its running mean (the integral), the capped rate.
   const char* axes[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     d << "variable e" << axes[a] << " equal (c_stress[" << a + 1 << "]-v_P)/" << number(scale.stiffness_Pa[a])
