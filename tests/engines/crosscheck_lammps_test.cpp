@@ -7,7 +7,8 @@
 // deck's servo, which is not soilunit's) part the runs once contacts
 // rearrange, so they compare as two closely related realisations of one
 // soil. Measured on these 400-sphere tests (seeds 1-3 in both laws, and on
-// two ranks; 2026-12-18): |dphi_peak| <= 0.45 deg, |de0| <= 0.0002, against
+// two ranks; 2026-12-18, the deck of 2ffe590; the final deck's seed 1 in
+// the lammps dialect: -0.17 deg): |dphi_peak| <= 0.45 deg, |de0| <= 0.0002, against
 // a seed-to-seed scatter of phi_peak of about 1.5 deg at this size. The
 // bounds, 1.5 deg and 0.002, are the scatter of one seed and ten times the
 // e0 differences: a deck that
