@@ -203,9 +203,6 @@ void export_deck(library::Library& lib, std::int64_t id, const std::string& deck
   if (format != "lammps" && format != "liggghts" && format != "lsdyna")
     throw InputError("", "--format", "\"" + format + "\": --deck writes LAMMPS, LIGGGHTS and LS-DYNA decks (--format "
                      "lammps, liggghts or lsdyna)");
-  if (format == "lsdyna" && deck == "triaxial")
-    throw InputError("", "--deck", "triaxial --format lsdyna: LS-DYNA has no periodic boundary for discrete spheres, "
-                     "so soilunit writes LS-DYNA's specimen deck only (--deck specimen)");
   if (out.empty()) throw InputError("", "--out", "--deck needs --out DIR, the folder the deck is written to");
   calibrator::SoilUnitLab made = calibrator::soil_unit_lab(lib, id);
   made.config.specimen.seed = seed ? *seed : made.target.verification_seeds.front();
@@ -218,9 +215,19 @@ void export_deck(library::Library& lib, std::int64_t id, const std::string& deck
                        " spheres, for ";
   if (format == "lsdyna") {
     readme += "LS-DYNA (keyword format, fixed 10-column fields; docs/lsdyna_keywords.md gives every field and where "
-              "its layout comes from). soilunit cannot run LS-DYNA: the deck is checked field by field, not by a run. "
-              "The spheres were packed in a periodic cell and LS-DYNA has no periodic boundary for them: confine them "
-              "(rigid shells and *DEFINE_DE_TO_SURFACE_COUPLING) and set ENDTIM before a run:\n  ls-dyna i=specimen.k\n";
+              "its layout comes from). soilunit cannot run LS-DYNA: the deck is checked field by field, not by a run. ";
+    if (d.runs.empty()) {
+      readme += "The spheres were packed in a periodic cell and LS-DYNA has no periodic boundary for them: confine "
+                "them (rigid shells and *DEFINE_DE_TO_SURFACE_COUPLING) and set ENDTIM before a run:\n"
+                "  ls-dyna i=specimen.k\n";
+    } else {
+      readme += "LS-DYNA has no periodic boundary for spheres, so this is the membrane apparatus: the specimen carved "
+                "into a cylinder between rigid plates in a shell membrane (docs/decks.md, \"LS-DYNA triaxial deck\"). "
+                "One run per confinement:\n";
+      for (const decks::DeckRun& r : d.runs) readme += "  ls-dyna i=" + r.input + "\n";
+      readme += "sigma_1 is bndout's z force on the top plate over V/H, sigma_3 the cell pressure; V and H come from "
+                "the membrane's nodes in nodout (node set 6).\n";
+    }
   } else {
     const bool lammps = format == "lammps";
     const std::string program = lammps ? "lmp" : "liggghts";
@@ -328,7 +335,7 @@ void register_library_commands(CLI::App& app) {
     c->add_option("--db", a->db, "library database")->capture_default_str();
     c->add_option("--out", a->out, "output file (default: standard output); with --deck, the deck's folder");
     c->add_option("id", a->id, "one soil unit (instead of filters); needed by --deck");
-    c->add_option("--deck", a->deck, "a runnable deck of the row's test: triaxial (periodic cell) or specimen")
+    c->add_option("--deck", a->deck, "a runnable deck of the row's test: triaxial (periodic cell; LS-DYNA: membrane) or specimen")
         ->check(CLI::IsMember({"triaxial", "specimen"}));
     c->add_option("--seed", a->seed, "--deck: the specimen's seed (default: the row's first verification seed)");
     a->filter.add_to(c);

@@ -42,7 +42,7 @@ soilunit_layer(lab
 # Decks for other DEM engines, running them, reading their results back.
 soilunit_layer(decks
   SOURCES decks/engine_deck.cpp decks/periodic_triaxial_input.cpp decks/lammps_deck.cpp decks/liggghts_deck.cpp
-          decks/keyword_fields.cpp decks/lsdyna_deck.cpp decks/engine_curve.cpp decks/engine_process.cpp decks/engine_triaxial.cpp
+          decks/keyword_fields.cpp decks/lsdyna_deck.cpp decks/lsdyna_triaxial_deck.cpp decks/engine_curve.cpp decks/engine_process.cpp decks/engine_triaxial.cpp
   BELOW soilunit_lab)
 
 # GCC 12 warns "may be used uninitialized" inside its own AVX-512 intrinsics

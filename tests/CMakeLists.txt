@@ -56,6 +56,7 @@ soilunit_validation_test(test_packing_validation lab/packing_validation_test.cpp
 soilunit_test(test_lammps_deck decks/lammps_deck_test.cpp)
 soilunit_test(test_liggghts_deck decks/liggghts_deck_test.cpp)
 soilunit_test(test_lsdyna_deck decks/lsdyna_deck_test.cpp)
+soilunit_test(test_lsdyna_triaxial_deck decks/lsdyna_triaxial_deck_test.cpp)
 soilunit_test(test_library calibrator/library_test.cpp)
 target_link_libraries(test_library PRIVATE soilunit_export)
 soilunit_test(test_crosscheck calibrator/crosscheck_test.cpp)

@@ -3,6 +3,7 @@
 #include "decks/lammps_deck.hpp"
 #include "decks/liggghts_deck.hpp"
 #include "decks/lsdyna_deck.hpp"
+#include "decks/lsdyna_triaxial_deck.hpp"
 #include "lab/periodic_tests.hpp"
 
 namespace soilunit::decks {
@@ -39,10 +40,7 @@ void require_triaxial_deck(const std::string& engine, const lab::LabConfig& conf
 }
 
 EngineDeck triaxial_deck(const std::string& engine, const lab::LabConfig& config, const lab::Specimen& specimen) {
-  if (engine == "lsdyna")
-    throw std::invalid_argument(config.source + ": LS-DYNA has no periodic boundary for discrete spheres, so the "
-                                "periodic triaxial test has no LS-DYNA deck; soilunit writes its specimen deck "
-                                "(--deck specimen)");
+  if (engine == "lsdyna") return lsdyna_triaxial_deck(config, specimen);
   engine_title(engine);
   return engine == "lammps" ? lammps_triaxial_deck(config, specimen) : liggghts_triaxial_deck(config, specimen);
 }

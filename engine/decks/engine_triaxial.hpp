@@ -42,9 +42,10 @@ void require_engine(const EngineProgram& program);
 /// express): checked before any run.
 void require_triaxial_deck(const std::string& engine, const lab::LabConfig& config);
 
-/// The engine's periodic triaxial deck (lammps_triaxial_deck,
-/// liggghts_triaxial_deck); std::invalid_argument for lsdyna, which has no
-/// periodic boundary for spheres.
+/// The engine's triaxial deck: the periodic cell for lammps and liggghts
+/// (lammps_triaxial_deck, liggghts_triaxial_deck), the membrane apparatus
+/// for lsdyna, which has no periodic boundary for spheres
+/// (lsdyna_triaxial_deck).
 EngineDeck triaxial_deck(const std::string& engine, const lab::LabConfig& config, const lab::Specimen& specimen);
 /// The engine's specimen deck ("lammps", "liggghts", "lsdyna").
 EngineDeck specimen_deck(const std::string& engine, const lab::LabConfig& config, const lab::Specimen& specimen);

@@ -13,40 +13,6 @@
 namespace soilunit::decks {
 namespace {
 
-/// One card of 10-column fields; an empty field is blank (LS-DYNA's default).
-struct Field {
-  enum Kind { kBlank, kInteger, kReal } kind = kBlank;
-  const char* name = "";
-  double value = 0;
-};
-Field blank() { return {}; }
-Field integer(const char* name, long long v) { return {Field::kInteger, name, double(v)}; }
-Field real(const char* name, double v) { return {Field::kReal, name, v}; }
-
-std::string card(const std::vector<Field>& fields) {
-  std::string line;
-  for (const Field& f : fields) {
-    switch (f.kind) {
-      case Field::kBlank: line += std::string(10, ' '); break;
-      case Field::kInteger: line += integer_field((long long)(f.value), 10, f.name); break;
-      case Field::kReal: line += real_field(f.value, 10, f.name); break;
-    }
-  }
-  while (!line.empty() && line.back() == ' ') line.pop_back();
-  return line + "\n";
-}
-
-/// "$#" and the field names right-aligned over their columns, as LS-PrePost writes them.
-std::string header(const std::vector<const char*>& names) {
-  std::string line = "$#";
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    const std::string name = names[k];
-    const std::size_t width = k == 0 ? 8 : 10;
-    line += std::string(width > name.size() ? width - name.size() : 0, ' ') + name;
-  }
-  return line + "\n";
-}
-
 std::string short_number(double x) {
   char b[32];
   std::snprintf(b, sizeof b, "%g", x);
@@ -60,27 +26,27 @@ bool same_coefficients(const PairCoefficients& a, const PairCoefficients& b) {
          a.capillary_angle_deg == b.capillary_angle_deg;
 }
 
-std::string control_discrete_element(const lab::LabConfig& config, const PairCoefficients& c) {
+}  // namespace
+
+std::string control_discrete_element_keyword(const lab::LabConfig& config, const PairCoefficients& c) {
   const double fric = combined_friction(c.mu_sliding, c.mu_jamming, config.law.friction_combination);
   const bool wet = c.capillary_gamma_N_m > 0;
   std::ostringstream d;
   d << "*CONTROL_DISCRETE_ELEMENT\n"
-    << header({"NDAMP", "TDAMP", "FRICS", "FRICR", "NORMK", "SHEARK", "CAP", "MXNSC"})
+    << card_header({"NDAMP", "TDAMP", "FRICS", "FRICR", "NORMK", "SHEARK", "CAP", "MXNSC"})
     << card({real("NDAMP", c.ndamp), real("TDAMP", c.tdamp), real("FRICS", fric), real("FRICR", c.mu_rolling),
              real("NORMK", c.norm_k), real("SHEARK", c.shear_k), integer("CAP", wet ? 1 : 0), blank()})
     // The capillary card, always written: GAMMA, VOL, ANG are read only with CAP 1.
     // IGNORE 0: the packed specimen's overlaps carry its stress from the first step.
-    << header({"GAMMA", "VOL", "ANG", "GAP", "", "IGNORE", "NBUF", "PARALLEL"})
+    << card_header({"GAMMA", "VOL", "ANG", "GAP", "", "IGNORE", "NBUF", "PARALLEL"})
     << card({real("GAMMA", c.capillary_gamma_N_m), real("VOL", c.capillary_vol), real("ANG", c.capillary_angle_deg),
              blank(), blank(), integer("IGNORE", 0), blank(), blank()})
     // FRICD = FRICS and no decay: one friction coefficient, as the report's law.
-    << header({"LNORM", "LSHEAR", "", "FRICD", "DC", "NCRB", "BT", "DT"})
+    << card_header({"LNORM", "LSHEAR", "", "FRICD", "DC", "NCRB", "BT", "DT"})
     << card({integer("LNORM", 0), integer("LSHEAR", 0), blank(), real("FRICD", fric), real("DC", 0), blank(),
              real("BT", 0), real("DT", 1e20)});
   return d.str();
 }
-
-}  // namespace
 
 PairCoefficients lsdyna_coefficients(const lab::LabConfig& config, const lab::StageModel& stage) {
   if (config.law.dialect != Dialect::kLsDyna)
@@ -119,27 +85,27 @@ EngineDeck lsdyna_specimen_deck(const lab::LabConfig& config, const lab::Specime
     << "$ Units: kg, m, s (N, Pa). Packed by soilunit in a periodic cell (docs/decks.md, \"LS-DYNA\"):\n"
     << "$ LS-DYNA has no periodic boundary for discrete spheres; confine them before a run.\n"
     << "$ The test stage's contact law (the report's, which is LS-DYNA's):\n"
-    << control_discrete_element(config, c)
+    << control_discrete_element_keyword(config, c)
     // ENDTIM 0: initialisation and the first state; set the run's end here.
-    << "*CONTROL_TERMINATION\n" << header({"ENDTIM", "ENDCYC", "DTMIN", "ENDENG", "ENDMAS", "NOSOL"})
+    << "*CONTROL_TERMINATION\n" << card_header({"ENDTIM", "ENDCYC", "DTMIN", "ENDENG", "ENDMAS", "NOSOL"})
     << card({real("ENDTIM", 0)})
     << "$ soilunit's step for this law: " << deck_number(dt_s) << " s (its critical step, Eqn 2.4.1.4, times "
     << short_number(config.time_step_factor) << ")\n"
-    << "*CONTROL_TIMESTEP\n" << header({"DTINIT", "TSSFAC"})
+    << "*CONTROL_TIMESTEP\n" << card_header({"DTINIT", "TSSFAC"})
     << card({real("DTINIT", dt_s), real("TSSFAC", 0.9)})
-    << "*DATABASE_BINARY_D3PLOT\n" << header({"DT"}) << card({real("DT", 100 * dt_s)})
-    << "*DATABASE_GLSTAT\n" << header({"DT", "BINARY"}) << card({real("DT", 100 * dt_s), integer("BINARY", 1)});
+    << "*DATABASE_BINARY_D3PLOT\n" << card_header({"DT"}) << card({real("DT", 100 * dt_s)})
+    << "*DATABASE_GLSTAT\n" << card_header({"DT", "BINARY"}) << card({real("DT", 100 * dt_s), integer("BINARY", 1)});
   // One part, material and the shared section per species; part and material IDs are the species + 1.
   for (std::size_t s = 0; s < species; ++s) {
     const lab::GrainClass& g = config.specimen.grains[s];
     d << "*PART\n" << text_field("species " + g.material.name, 70) << "\n"
-      << header({"PID", "SECID", "MID"})
+      << card_header({"PID", "SECID", "MID"})
       << card({integer("PID", (long long)(s + 1)), integer("SECID", 1), integer("MID", (long long)(s + 1))});
   }
-  d << "*SECTION_SOLID\n" << header({"SECID", "ELFORM"}) << card({integer("SECID", 1), integer("ELFORM", 1)});
+  d << "*SECTION_SOLID\n" << card_header({"SECID", "ELFORM"}) << card({integer("SECID", 1), integer("ELFORM", 1)});
   for (std::size_t s = 0; s < species; ++s) {
     const Species& m = config.specimen.grains[s].material;
-    d << "*MAT_ELASTIC\n" << header({"MID", "RO", "E", "PR"})
+    d << "*MAT_ELASTIC\n" << card_header({"MID", "RO", "E", "PR"})
       << card({integer("MID", (long long)(s + 1)), real("RO", m.density_kg_m3), real("E", m.youngs_modulus_Pa),
                real("PR", m.poisson_ratio)});
   }
@@ -148,7 +114,7 @@ EngineDeck lsdyna_specimen_deck(const lab::LabConfig& config, const lab::Specime
   for (std::size_t i = 0; i < p.size(); ++i)
     d << integer_field((long long)(i + 1), 8, "NID") << real_field(p.x[i], 16, "X") << real_field(p.y[i], 16, "Y")
       << real_field(p.z[i], 16, "Z") << "\n";
-  d << "*ELEMENT_DISCRETE_SPHERE\n" << header({"NID", "PID", "MASS", "INERTIA", "RADIUS"});
+  d << "*ELEMENT_DISCRETE_SPHERE\n" << card_header({"NID", "PID", "MASS", "INERTIA", "RADIUS"});
   for (std::size_t i = 0; i < p.size(); ++i) {
     // soilunit's own mass and inertia (a solid sphere's, 2/5 m r^2).
     const double r = p.radius_m[i], mass = p.mass_kg[i];

@@ -5,10 +5,10 @@
 // the report's law as *CONTROL_DISCRETE_ELEMENT (capillary card included),
 // and the termination, time-step and output controls.
 //
-// LS-DYNA has no periodic boundary for discrete spheres, so there is no
-// LS-DYNA form of the periodic triaxial test; soilunit cannot run LS-DYNA
-// either, so the deck is checked field by field against the documented
-// layout (tests/decks/lsdyna_deck_test.cpp), not by a run.
+// LS-DYNA has no periodic boundary for discrete spheres, so its triaxial
+// deck is the membrane apparatus (lsdyna_triaxial_deck.hpp). soilunit cannot
+// run LS-DYNA, so the decks are checked field by field against the
+// documented layout (tests/decks/lsdyna_deck_test.cpp), not by a run.
 #pragma once
 
 #include "core/materials.hpp"
@@ -24,6 +24,10 @@ namespace soilunit::decks {
 /// where they differ) for a law LS-DYNA's card cannot hold: the lammps and
 /// liggghts dialects, Hertz–Mindlin, or pairs that differ.
 PairCoefficients lsdyna_coefficients(const lab::LabConfig& config, const lab::StageModel& stage);
+
+/// The keyword *CONTROL_DISCRETE_ELEMENT, cards 1-3, for coefficients `c`
+/// (lsdyna_coefficients).
+std::string control_discrete_element_keyword(const lab::LabConfig& config, const PairCoefficients& c);
 
 /// The specimen deck: specimen.k, the packed specimen under the test
 /// stage's law, ENDTIM 0 (initialisation and the first output state; the

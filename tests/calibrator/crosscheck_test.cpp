@@ -251,9 +251,12 @@ TEST_F(Crosscheck, ExportDeckWritesTheRowsSpecimenAndTest) {
   EXPECT_EQ(run("", "export --deck triaxial --format lammps --out d2 --db lib.db"), 2) << log();
   EXPECT_EQ(run("", "export " + std::to_string(id) + " --deck triaxial --format csv --out d2 --db lib.db"), 2) << log();
   EXPECT_NE(log().find("--format lammps, liggghts or lsdyna"), std::string::npos) << log();
-  // LS-DYNA has the specimen deck only: no periodic boundary for spheres.
+  // LS-DYNA's triaxial deck is the membrane apparatus: this row's 60 spheres
+  // are too few to carve a cylinder from, and nothing is written.
   EXPECT_EQ(run("", "export " + std::to_string(id) + " --deck triaxial --format lsdyna --out d2 --db lib.db"), 2) << log();
-  EXPECT_NE(log().find("no periodic boundary"), std::string::npos) << log();
+  EXPECT_NE(log().find("too small for a membrane test (LS-DYNA's triaxial deck is the membrane apparatus"),
+            std::string::npos)
+      << log();
   EXPECT_FALSE(fs::exists(dir_ / "d2"));
   ASSERT_EQ(run("", "export " + std::to_string(id) + " --deck specimen --format lsdyna --out dyna --db lib.db"), 0)
       << log();

@@ -1,8 +1,9 @@
-// The LS-DYNA deck parsed back (label unit). LS-DYNA cannot run here, so the
-// check is against the layout soilunit documents with its sources,
-// docs/lsdyna_keywords.md: its tables are read here, every data line of the
-// deck is cut into their columns, every field must hold a value of its kind
-// or be blank, and every value must be the specimen's or the config's.
+// The LS-DYNA specimen deck parsed back (label unit). LS-DYNA cannot run
+// here, so the check is against the layout soilunit documents with its
+// sources, docs/lsdyna_keywords.md (lsdyna_layout.hpp reads its tables):
+// every data line of the deck is cut into their columns, every field must
+// hold a value of its kind or be blank, and every value must be the
+// specimen's or the config's.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "decks/engine_triaxial.hpp"
+#include "lsdyna_layout.hpp"
 #include "decks/keyword_fields.hpp"
 #include "decks/lsdyna_deck.hpp"
 #include "lab/lab_config.hpp"
@@ -22,96 +24,7 @@
 namespace soilunit {
 namespace {
 
-struct FieldSpec {
-  int first = 0, last = 0;  // columns, from 1
-  std::string name;
-  char kind = '-';  // I, F, A, or - (unused)
-};
-using Card = std::vector<FieldSpec>;
-
-/// docs/lsdyna_keywords.md: "## *KEYWORD", then "### card N" and its rows
-/// "| a-b | NAME | K | ... |".
-std::map<std::string, std::vector<Card>> documented_layout() {
-  std::ifstream in(std::string(SOILUNIT_SOURCE_DIR) + "/docs/lsdyna_keywords.md");
-  EXPECT_TRUE(in) << "docs/lsdyna_keywords.md";
-  std::map<std::string, std::vector<Card>> layout;
-  std::string keyword;
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("## *", 0) == 0) {
-      keyword = line.substr(3);
-      layout[keyword];
-    } else if (line.rfind("### card ", 0) == 0) {
-      layout[keyword].emplace_back();
-    } else if (line.rfind("| ", 0) == 0 && !keyword.empty() && !layout[keyword].empty()) {
-      std::istringstream row(line);
-      std::string bar, columns, name, kind;
-      row >> bar >> columns >> bar >> name >> bar >> kind;
-      const std::size_t dash = columns.find('-');
-      if (dash == std::string::npos || columns == "columns") continue;
-      layout[keyword].back().push_back({std::stoi(columns.substr(0, dash)), std::stoi(columns.substr(dash + 1)), name,
-                                        kind[0]});
-    }
-  }
-  return layout;
-}
-
-/// The deck's keywords in order, each with its data lines (comments dropped).
-std::vector<std::pair<std::string, std::vector<std::string>>> keyword_blocks(const std::string& deck) {
-  std::vector<std::pair<std::string, std::vector<std::string>>> blocks;
-  std::istringstream in(deck);
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("$", 0) == 0) continue;
-    if (line.rfind("*", 0) == 0)
-      blocks.push_back({line, {}});
-    else if (!blocks.empty())
-      blocks.back().second.push_back(line);
-  }
-  return blocks;
-}
-
-/// One data line cut by its card: name -> the field's text, trimmed.
-/// Fails the test where a field holds something not of its kind or the
-/// line runs past the card's last column.
-std::map<std::string, std::string> cut(const std::string& line, const Card& card, const std::string& keyword) {
-  std::map<std::string, std::string> fields;
-  EXPECT_LE(line.size(), std::size_t(card.back().last)) << keyword << ": " << line;
-  for (const FieldSpec& f : card) {
-    std::string text = line.size() >= std::size_t(f.first) ? line.substr(std::size_t(f.first - 1),
-                                                                          std::size_t(f.last - f.first + 1))
-                                                            : "";
-    const std::size_t a = text.find_first_not_of(' '), b = text.find_last_not_of(' ');
-    text = a == std::string::npos ? "" : text.substr(a, b - a + 1);
-    if (f.kind == '-') {
-      EXPECT_EQ(text, "") << keyword << " " << f.name << ": an unused field holds \"" << text << "\"";
-    }
-    if (!text.empty() && (f.kind == 'I' || f.kind == 'F')) {
-      char* end = nullptr;
-      if (f.kind == 'I')
-        std::strtoll(text.c_str(), &end, 10);
-      else
-        std::strtod(text.c_str(), &end);
-      EXPECT_EQ(*end, '\0') << keyword << " " << f.name << " (columns " << f.first << "-" << f.last << "): \"" << text
-                            << "\" is not " << (f.kind == 'I' ? "an integer" : "a real");
-    }
-    fields[f.name] = text;
-  }
-  return fields;
-}
-
-double real_of(const std::map<std::string, std::string>& f, const std::string& name) {
-  EXPECT_FALSE(f.at(name).empty()) << name << " is blank";
-  return std::strtod(f.at(name).c_str(), nullptr);
-}
-long long integer_of(const std::map<std::string, std::string>& f, const std::string& name) {
-  EXPECT_FALSE(f.at(name).empty()) << name << " is blank";
-  return std::strtoll(f.at(name).c_str(), nullptr, 10);
-}
-
-// Ten columns hold at least 5 significant digits of a positive real (the
-// worst case "d.dddde-XX"): relative error <= 5e-5. Sixteen hold at least 10
-// even when negative: 5e-10 of the value.
-constexpr double k10ColumnTolerance = 5e-5;
-constexpr double k16ColumnTolerance = 5e-10;
+using namespace lsdyna_layout;
 
 constexpr const char* kBinary = R"({
   "specimen": {"particles": 120, "seed": 2, "grains": [
@@ -129,7 +42,7 @@ TEST(LsdynaDeck, EveryFieldIsWhereTheDocumentedLayoutPutsItAndHoldsItsValue) {
   for (const char* k : {"*TITLE", "*CONTROL_DISCRETE_ELEMENT", "*CONTROL_TERMINATION", "*CONTROL_TIMESTEP",
                         "*DATABASE_BINARY_D3PLOT", "*DATABASE_GLSTAT", "*PART", "*SECTION_SOLID", "*MAT_ELASTIC",
                         "*NODE", "*ELEMENT_DISCRETE_SPHERE"})
-    ASSERT_TRUE(layout.count(k) && !layout.at(k).empty()) << k << " is not documented";
+    ASSERT_TRUE(layout.count(k) && !layout.at(k).cards.empty()) << k << " is not documented";
   const lab::LabConfig config = lab::parse_lab_config(kBinary, "binary.json");
   const lab::Specimen specimen = lab::pack_specimen(config).specimen;
   const decks::EngineDeck deck = decks::lsdyna_specimen_deck(config, specimen);
@@ -151,13 +64,12 @@ TEST(LsdynaDeck, EveryFieldIsWhereTheDocumentedLayoutPutsItAndHoldsItsValue) {
       continue;
     }
     ASSERT_TRUE(layout.count(keyword)) << keyword << " is written but not documented";
-    const std::vector<Card>& cards = layout.at(keyword);
-    const bool per_line = keyword == "*NODE" || keyword == "*ELEMENT_DISCRETE_SPHERE";
-    if (!per_line) {
-      ASSERT_EQ(lines.size(), cards.size()) << keyword << ": one line per documented card";
+    const Keyword& documented = layout.at(keyword);
+    if (documented.repeated < 0) {
+      ASSERT_EQ(lines.size(), documented.cards.size()) << keyword << ": one line per documented card";
     }
     for (std::size_t k = 0; k < lines.size(); ++k) {
-      const auto f = cut(lines[k], per_line ? cards[0] : cards[k], keyword);
+      const auto f = cut(lines[k], documented.card_of_line(k), keyword);
       if (keyword == "*TITLE") {
         EXPECT_NE(f.at("TITLE").find("binary.json, seed 2"), std::string::npos) << f.at("TITLE");
       } else if (keyword == "*CONTROL_DISCRETE_ELEMENT" && k == 0) {
@@ -258,8 +170,8 @@ TEST(LsdynaDeck, RefusesWhatOneControlCardCannotHold) {
   lab::LabConfig hertz = config;
   hertz.law.normal_law = NormalLaw::kHertzMindlin;
   EXPECT_THROW(decks::lsdyna_coefficients(hertz, hertz.test), std::invalid_argument);
-  // No periodic boundary for spheres in LS-DYNA: no triaxial deck.
-  EXPECT_THROW(decks::triaxial_deck("lsdyna", config, lab::Specimen{}), std::invalid_argument);
+  // The triaxial deck refuses the same laws before it carves anything.
+  EXPECT_THROW(decks::triaxial_deck("lsdyna", lammps, lab::Specimen{}), std::invalid_argument);
 }
 
 TEST(KeywordFields, RealsKeepTheDigitsTheirColumnsHoldAndNeverSpill) {
