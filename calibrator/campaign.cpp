@@ -17,6 +17,7 @@
 #include "core/coefficients.hpp"
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
+#include "core/text_format.hpp"
 #include "evaluation_results.hpp"
 #include "lab/lab_program.hpp"
 
@@ -25,12 +26,6 @@ namespace {
 
 using nlohmann::json;
 using clock = std::chrono::steady_clock;
-
-std::string fmt(const char* format, double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, format, x);
-  return b;
-}
 
 std::string duration_text(double s) {
   const int total = int(std::lround(std::max(0.0, s)));
@@ -185,7 +180,7 @@ class Campaign {
       for (std::size_t k = 0; k < n; ++k) {
         // Rounded to 12 digits so a resumed optimizer hits the same cache key.
         const double v = free[k]->lower + std::clamp(u[k], 0.0, 1.0) * (free[k]->upper - free[k]->lower);
-        values[free[k]->name] = std::stod(fmt("%.12g", v));
+        values[free[k]->name] = std::stod(brief(v, "%.12g"));
       }
       // Mean of every measured property over the calibration seeds.
       library::EvaluationRecord e;
@@ -221,7 +216,7 @@ class Campaign {
     } catch (const nlopt::roundoff_limited&) {
       // The optimizer could not improve further in floating point: keep the best.
     }
-    log_ << "  " << name << " stage: best objective " << fmt("%.3g", best) << " after " << k_eval
+    log_ << "  " << name << " stage: best objective " << brief(best, "%.3g") << " after " << k_eval
          << " evaluations\n";
     return best_values;
   }
@@ -231,13 +226,13 @@ class Campaign {
     std::string measured;
     for (const Goal* g : goals) {
       const auto it = e.results.find(g->property);
-      measured += "  " + g->property + " " + (it != e.results.end() && it->is_number() ? fmt("%.2f", it->get<double>()) : "-") +
-                  " (goal " + fmt("%g", g->value) + " +- " + fmt("%g", g->tolerance) + ")";
+      measured += "  " + g->property + " " + (it != e.results.end() && it->is_number() ? brief(it->get<double>(), "%.2f") : "-") +
+                  " (goal " + brief(g->value, "%g") + " +- " + brief(g->tolerance, "%g") + ")";
     }
     const double per_eval = computed_ ? compute_wall_ / double(computed_) : 0;
-    log_ << "  " << stage << " " << k << "/" << n << measured << "  objective " << fmt("%.3g", obj) << "  best "
-         << fmt("%.3g", best) << (e.status == "unstable" ? "  [unstable: penalty]" : "")
-         << "  " << fmt("%.1f", e.wall_s) << " s  ETA " << duration_text(per_eval * double(n - std::min(n, k))) << "\n";
+    log_ << "  " << stage << " " << k << "/" << n << measured << "  objective " << brief(obj, "%.3g") << "  best "
+         << brief(best, "%.3g") << (e.status == "unstable" ? "  [unstable: penalty]" : "")
+         << "  " << brief(e.wall_s, "%.1f") << " s  ETA " << duration_text(per_eval * double(n - std::min(n, k))) << "\n";
     log_.flush();
   }
 
@@ -254,8 +249,8 @@ class Campaign {
       json merged = d.results;
       for (const auto& [key, v] : s.results.items()) merged[key] = v;
       runs.push_back(merged);
-      log_ << "  verify seed " << seed << ": D_rel " << fmt("%.1f", merged.value("D_rel_pct", 0.0)) << "%, phi_peak "
-           << fmt("%.2f", merged.value("phi_peak_deg", 0.0)) << " deg, phi_cv " << fmt("%.2f", merged.value("phi_cv_deg", 0.0))
+      log_ << "  verify seed " << seed << ": D_rel " << brief(merged.value("D_rel_pct", 0.0), "%.1f") << "%, phi_peak "
+           << brief(merged.value("phi_peak_deg", 0.0), "%.2f") << " deg, phi_cv " << brief(merged.value("phi_cv_deg", 0.0), "%.2f")
            << " deg\n";
     }
     CampaignResult r;
@@ -356,7 +351,7 @@ class Campaign {
     }
     json q_peak = json::object(), q_ult = json::object();
     for (double sigma3 : lab.confining_Pa) {
-      const std::string key = fmt("%.0f", sigma3);
+      const std::string key = brief(sigma3, "%.0f");
       const auto [qp, qp_sd] = stats(runs, [&](const json& r) { return r.at("tests").at(key).at("q_peak_Pa").get<double>(); });
       const auto [qu, qu_sd] = stats(runs, [&](const json& r) { return r.at("tests").at(key).at("q_ultimate_Pa").get<double>(); });
       q_peak[key] = qp, q_ult[key] = qu;
@@ -440,11 +435,11 @@ void print_evaluation_table(const Target& target, const std::vector<library::Eva
     const double obj = evaluation_objective(target, e);
     char line[160];
     std::snprintf(line, sizeof line, "  %-3zu %-9s %7.1f  %10.3g   %10s  %8s\n", ++k, e.stage.c_str(), e.wall_s, obj,
-                  std::isfinite(phi - phi_goal) ? fmt("%.2f", std::abs(phi - phi_goal)).c_str() : "-",
-                  std::isfinite(d - d_goal) ? fmt("%.1f", std::abs(d - d_goal)).c_str() : "-");
+                  std::isfinite(phi - phi_goal) ? brief(std::abs(phi - phi_goal), "%.2f").c_str() : "-",
+                  std::isfinite(d - d_goal) ? brief(std::abs(d - d_goal), "%.1f").c_str() : "-");
     out << line;
   }
-  out << "  " << evaluations.size() << " evaluations, " << fmt("%.1f", total) << " s of computing\n";
+  out << "  " << evaluations.size() << " evaluations, " << brief(total, "%.1f") << " s of computing\n";
 }
 
 }  // namespace soilunit::calibrator

@@ -6,6 +6,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "core/text_format.hpp"
 #include "decks/engine_triaxial.hpp"
 #include "lab/lab_program.hpp"
 
@@ -13,12 +14,6 @@ namespace soilunit::calibrator {
 namespace {
 
 using nlohmann::json;
-
-std::string fmt(const char* format, double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, format, x);
-  return b;
-}
 
 /// One engine's measurements of one specimen, in the summary's terms.
 json measured(const lab::CombinedProperties& c, const std::vector<lab::TestProperties>& tests,
@@ -82,10 +77,10 @@ CrosscheckOutcome crosscheck_lab(const lab::LabConfig& config, const CrosscheckO
       sums[1][k] += b[keys[k]].get<double>();
     }
     costs[0][0] += own_wall, costs[0][1] += own_steps, costs[1][0] += e.wall_s, costs[1][1] += engine_steps;
-    log << "  seed " << seed << ": phi_peak " << fmt("%.2f", a["phi_peak_deg"].get<double>()) << " (soilunit) "
-        << fmt("%.2f", b["phi_peak_deg"].get<double>()) << " (" << options.engine << "), e0 "
-        << fmt("%.4f", a["e0_mean"].get<double>()) << " / " << fmt("%.4f", b["e0_mean"].get<double>()) << ", "
-        << fmt("%.1f", e.wall_s) << " s in " << options.engine << "\n";
+    log << "  seed " << seed << ": phi_peak " << brief(a["phi_peak_deg"].get<double>(), "%.2f") << " (soilunit) "
+        << brief(b["phi_peak_deg"].get<double>(), "%.2f") << " (" << options.engine << "), e0 "
+        << brief(a["e0_mean"].get<double>(), "%.4f") << " / " << brief(b["e0_mean"].get<double>(), "%.4f") << ", "
+        << brief(e.wall_s, "%.1f") << " s in " << options.engine << "\n";
     log.flush();
   }
   // Means as the campaign's row takes them (sum, then divide): the same seeds give the row's own bits.

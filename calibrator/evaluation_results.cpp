@@ -4,17 +4,12 @@
 #include <cstdio>
 
 #include "campaign.hpp"
+#include "core/text_format.hpp"
 
 namespace soilunit::calibrator {
 namespace {
 
 using nlohmann::json;
-
-std::string fmt(const char* format, double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, format, x);
-  return b;
-}
 
 }  // namespace
 
@@ -47,7 +42,7 @@ StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen&
     lab::TriaxialTest t = lab::run_triaxial(lab, specimen, sigma3);
     props.push_back(t.properties);
     out.steps += t.run.steps + t.consolidation.steps;
-    per[fmt("%.0f", sigma3)] = {{"q_peak_Pa", t.properties.q_peak_Pa},
+    per[brief(sigma3, "%.0f")] = {{"q_peak_Pa", t.properties.q_peak_Pa},
                                 {"q_ultimate_Pa", t.properties.q_ultimate_Pa},
                                 {"strain_at_peak", t.properties.strain_at_peak},
                                 {"phi_secant_deg", t.properties.phi_secant_deg},

@@ -16,6 +16,7 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "core/text_format.hpp"
 #include "crosscheck.hpp"
 #include "lab/lab_config.hpp"
 
@@ -28,12 +29,6 @@ struct CrosscheckArgs {
   int ranks = 1, threads = 0;
   std::vector<std::uint64_t> seeds;
 };
-
-std::string fmt(const char* format, double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, format, x);
-  return b;
-}
 
 void crosscheck(const CrosscheckArgs& a) {
   if ((a.id >= 0) == !a.config.empty())
@@ -55,9 +50,9 @@ void crosscheck(const CrosscheckArgs& a) {
   }
   out.result["threads"] = omp_get_max_threads();
   out.result["work_dir"] = o.work_dir.string();
-  std::cout << "  " << out.engine_version << ": dphi_peak " << fmt("%+.2f", out.delta_phi_peak_deg) << " deg, dphi_cv "
-            << fmt("%+.2f", out.delta_phi_cv_deg) << " deg, de0 " << fmt("%+.4f", out.delta_e0) << "; "
-            << fmt("%.1f", out.engine_wall_s) << " s in " << a.engine << ", " << fmt("%.1f", out.soilunit_wall_s)
+  std::cout << "  " << out.engine_version << ": dphi_peak " << brief(out.delta_phi_peak_deg, "%+.2f") << " deg, dphi_cv "
+            << brief(out.delta_phi_cv_deg, "%+.2f") << " deg, de0 " << brief(out.delta_e0, "%+.4f") << "; "
+            << brief(out.engine_wall_s, "%.1f") << " s in " << a.engine << ", " << brief(out.soilunit_wall_s, "%.1f")
             << " s in soilunit; decks and logs in " << o.work_dir.string() << "\n";
   std::cout << out.result.dump() << std::endl;
 }

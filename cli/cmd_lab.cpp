@@ -24,7 +24,7 @@
 #include "io/staged_dir.hpp"
 #include "lab/lab_program.hpp"
 #include "lab_report.hpp"
-#include "text_format.hpp"
+#include "core/text_format.hpp"
 
 namespace soilunit {
 namespace {

@@ -22,6 +22,7 @@
 #include "campaign.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "core/text_format.hpp"
 #include "crosscheck.hpp"
 #include "decks/engine_triaxial.hpp"
 #include "decks/lammps_deck.hpp"
@@ -37,15 +38,9 @@ using nlohmann::json;
 
 constexpr const char* kDefaultDb = "soilunit.db";
 
-std::string fmt(const char* format, double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, format, x);
-  return b;
-}
-
 std::string cell(const json& row, const char* key, const char* format) {
   if (!row.contains(key) || !row[key].is_number()) return "-";
-  return fmt(format, row[key].get<double>());
+  return brief(row[key].get<double>(), format);
 }
 
 /// A dialect row's parameter `key` over its species' self pairs ("0.5/0.3").
@@ -55,7 +50,7 @@ std::string self_pairs(const json& row, const char* key) {
   std::string out;
   for (std::size_t s = 0; s < n; ++s) {
     const json& v = pairs[s * n + s];
-    out += (out.empty() ? "" : "/") + (v.contains(key) ? fmt("%g", v[key].get<double>()) : std::string("-"));
+    out += (out.empty() ? "" : "/") + (v.contains(key) ? brief(v[key].get<double>(), "%g") : std::string("-"));
   }
   return out.empty() ? "-" : out;
 }
@@ -69,7 +64,7 @@ std::string first(const json& row, const char* key) {
   }
   if (!row.contains(key) || !row[key].is_array() || row[key].empty()) return "-";
   std::string out;
-  for (const json& v : row[key]) out += (out.empty() ? "" : "/") + fmt("%g", v.get<double>());
+  for (const json& v : row[key]) out += (out.empty() ? "" : "/") + brief(v.get<double>(), "%g");
   return out;
 }
 
@@ -133,12 +128,12 @@ void calibrate(const std::string& target_path, const std::string& db, int thread
   std::string goals;
   bool all_met = true;
   for (const auto& [name, g] : r.row["goals"].items()) {
-    goals += "  " + name + " " + fmt("%.2f", g["measured"].get<double>()) + " (goal " + fmt("%g", g["value"].get<double>()) +
-             " +- " + fmt("%g", g["tolerance"].get<double>()) + (g["met"].get<bool>() ? ", met)" : ", MISSED)");
+    goals += "  " + name + " " + brief(g["measured"].get<double>(), "%.2f") + " (goal " + brief(g["value"].get<double>(), "%g") +
+             " +- " + brief(g["tolerance"].get<double>(), "%g") + (g["met"].get<bool>() ? ", met)" : ", MISSED)");
     all_met = all_met && g["met"].get<bool>();
   }
   std::cout << "summary: " << r.computed << " evaluations computed, " << r.served_from_library
-            << " served from the library, " << fmt("%.1f", r.wall_s) << " s;" << goals << '\n'
+            << " served from the library, " << brief(r.wall_s, "%.1f") << " s;" << goals << '\n'
             << (all_met ? "all goals met" : "some goals missed: widen the bounds or raise the budget") << "\n\n"
             << "stored soil unit " << r.soil_unit_id << " in " << db << ":\n";
   print_table({*lib.soil_unit(r.soil_unit_id)}, std::cout);
@@ -155,8 +150,8 @@ void calibrate(const std::string& target_path, const std::string& db, int thread
     o.work_dir = "crosscheck_unit_" + std::to_string(r.soil_unit_id) + "_" + engine;
     std::cout << '\n';
     const calibrator::CrosscheckOutcome c = calibrator::crosscheck_soil_unit(lib, r.soil_unit_id, o, std::cout);
-    std::cout << "  " << c.engine_version << ": dphi_peak " << fmt("%+.2f", c.delta_phi_peak_deg) << " deg, de0 "
-              << fmt("%+.4f", c.delta_e0) << "; stored with soil unit " << r.soil_unit_id << "\n";
+    std::cout << "  " << c.engine_version << ": dphi_peak " << brief(c.delta_phi_peak_deg, "%+.2f") << " deg, de0 "
+              << brief(c.delta_e0, "%+.4f") << "; stored with soil unit " << r.soil_unit_id << "\n";
   }
   std::cout << "\nnext:\n"
             << "  ./build/soilunit show " << r.soil_unit_id << " --db " << db << '\n'
@@ -187,10 +182,10 @@ void show(std::int64_t id, const std::string& db) {
     std::size_t peak = 0;
     for (std::size_t k = 0; k < q.size(); ++k)
       if (q[k] > q[peak]) peak = k;
-    std::cout << "  curve at " << fmt("%g", c.confining_Pa / 1e3) << " kPa: " << q.size() << " points to "
-              << fmt("%.1f", 100 * ea.back()) << "% axial strain, q_peak " << fmt("%.1f", q[peak] / 1e3) << " kPa at "
-              << fmt("%.1f", 100 * ea[peak]) << "%, final q " << fmt("%.1f", q.back() / 1e3)
-              << " kPa, final volumetric strain " << fmt("%.2f", 100 * ev.back()) << "%\n";
+    std::cout << "  curve at " << brief(c.confining_Pa / 1e3, "%g") << " kPa: " << q.size() << " points to "
+              << brief(100 * ea.back(), "%.1f") << "% axial strain, q_peak " << brief(q[peak] / 1e3, "%.1f") << " kPa at "
+              << brief(100 * ea[peak], "%.1f") << "%, final q " << brief(q.back() / 1e3, "%.1f")
+              << " kPa, final volumetric strain " << brief(100 * ev.back(), "%.2f") << "%\n";
   }
 }
 
@@ -222,11 +217,11 @@ void export_deck(library::Library& lib, std::int64_t id, const std::string& deck
                 "  ls-dyna i=specimen.k\n";
     } else {
       readme += "LS-DYNA has no periodic boundary for spheres, so this is the membrane apparatus: the specimen carved "
-                "into a cylinder between rigid plates in a shell membrane (docs/decks.md, \"LS-DYNA triaxial deck\"). "
+                "into a cylinder between rigid plates in a fabric membrane (docs/decks.md, \"LS-DYNA triaxial deck\"). "
                 "One run per confinement:\n";
       for (const decks::DeckRun& r : d.runs) readme += "  ls-dyna i=" + r.input + "\n";
-      readme += "sigma_1 is bndout's z force on the top plate over V/H, sigma_3 the cell pressure; V and H come from "
-                "the membrane's nodes in nodout (node set 6).\n";
+      readme += "sigma_1 is the grains' z force on the top plate (demfor) over V/H, sigma_3 the cell pressure; V and "
+                "H come from the membrane's nodes in nodout (node set 6).\n";
     }
   } else {
     const bool lammps = format == "lammps";

@@ -28,7 +28,7 @@
 #include "io/scene_config.hpp"
 #include "io/staged_dir.hpp"
 #include "measure/measure.hpp"
-#include "text_format.hpp"
+#include "core/text_format.hpp"
 
 namespace soilunit {
 namespace {

@@ -22,7 +22,7 @@
 #include "io/output.hpp"
 #include "io/staged_dir.hpp"
 #include "lab_report.hpp"
-#include "text_format.hpp"
+#include "core/text_format.hpp"
 
 namespace soilunit {
 namespace {

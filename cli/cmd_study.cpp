@@ -21,7 +21,7 @@
 #include "io/output.hpp"
 #include "io/staged_dir.hpp"
 #include "lab/study.hpp"
-#include "text_format.hpp"
+#include "core/text_format.hpp"
 
 namespace soilunit {
 namespace {

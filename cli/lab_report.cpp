@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "core/error.hpp"
-#include "text_format.hpp"
+#include "core/text_format.hpp"
 
 namespace soilunit {
 

@@ -25,7 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
 // Set IDs, unique across set kinds (LS-DYNA numbers each kind on its own;
 // unique ones read unambiguously in any release).
 constexpr long long kGrainParts = 1, kPlateParts = 2, kMembraneParts = 3;
-constexpr long long kBottomRing = 4, kTopRing = 5, kMembraneNodes = 6, kMembraneShells = 7;
+constexpr long long kBottomRing = 4, kTopRing = 5, kMembraneNodes = 6, kMembraneSegments = 7;
 // Curve IDs.
 constexpr long long kCellPressureCurve = 1, kPlateLoadCurve = 2, kPlateSpeedCurve = 3;
 
@@ -92,10 +92,12 @@ std::string part_keyword(const std::string& heading, long long pid, long long se
          card({integer("PID", pid), integer("SECID", secid), integer("MID", mid)});
 }
 
-std::string shell_section(long long secid, double thickness_m) {
-  // ELFORM 2 (Belytschko-Tsay), two integration points, one thickness.
+/// Plates: ELFORM 2 (Belytschko-Tsay), two integration points. The membrane:
+/// ELFORM 9 (fully integrated membrane, no bending), as *MAT_FABRIC needs.
+std::string shell_section(long long secid, bool membrane, double thickness_m) {
   return "*SECTION_SHELL\n" + card_header({"SECID", "ELFORM", "SHRF", "NIP"}) +
-         card({integer("SECID", secid), integer("ELFORM", 2), blank(), integer("NIP", 2)}) +
+         (membrane ? card({integer("SECID", secid), integer("ELFORM", 9)})
+                   : card({integer("SECID", secid), integer("ELFORM", 2), blank(), integer("NIP", 2)})) +
          card_header({"T1", "T2", "T3", "T4"}) +
          card({real("T1", thickness_m), real("T2", thickness_m), real("T3", thickness_m), real("T4", thickness_m)});
 }
@@ -107,6 +109,20 @@ std::string rigid_material(long long mid, const Species& m, int translation_cons
                real("PR", m.poisson_ratio)}) +
          card_header({"CMO", "CON1", "CON2"}) +
          card({real("CMO", 1), real("CON1", translation_constraint), real("CON2", 7)}) + "\n";
+}
+
+/// The membrane: an isotropic elastic fabric (only EA and PRBA; the fibre
+/// and liner fields zero) whose compressive stresses are eliminated (CSE 1):
+/// it wrinkles instead of carrying compression, as soilunit's tension-only
+/// bonds do. Cards 4 and 5 (reference geometry, material axes) blank.
+std::string fabric_material(long long mid, double density_kg_m3, double youngs_modulus_Pa) {
+  return "*MAT_FABRIC\n" + card_header({"MID", "RO", "EA", "EB", "", "PRBA", "PRAB"}) +
+         card({integer("MID", mid), real("RO", density_kg_m3), real("EA", youngs_modulus_Pa), real("EB", 0), blank(),
+               real("PRBA", 1.0 / 3.0), real("PRAB", 0)}) +
+         card_header({"GAB", "", "", "CSE", "EL", "PRL", "LRATIO", "DAMP"}) +
+         card({real("GAB", 0), blank(), blank(), real("CSE", 1), real("EL", 0), real("PRL", 0), real("LRATIO", 0)}) +
+         card_header({"AOPT", "FLC", "FAC", "ELA", "LNRC", "FORM", "FVOPT", "TSRFAC"}) +
+         card({real("AOPT", 0), blank(), blank(), blank(), blank(), integer("FORM", 0), integer("FVOPT", 0)}) + "\n\n";
 }
 
 std::string part_set(long long sid, const std::vector<long long>& parts) {
@@ -165,12 +181,15 @@ LsdynaTriaxialApparatus lsdyna_triaxial_apparatus(const lab::LabConfig& config, 
   a.membrane_density_kg_m3 =
       m.density_kg_m3 * 4.0 / 3.0 * kPi * r_m * r_m * r_m / (2 * std::sqrt(3.0) * r_m * r_m) / a.membrane_thickness_m;
   a.plate_thickness_m = diameter_sum / double(p.size());
-  const double centre_radius = a.inner_radius_m + 0.5 * a.membrane_thickness_m;
-  a.plate_half_width_m = centre_radius + a.membrane_thickness_m;
+  const double mid_radius = a.inner_radius_m + 0.5 * a.membrane_thickness_m;
   // Shells about as wide as the membrane is thick (soilunit's sleeve spheres
   // are as far apart); plate shells one grain radius wide.
-  a.sectors = std::max(12, int(std::ceil(2 * kPi * centre_radius / a.membrane_thickness_m)));
-  a.layers = std::max(4, int(std::ceil((a.height_m + a.plate_thickness_m) / a.membrane_thickness_m)));
+  a.sectors = std::max(12, int(std::ceil(2 * kPi * mid_radius / a.membrane_thickness_m)));
+  a.layers = std::max(4, int(std::ceil(a.height_m / a.membrane_thickness_m)));
+  // The nodes on a polygon whose facets' middles lie at mid_radius: the
+  // facets, not the corners, touch the outermost sphere.
+  a.membrane_node_radius_m = mid_radius / std::cos(kPi / double(a.sectors));
+  a.plate_half_width_m = a.membrane_node_radius_m + a.membrane_thickness_m;
   a.plate_cells = std::clamp(int(std::ceil(a.plate_half_width_m / (0.25 * a.plate_thickness_m))), 4, 200);
 
   SimModel model = config.model_for(config.test);
@@ -218,7 +237,7 @@ std::string triaxial_file(const lab::LabConfig& config, const LsdynaTriaxialAppa
   const lab::MembraneSpec& membrane = config.membrane.membrane;
   const double area_m2 = kPi * a.inner_radius_m * a.inner_radius_m;
   const double bottom_z = -0.5 * a.plate_thickness_m, top_z = a.height_m + 0.5 * a.plate_thickness_m;
-  const double centre_radius = a.inner_radius_m + 0.5 * a.membrane_thickness_m;
+  const double node_radius = a.membrane_node_radius_m;  // from the bottom plate's face to the top's
 
   PlateMesh bottom{(long long)(p.size()) + 1, (long long)(p.size()) + 1, a.plate_cells};
   const long long plate_nodes = (long long)(a.plate_cells + 1) * (a.plate_cells + 1);
@@ -241,7 +260,7 @@ std::string triaxial_file(const lab::LabConfig& config, const LsdynaTriaxialAppa
     << number_text(config.triaxial.max_axial_strain) << " axial strain.\n"
     << "$ Specimen: radius " << number_text(a.inner_radius_m) << " m, height " << number_text(a.height_m)
     << " m, grains' own mean stress as carved " << number_text(a.own_pressure_Pa) << " Pa.\n"
-    << "$ sigma_1: bndout's z force on the top plate over V/H; V, H: inside the membrane's nodes (nodout).\n"
+    << "$ sigma_1: the grains' z force on the top plate (demfor) over V/H; V, H: inside the membrane (nodout).\n"
     << control_discrete_element_keyword(config, c)
     << "*CONTROL_TERMINATION\n" << card_header({"ENDTIM"}) << card({real("ENDTIM", t.end_s)})
     << "*CONTROL_TIMESTEP\n" << card_header({"DTINIT", "TSSFAC"})
@@ -261,7 +280,8 @@ std::string triaxial_file(const lab::LabConfig& config, const LsdynaTriaxialAppa
     << part_keyword("membrane", ids.membrane(), kMembraneSection, ids.membrane());
   d << "*SECTION_SOLID\n" << card_header({"SECID", "ELFORM"})
     << card({integer("SECID", kSphereSection), integer("ELFORM", 1)})
-    << shell_section(kPlateSection, a.plate_thickness_m) << shell_section(kMembraneSection, a.membrane_thickness_m);
+    << shell_section(kPlateSection, false, a.plate_thickness_m)
+    << shell_section(kMembraneSection, true, a.membrane_thickness_m);
   for (std::size_t s = 0; s < species; ++s) {
     const Species& m = config.specimen.grains[s].material;
     d << "*MAT_ELASTIC\n" << card_header({"MID", "RO", "E", "PR"})
@@ -272,9 +292,7 @@ std::string triaxial_file(const lab::LabConfig& config, const LsdynaTriaxialAppa
   d << rigid_material(ids.bottom_plate(), plate_material, 7)  // fixed
     << rigid_material(ids.top_plate(), plate_material, 4)     // moves along z only
     << "$ The membrane: soilunit's sleeve as a sheet, E t = its sheet stiffness, nu 1/3, its mass per area.\n"
-    << "*MAT_ELASTIC\n" << card_header({"MID", "RO", "E", "PR"})
-    << card({integer("MID", ids.membrane()), real("RO", a.membrane_density_kg_m3),
-             real("E", a.membrane_youngs_modulus_Pa), real("PR", 1.0 / 3.0)});
+    << fabric_material(ids.membrane(), a.membrane_density_kg_m3, a.membrane_youngs_modulus_Pa);
 
   // Nodes: the spheres, the plates, the membrane.
   d << "*NODE\n$#   NID               X               Y               Z      TC      RC\n";
@@ -287,8 +305,8 @@ std::string triaxial_file(const lab::LabConfig& config, const LsdynaTriaxialAppa
   for (int k = 0; k <= a.layers; ++k)
     for (int j = 0; j < a.sectors; ++j) {
       const double theta = 2 * kPi * j / a.sectors;
-      const double z = k == a.layers ? top_z : bottom_z + (top_z - bottom_z) * k / a.layers;
-      d << node_line(sleeve.node(j, k), centre_radius * std::cos(theta), centre_radius * std::sin(theta), z);
+      const double z = k == a.layers ? a.height_m : a.height_m * k / a.layers;
+      d << node_line(sleeve.node(j, k), node_radius * std::cos(theta), node_radius * std::sin(theta), z);
     }
   d << "*ELEMENT_DISCRETE_SPHERE\n" << card_header({"NID", "PID", "MASS", "INERTIA", "RADIUS"});
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -309,10 +327,8 @@ std::string triaxial_file(const lab::LabConfig& config, const LsdynaTriaxialAppa
     for (int i = 0; i < a.plate_cells; ++i)
       d << shell_line(eid++, ids.top_plate(), top.node(i, j), top.node(i, j + 1), top.node(i + 1, j + 1),
                       top.node(i + 1, j));
-  std::vector<long long> membrane_shells;
   for (int k = 0; k < a.layers; ++k)
     for (int j = 0; j < a.sectors; ++j) {
-      membrane_shells.push_back(eid);
       d << shell_line(eid++, ids.membrane(), sleeve.node(j, k), sleeve.node(j + 1, k), sleeve.node(j + 1, k + 1),
                       sleeve.node(j, k + 1));
     }
@@ -328,9 +344,16 @@ std::string triaxial_file(const lab::LabConfig& config, const LsdynaTriaxialAppa
     for (int j = 0; j < a.sectors; ++j) all_membrane.push_back(sleeve.node(j, k));
   d << part_set(kGrainParts, grain_parts) << part_set(kPlateParts, {ids.bottom_plate(), ids.top_plate()})
     << part_set(kMembraneParts, {ids.membrane()}) << node_set(kBottomRing, bottom_ring) << node_set(kTopRing, top_ring)
-    << node_set(kMembraneNodes, all_membrane) << "*SET_SHELL_LIST\n" << card_header({"SID"})
-    << card({integer("SID", kMembraneShells)}) << id_lines(membrane_shells, "EID")
-    << "*CONSTRAINED_EXTRA_NODES_SET\n" << card_header({"PID", "NSID", "IFLAG"})
+    << node_set(kMembraneNodes, all_membrane);
+  // The pressure's segments: the membrane shells' corners, in their order
+  // (the normal outwards).
+  d << "*SET_SEGMENT\n" << card_header({"SID"}) << card({integer("SID", kMembraneSegments)})
+    << card_header({"N1", "N2", "N3", "N4"});
+  for (int k = 0; k < a.layers; ++k)
+    for (int j = 0; j < a.sectors; ++j)
+      d << card({integer("N1", sleeve.node(j, k)), integer("N2", sleeve.node(j + 1, k)),
+                 integer("N3", sleeve.node(j + 1, k + 1)), integer("N4", sleeve.node(j, k + 1))});
+  d << "*CONSTRAINED_EXTRA_NODES_SET\n" << card_header({"PID", "NSID", "IFLAG"})
     << card({integer("PID", ids.bottom_plate()), integer("NSID", kBottomRing), integer("IFLAG", 0)})
     << "*CONSTRAINED_EXTRA_NODES_SET\n" << card_header({"PID", "NSID", "IFLAG"})
     << card({integer("PID", ids.top_plate()), integer("NSID", kTopRing), integer("IFLAG", 0)})
@@ -352,8 +375,8 @@ std::string triaxial_file(const lab::LabConfig& config, const LsdynaTriaxialAppa
                                {far_s, 0}})
     << "$ Top plate's speed when shearing [m/s].\n"
     << curve(kPlateSpeedCurve, {{0, -t.plate_speed_m_s}, {far_s, -t.plate_speed_m_s}})
-    << "*LOAD_SHELL_SET\n" << card_header({"ESID", "LCID", "SF", "AT"})
-    << card({integer("ESID", kMembraneShells), integer("LCID", kCellPressureCurve), real("SF", 1), real("AT", 0)})
+    << "*LOAD_SEGMENT_SET\n" << card_header({"SSID", "LCID", "SF", "AT"})
+    << card({integer("SSID", kMembraneSegments), integer("LCID", kCellPressureCurve), real("SF", 1), real("AT", 0)})
     << "$ SF: the specimen's cross-section [m^2].\n"
     << "*LOAD_RIGID_BODY\n" << card_header({"PID", "DOF", "LCID", "SF"})
     << card({integer("PID", ids.top_plate()), integer("DOF", 3), integer("LCID", kPlateLoadCurve),

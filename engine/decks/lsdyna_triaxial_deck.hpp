@@ -9,14 +9,18 @@
 //     taken whole, as *NODE and *ELEMENT_DISCRETE_SPHERE;
 //   - two square rigid plates of shells (*MAT_RIGID): the bottom one fixed,
 //     the top one free along z only;
-//   - the membrane: a cylinder of elastic shells with the in-plane stiffness
-//     E t and the mass per area of soilunit's bonded-sphere sleeve, its
-//     inner face touching the outermost sphere, its edges tied to the plates
-//     (*CONSTRAINED_EXTRA_NODES_SET, the O-rings);
+//   - the membrane: a cylinder of membrane shells of an isotropic fabric
+//     that wrinkles rather than carry compression (*MAT_FABRIC, CSE 1, as
+//     soilunit's tension-only bonds), with the in-plane stiffness E t and the
+//     mass per area of soilunit's bonded-sphere sleeve, its inner face
+//     touching the outermost sphere, from one plate's face to the other's,
+//     its edge rings tied to the plates (*CONSTRAINED_EXTRA_NODES_SET, the
+//     O-rings);
 //   - the grains meet plates and membrane through two
 //     *DEFINE_DE_TO_SURFACE_COUPLING, the grains each other through
 //     *CONTROL_DISCRETE_ELEMENT (the row's law);
-//   - consolidation: the cell pressure (*LOAD_SHELL_SET) and the top plate's
+//   - consolidation: the cell pressure (*LOAD_SEGMENT_SET on the membrane's
+//     shells, a follower load) and the top plate's
 //     load (*LOAD_RIGID_BODY) rise together from the carved specimen's own
 //     mean stress to the confinement over the time soilunit's consolidation
 //     rate takes to strain the specimen 1%, then hold as long again;
@@ -25,7 +29,7 @@
 //     strain, the cell pressure held;
 //   - output: the plate's motion (rbdout) and reaction (bndout), the
 //     membrane's nodes (nodout: the volume inside it), the coupling forces
-//     (demfor), glstat and d3plot.
+//     (demfor: the grains' force on the top plate, sigma_1), glstat, d3plot.
 // What differs from soilunit's own membrane test is in docs/decks.md.
 #pragma once
 
@@ -41,6 +45,9 @@ struct LsdynaTriaxialApparatus {
   double inner_radius_m = 0;        ///< the membrane's inner face, touching the outermost sphere
   double height_m = 0;              ///< the highest sphere's top
   double membrane_thickness_m = 0;  ///< the diameter of soilunit's membrane spheres
+  /// The membrane's nodes: a polygon of `sectors` sides whose facets' middle
+  /// surface lies half a thickness outside the inner face.
+  double membrane_node_radius_m = 0;
   double membrane_youngs_modulus_Pa = 0;  ///< E t = soilunit's sheet stiffness
   double membrane_density_kg_m3 = 0;      ///< rho t = the sleeve's mass per area
   double plate_thickness_m = 0;           ///< the grains' mean diameter

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,10 +12,22 @@
 namespace soilunit::decks {
 namespace {
 
+/// "70000Pa"; a confinement with a fraction keeps the digits that tell it
+/// apart ("70000p25Pa" for 70000.25), so no two confinements share a file.
 std::string confinement_name(double confining_Pa) {
   char b[40];
-  std::snprintf(b, sizeof b, "%.0fPa", confining_Pa);
-  return b;
+  if (confining_Pa == std::floor(confining_Pa) && std::abs(confining_Pa) < 1e15) {
+    std::snprintf(b, sizeof b, "%.0fPa", confining_Pa);
+    return b;
+  }
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(b, sizeof b, "%.*g", digits, confining_Pa);
+    if (std::strtod(b, nullptr) == confining_Pa) break;
+  }
+  std::string name = b;
+  std::replace(name.begin(), name.end(), '.', 'p');
+  name.erase(std::remove(name.begin(), name.end(), '+'), name.end());
+  return name + "Pa";
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "decks/engine_curve.hpp"
 #include "decks/engine_triaxial.hpp"
 #include "decks/lammps_deck.hpp"
+#include "decks/periodic_triaxial_input.hpp"
 #include "lab/lab_config.hpp"
 #include "lab/lab_program.hpp"
 #include "lab/periodic_tests.hpp"
@@ -156,6 +157,17 @@ TEST(LammpsDeck, TriaxialDeckHasOneInputPerConfinementAtTheConfigsRate) {
     EXPECT_NE(in.find("read_data specimen.data"), std::string::npos);
     EXPECT_NE(in.find("SOILUNIT_DONE"), std::string::npos);
   }
+}
+
+TEST(LammpsDeck, ConfinementsThatDifferByAFractionGetFilesOfTheirOwn) {
+  lab::LabConfig config = lab::parse_lab_config(kBinary, "binary.json");
+  config.confining_Pa = {70000, 70000.25, 70000.5, 1.5e5};
+  const std::vector<decks::DeckRun> runs = decks::periodic_triaxial_runs(config, "lammps");
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[0].input, "in.triaxial_70000Pa");
+  EXPECT_EQ(runs[1].input, "in.triaxial_70000p25Pa");
+  EXPECT_EQ(runs[2].curve, "curve_70000p5Pa.txt");
+  EXPECT_EQ(runs[3].log, "log_150000Pa.lammps");
 }
 
 TEST(LammpsDeck, RefusesWhatLammpsCannotRun) {

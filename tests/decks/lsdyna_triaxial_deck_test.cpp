@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/error.hpp"
@@ -44,7 +45,6 @@ struct Vec {
 Vec minus(const Vec& a, const Vec& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 Vec cross(const Vec& a, const Vec& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 
-bool near(double a, double b, double relative) { return std::abs(a - b) <= relative * std::abs(b); }
 
 class LsdynaTriaxialDeck : public ::testing::Test {
  protected:
@@ -121,6 +121,134 @@ TEST_F(LsdynaTriaxialDeck, TheStagesTakeTheConfigsRatesAndStrains) {
   }
 }
 
+/// What one triaxial file says, parsed by the documented layout.
+struct ParsedDeck {
+  std::map<std::string, int> seen;  // keyword -> how many
+  std::map<long long, Vec> nodes;
+  std::map<long long, double> sphere_radius;
+  std::map<long long, long long> sphere_part;
+  std::map<long long, std::vector<long long>> shells_of_part, shell_nodes;
+  std::map<long long, std::pair<long long, long long>> part_section_material;  // PID -> SECID, MID
+  std::map<long long, double> section_thickness;
+  std::map<long long, long long> section_elform;
+  std::set<long long> materials;
+  std::map<long long, long long> rigid_con1;  // MID -> CON1
+  std::map<long long, std::vector<long long>> part_sets, node_sets;
+  std::map<long long, std::vector<std::vector<long long>>> segment_sets;
+  std::vector<std::pair<long long, long long>> extra_nodes;  // PID, NSID
+  std::vector<std::vector<double>> couplings;                // DESID, SURFID, FRICS, FRICD, DAMP
+  std::map<long long, std::vector<std::pair<double, double>>> curves;
+  std::vector<long long> curves_used, history_sets;
+  std::map<std::string, std::map<std::string, std::string>> single;  // one-card keywords' fields
+};
+
+ParsedDeck parse(const std::string& text, const std::map<std::string, Keyword>& layout) {
+  ParsedDeck d;
+  for (const auto& [keyword, lines] : keyword_blocks(text)) {
+    ++d.seen[keyword];
+    if (keyword == "*KEYWORD" || keyword == "*END") {
+      EXPECT_TRUE(lines.empty()) << keyword;
+      continue;
+    }
+    if (!layout.count(keyword)) {
+      ADD_FAILURE() << keyword << " is written but not documented";
+      continue;
+    }
+    const Keyword& documented = layout.at(keyword);
+    if (documented.repeated < 0) {
+      EXPECT_EQ(lines.size(), documented.cards.size()) << keyword << ": one line per documented card";
+      if (lines.size() != documented.cards.size()) continue;
+    } else if (lines.size() < std::size_t(documented.repeated) + 1) {
+      ADD_FAILURE() << keyword << ": no items";
+      continue;
+    }
+    long long id = 0;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const auto f = cut(lines[k], documented.card_of_line(k), keyword);
+      if (documented.cards.size() == 1 && documented.repeated < 0) d.single[keyword] = f;
+      if (keyword == "*NODE") {
+        d.nodes[integer_of(f, "NID")] = {real_of(f, "X"), real_of(f, "Y"), real_of(f, "Z")};
+      } else if (keyword == "*ELEMENT_DISCRETE_SPHERE") {
+        d.sphere_radius[integer_of(f, "NID")] = real_of(f, "RADIUS");
+        d.sphere_part[integer_of(f, "NID")] = integer_of(f, "PID");
+      } else if (keyword == "*ELEMENT_SHELL") {
+        const long long eid = integer_of(f, "EID");
+        d.shells_of_part[integer_of(f, "PID")].push_back(eid);
+        d.shell_nodes[eid] = {integer_of(f, "N1"), integer_of(f, "N2"), integer_of(f, "N3"), integer_of(f, "N4")};
+      } else if (keyword == "*PART" && k == 1) {
+        d.part_section_material[integer_of(f, "PID")] = {integer_of(f, "SECID"), integer_of(f, "MID")};
+      } else if (keyword == "*SECTION_SOLID") {
+        d.section_elform[integer_of(f, "SECID")] = integer_of(f, "ELFORM");
+      } else if (keyword == "*SECTION_SHELL" && k == 0) {
+        id = integer_of(f, "SECID");
+        d.section_elform[id] = integer_of(f, "ELFORM");
+        d.single["*SECTION_SHELL " + std::to_string(id)] = f;
+      } else if (keyword == "*SECTION_SHELL" && k == 1) {
+        for (const char* t : {"T2", "T3", "T4"}) EXPECT_EQ(f.at(t), f.at("T1")) << t;
+        d.section_thickness[id] = real_of(f, "T1");
+      } else if ((keyword == "*MAT_ELASTIC" || keyword == "*MAT_RIGID" || keyword == "*MAT_FABRIC") && k == 0) {
+        id = integer_of(f, "MID");
+        EXPECT_TRUE(d.materials.insert(id).second) << "material " << id << " twice";
+        d.single[keyword + " " + std::to_string(id)] = f;
+      } else if (keyword == "*MAT_RIGID" && k == 1) {
+        EXPECT_EQ(real_of(f, "CMO"), 1.0);
+        EXPECT_EQ(real_of(f, "CON2"), 7.0);  // no rotation
+        d.rigid_con1[id] = (long long)(real_of(f, "CON1"));
+      } else if (keyword == "*MAT_FABRIC" && k > 0) {
+        d.single["*MAT_FABRIC card " + std::to_string(k + 1)] = f;
+      } else if (keyword == "*SET_PART_LIST" || keyword == "*SET_NODE_LIST" || keyword == "*SET_SEGMENT") {
+        if (k == 0) {
+          id = integer_of(f, "SID");
+          continue;
+        }
+        if (keyword == "*SET_SEGMENT") {
+          d.segment_sets[id].push_back({integer_of(f, "N1"), integer_of(f, "N2"), integer_of(f, "N3"), integer_of(f, "N4")});
+          continue;
+        }
+        auto& items = keyword == "*SET_PART_LIST" ? d.part_sets[id] : d.node_sets[id];
+        for (const FieldSpec& spec : documented.card_of_line(k))
+          if (!f.at(spec.name).empty()) items.push_back(integer_of(f, spec.name));
+      } else if (keyword == "*CONSTRAINED_EXTRA_NODES_SET") {
+        d.extra_nodes.push_back({integer_of(f, "PID"), integer_of(f, "NSID")});
+      } else if (keyword == "*DEFINE_DE_TO_SURFACE_COUPLING" && k == 0) {
+        d.couplings.push_back({double(integer_of(f, "DESID")), double(integer_of(f, "SURFID"))});
+        EXPECT_EQ(integer_of(f, "DESTYP"), 2);   // part set
+        EXPECT_EQ(integer_of(f, "SURFTYP"), 0);  // part set
+      } else if (keyword == "*DEFINE_DE_TO_SURFACE_COUPLING" && k == 1) {
+        d.couplings.back().insert(d.couplings.back().end(), {real_of(f, "FRICS"), real_of(f, "FRICD"), real_of(f, "DAMP")});
+        EXPECT_EQ(integer_of(f, "BSORT"), 100);
+      } else if (keyword == "*DEFINE_CURVE" && k == 0) {
+        id = integer_of(f, "LCID");
+        EXPECT_EQ(d.curves.count(id), 0u) << "curve " << id << " twice";
+        for (const char* one : {"SFA", "SFO"}) EXPECT_EQ(real_of(f, one), 1.0) << one;
+        for (const char* zero : {"OFFA", "OFFO"}) EXPECT_EQ(real_of(f, zero), 0.0) << zero;
+        d.curves[id];
+      } else if (keyword == "*DEFINE_CURVE") {
+        d.curves[id].push_back({real_of(f, "A1"), real_of(f, "O1")});
+      } else if (keyword == "*LOAD_SEGMENT_SET" || keyword == "*LOAD_RIGID_BODY" ||
+                 keyword == "*BOUNDARY_PRESCRIBED_MOTION_RIGID") {
+        d.curves_used.push_back(integer_of(f, "LCID"));
+      } else if (keyword == "*DATABASE_HISTORY_NODE_SET") {
+        d.history_sets.push_back(integer_of(f, "ID1"));
+      }
+    }
+  }
+  return d;
+}
+
+/// Each edge of the shells: how many shells share it.
+std::map<std::pair<long long, long long>, int> edge_counts(const ParsedDeck& d, long long pid) {
+  std::map<std::pair<long long, long long>, int> edges;
+  for (long long eid : d.shells_of_part.at(pid)) {
+    const std::vector<long long>& n = d.shell_nodes.at(eid);
+    for (int c = 0; c < 4; ++c) {
+      const long long a = n[std::size_t(c)], b = n[std::size_t((c + 1) % 4)];
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  return edges;
+}
+
 TEST_F(LsdynaTriaxialDeck, EveryFieldIsWhereTheDocumentedLayoutPutsItAndHoldsItsValue) {
   const lab::LabConfig& config = *config_;
   const auto layout = documented_layout();
@@ -131,11 +259,12 @@ TEST_F(LsdynaTriaxialDeck, EveryFieldIsWhereTheDocumentedLayoutPutsItAndHoldsIts
   EXPECT_EQ(deck.files[0].name, "triaxial_70000Pa.k");
   EXPECT_EQ(deck.files[1].name, "triaxial_140000Pa.k");
   const ParticleArrays& p = a.grains.particles;
-  const long long n_species = 2, bottom_pid = 3, top_pid = 4, membrane_pid = 5;
-  const double centre_radius = a.inner_radius_m + 0.5 * a.membrane_thickness_m;
-  const double bottom_z = -0.5 * a.plate_thickness_m, top_z = a.height_m + 0.5 * a.plate_thickness_m;
+  const long long bottom_pid = 3, top_pid = 4, membrane_pid = 5;
   const std::size_t plate_nodes = std::size_t((a.plate_cells + 1) * (a.plate_cells + 1));
   const std::size_t membrane_nodes = std::size_t(a.sectors * (a.layers + 1));
+  const double t_m = a.membrane_thickness_m;
+  // Geometry to rounding: 1e-12 of the specimen's size.
+  const double eps = 1e-12 * a.height_m;
 
   for (std::size_t file = 0; file < deck.files.size(); ++file) {
     const double sigma3 = deck.runs[file].confining_Pa;
@@ -144,215 +273,260 @@ TEST_F(LsdynaTriaxialDeck, EveryFieldIsWhereTheDocumentedLayoutPutsItAndHoldsIts
     SCOPED_TRACE(deck.files[file].name);
     EXPECT_EQ(text.rfind("*KEYWORD\n", 0), 0u);
     EXPECT_EQ(text.substr(text.size() - 5), "*END\n");
-    std::map<long long, Vec> nodes;
-    std::map<long long, std::vector<long long>> shells_of_part;
-    std::map<long long, std::vector<long long>> shell_nodes;
-    std::map<long long, std::vector<long long>> set_items;  // by set ID
-    std::vector<std::pair<long long, long long>> extra_nodes;
-    std::vector<std::vector<double>> couplings;  // SURFID, FRICS, FRICD, DAMP
-    std::map<long long, std::vector<std::pair<double, double>>> curves;
-    std::vector<long long> parts, rigid_con1;
-    std::map<std::string, int> seen;
-    std::size_t spheres = 0;
-    for (const auto& [keyword, lines] : keyword_blocks(text)) {
-      ++seen[keyword];
-      if (keyword == "*KEYWORD" || keyword == "*END") continue;
-      ASSERT_TRUE(layout.count(keyword)) << keyword << " is written but not documented";
-      const Keyword& documented = layout.at(keyword);
-      if (documented.repeated < 0) {
-        ASSERT_EQ(lines.size(), documented.cards.size()) << keyword << ": one line per documented card";
-      } else {
-        ASSERT_GE(lines.size(), std::size_t(documented.repeated) + 1) << keyword;
-      }
-      long long current_set = 0, current_curve = 0;
-      for (std::size_t k = 0; k < lines.size(); ++k) {
-        const auto f = cut(lines[k], documented.card_of_line(k), keyword);
-        if (keyword == "*TITLE") {
-          EXPECT_NE(f.at("TITLE").find("binary.json, seed 4"), std::string::npos) << f.at("TITLE");
-          EXPECT_NE(f.at("TITLE").find(std::to_string(int(sigma3)) + " Pa"), std::string::npos) << f.at("TITLE");
-        } else if (keyword == "*CONTROL_TERMINATION") {
-          EXPECT_NEAR(real_of(f, "ENDTIM"), t.end_s, k10ColumnTolerance * t.end_s);
-        } else if (keyword == "*CONTROL_TIMESTEP") {
-          EXPECT_NEAR(real_of(f, "DTINIT"), a.time_step_s, k10ColumnTolerance * a.time_step_s);
-        } else if (keyword == "*DATABASE_GLSTAT" || keyword == "*DATABASE_RBDOUT" || keyword == "*DATABASE_BNDOUT" ||
-                   keyword == "*DATABASE_NODOUT" || keyword == "*DATABASE_BINARY_DEMFOR") {
-          EXPECT_NEAR(real_of(f, "DT"), t.output_every_s, k10ColumnTolerance * t.output_every_s) << keyword;
-          if (keyword != "*DATABASE_BINARY_DEMFOR") EXPECT_EQ(integer_of(f, "BINARY"), 1) << keyword;
-        } else if (keyword == "*DATABASE_BINARY_D3PLOT") {
-          EXPECT_NEAR(real_of(f, "DT"), t.end_s / 50, k10ColumnTolerance * t.end_s / 50);
-        } else if (keyword == "*DATABASE_HISTORY_NODE_SET") {
-          EXPECT_EQ(integer_of(f, "ID1"), 6);
-        } else if (keyword == "*PART" && k == 1) {
-          const long long pid = integer_of(f, "PID");
-          parts.push_back(pid);
-          EXPECT_EQ(integer_of(f, "MID"), pid);
-          EXPECT_EQ(integer_of(f, "SECID"), pid <= n_species ? 1 : pid == membrane_pid ? 3 : 2) << pid;
-        } else if (keyword == "*SECTION_SHELL" && k == 0) {
-          EXPECT_EQ(integer_of(f, "ELFORM"), 2);
-          current_set = integer_of(f, "SECID");
-        } else if (keyword == "*SECTION_SHELL" && k == 1) {
-          const double thickness = current_set == 3 ? a.membrane_thickness_m : a.plate_thickness_m;
-          for (const char* ti : {"T1", "T2", "T3", "T4"})
-            EXPECT_NEAR(real_of(f, ti), thickness, k10ColumnTolerance * thickness) << ti;
-        } else if (keyword == "*MAT_RIGID" && k == 0) {
-          EXPECT_NEAR(real_of(f, "RO"), 2650, k10ColumnTolerance * 2650);
-        } else if (keyword == "*MAT_RIGID" && k == 1) {
-          EXPECT_EQ(real_of(f, "CMO"), 1.0);
-          EXPECT_EQ(real_of(f, "CON2"), 7.0);
-          rigid_con1.push_back((long long)(real_of(f, "CON1")));
-        } else if (keyword == "*MAT_ELASTIC" && integer_of(f, "MID") == membrane_pid) {
-          EXPECT_NEAR(real_of(f, "E"), a.membrane_youngs_modulus_Pa, k10ColumnTolerance * a.membrane_youngs_modulus_Pa);
-          EXPECT_NEAR(real_of(f, "RO"), a.membrane_density_kg_m3, k10ColumnTolerance * a.membrane_density_kg_m3);
-          EXPECT_NEAR(real_of(f, "PR"), 1.0 / 3.0, k10ColumnTolerance);
-        } else if (keyword == "*NODE") {
-          nodes[integer_of(f, "NID")] = {real_of(f, "X"), real_of(f, "Y"), real_of(f, "Z")};
-        } else if (keyword == "*ELEMENT_DISCRETE_SPHERE") {
-          const std::size_t i = spheres++;
-          EXPECT_EQ(integer_of(f, "NID"), (long long)(i + 1));
-          EXPECT_EQ(integer_of(f, "PID"), (long long)(p.species[i] + 1));
-          EXPECT_NEAR(real_of(f, "RADIUS"), p.radius_m[i], k10ColumnTolerance * p.radius_m[i]);
-          EXPECT_NEAR(real_of(f, "MASS"), p.mass_kg[i], k10ColumnTolerance * p.mass_kg[i]);
-        } else if (keyword == "*ELEMENT_SHELL") {
-          const long long eid = integer_of(f, "EID");
-          EXPECT_GT(eid, (long long)(p.size())) << "shells are numbered after the spheres";
-          shells_of_part[integer_of(f, "PID")].push_back(eid);
-          shell_nodes[eid] = {integer_of(f, "N1"), integer_of(f, "N2"), integer_of(f, "N3"), integer_of(f, "N4")};
-        } else if ((keyword == "*SET_PART_LIST" || keyword == "*SET_NODE_LIST" || keyword == "*SET_SHELL_LIST")) {
-          if (k == 0) {
-            current_set = integer_of(f, "SID");
-            EXPECT_EQ(set_items.count(current_set), 0u) << "set " << current_set << " twice";
-            set_items[current_set];
-          } else {
-            for (const FieldSpec& spec : documented.card_of_line(k))
-              if (!f.at(spec.name).empty()) set_items[current_set].push_back(integer_of(f, spec.name));
-          }
-        } else if (keyword == "*CONSTRAINED_EXTRA_NODES_SET") {
-          extra_nodes.push_back({integer_of(f, "PID"), integer_of(f, "NSID")});
-        } else if (keyword == "*DEFINE_DE_TO_SURFACE_COUPLING" && k == 0) {
-          EXPECT_EQ(integer_of(f, "DESID"), 1);
-          EXPECT_EQ(integer_of(f, "DESTYP"), 2);
-          EXPECT_EQ(integer_of(f, "SURFTYP"), 0);
-          couplings.push_back({double(integer_of(f, "SURFID"))});
-        } else if (keyword == "*DEFINE_DE_TO_SURFACE_COUPLING" && k == 1) {
-          couplings.back().insert(couplings.back().end(),
-                                  {real_of(f, "FRICS"), real_of(f, "FRICD"), real_of(f, "DAMP")});
-        } else if (keyword == "*DEFINE_CURVE" && k == 0) {
-          current_curve = integer_of(f, "LCID");
-          EXPECT_EQ(real_of(f, "SFA"), 1.0);
-          EXPECT_EQ(real_of(f, "SFO"), 1.0);
-        } else if (keyword == "*DEFINE_CURVE") {
-          curves[current_curve].push_back({real_of(f, "A1"), real_of(f, "O1")});
-        } else if (keyword == "*LOAD_SHELL_SET") {
-          EXPECT_EQ(integer_of(f, "ESID"), 7);
-          EXPECT_EQ(integer_of(f, "LCID"), 1);
-          EXPECT_EQ(real_of(f, "SF"), 1.0);
-        } else if (keyword == "*LOAD_RIGID_BODY") {
-          EXPECT_EQ(integer_of(f, "PID"), top_pid);
-          EXPECT_EQ(integer_of(f, "DOF"), 3);
-          EXPECT_EQ(integer_of(f, "LCID"), 2);
-          const double area = M_PI * a.inner_radius_m * a.inner_radius_m;
-          EXPECT_NEAR(real_of(f, "SF"), area, k10ColumnTolerance * area);
-        } else if (keyword == "*BOUNDARY_PRESCRIBED_MOTION_RIGID") {
-          EXPECT_EQ(integer_of(f, "PID"), top_pid);
-          EXPECT_EQ(integer_of(f, "DOF"), 3);
-          EXPECT_EQ(integer_of(f, "VAD"), 0);
-          EXPECT_EQ(integer_of(f, "LCID"), 3);
-          EXPECT_NEAR(real_of(f, "BIRTH"), t.consolidated_s, k10ColumnTolerance * t.consolidated_s);
-        }
-      }
-    }
-    for (const char* k : {"*CONTROL_DISCRETE_ELEMENT", "*NODE", "*ELEMENT_DISCRETE_SPHERE", "*ELEMENT_SHELL",
-                          "*LOAD_SHELL_SET", "*LOAD_RIGID_BODY", "*BOUNDARY_PRESCRIBED_MOTION_RIGID"})
-      EXPECT_EQ(seen[k], 1) << k;
-    EXPECT_EQ(parts, (std::vector<long long>{1, 2, bottom_pid, top_pid, membrane_pid}));
-    EXPECT_EQ(rigid_con1, (std::vector<long long>{7, 4}));  // bottom fixed, top along z
-    EXPECT_EQ(spheres, p.size());
+    const ParsedDeck d = parse(text, layout);
 
-    // Nodes: the spheres' centres, then both plates, then the membrane.
-    ASSERT_EQ(nodes.size(), p.size() + 2 * plate_nodes + membrane_nodes);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const Vec& x = nodes.at((long long)(i + 1));
-      EXPECT_NEAR(x.z, p.z[i], k16ColumnTolerance * std::abs(p.z[i]) + 1e-300);
+    // Every keyword a run needs, once (or as often as its items).
+    const std::map<std::string, int> expected = {
+        {"*TITLE", 1}, {"*CONTROL_DISCRETE_ELEMENT", 1}, {"*CONTROL_TERMINATION", 1}, {"*CONTROL_TIMESTEP", 1},
+        {"*DATABASE_BINARY_D3PLOT", 1}, {"*DATABASE_BINARY_DEMFOR", 1}, {"*DATABASE_GLSTAT", 1},
+        {"*DATABASE_RBDOUT", 1}, {"*DATABASE_BNDOUT", 1}, {"*DATABASE_NODOUT", 1},
+        {"*DATABASE_HISTORY_NODE_SET", 1}, {"*PART", 5}, {"*SECTION_SOLID", 1}, {"*SECTION_SHELL", 2},
+        {"*MAT_ELASTIC", 2}, {"*MAT_RIGID", 2}, {"*MAT_FABRIC", 1}, {"*NODE", 1}, {"*ELEMENT_DISCRETE_SPHERE", 1},
+        {"*ELEMENT_SHELL", 1}, {"*SET_PART_LIST", 3}, {"*SET_NODE_LIST", 3}, {"*SET_SEGMENT", 1},
+        {"*CONSTRAINED_EXTRA_NODES_SET", 2}, {"*DEFINE_DE_TO_SURFACE_COUPLING", 2}, {"*DEFINE_CURVE", 3},
+        {"*LOAD_SEGMENT_SET", 1}, {"*LOAD_RIGID_BODY", 1}, {"*BOUNDARY_PRESCRIBED_MOTION_RIGID", 1}};
+    for (const auto& [k, n] : expected) EXPECT_EQ(d.seen.count(k) ? d.seen.at(k) : 0, n) << k;
+    EXPECT_EQ(d.seen.size(), expected.size() + 2) << "a keyword not in the list (+ *KEYWORD, *END)";
+
+    // References resolve: parts to sections and materials, elements to
+    // parts and nodes, loads to curves, sets to what they are sets of.
+    for (const auto& [pid, sm] : d.part_section_material) {
+      EXPECT_TRUE(d.section_elform.count(sm.first)) << "part " << pid << ": section " << sm.first;
+      EXPECT_TRUE(d.materials.count(sm.second)) << "part " << pid << ": material " << sm.second;
     }
+    for (const auto& [nid, pid] : d.sphere_part) {
+      EXPECT_TRUE(d.part_section_material.count(pid)) << "sphere " << nid;
+      EXPECT_TRUE(d.nodes.count(nid)) << "sphere " << nid;
+    }
+    for (const auto& [pid, ids] : d.shells_of_part) {
+      EXPECT_TRUE(d.part_section_material.count(pid)) << "shells of part " << pid;
+      for (long long eid : ids)
+        for (long long n : d.shell_nodes.at(eid)) EXPECT_TRUE(d.nodes.count(n)) << "shell " << eid;
+    }
+    for (long long lcid : d.curves_used) EXPECT_TRUE(d.curves.count(lcid)) << "curve " << lcid;
+    for (const auto& c : d.couplings)
+      for (int k : {0, 1}) EXPECT_TRUE(d.part_sets.count((long long)(c[std::size_t(k)]))) << "coupling set";
+    for (const auto& [pid, nsid] : d.extra_nodes) EXPECT_TRUE(d.node_sets.count(nsid)) << nsid;
+    EXPECT_EQ(d.history_sets, (std::vector<long long>{6}));
+    EXPECT_TRUE(d.node_sets.count(6));
+    for (const auto& [sid, items] : d.part_sets)
+      for (long long pid : items) EXPECT_TRUE(d.part_section_material.count(pid)) << "part set " << sid;
+    for (const auto& [sid, items] : d.node_sets)
+      for (long long nid : items) EXPECT_TRUE(d.nodes.count(nid)) << "node set " << sid;
+
+    // Controls, output and the title.
+    EXPECT_NE(d.single.at("*TITLE").at("TITLE").find("binary.json, seed 4"), std::string::npos);
+    EXPECT_NE(d.single.at("*TITLE").at("TITLE").find(std::to_string(int(sigma3)) + " Pa"), std::string::npos);
+    EXPECT_NEAR(real_of(d.single.at("*CONTROL_TERMINATION"), "ENDTIM"), t.end_s, k10ColumnTolerance * t.end_s);
+    EXPECT_NEAR(real_of(d.single.at("*CONTROL_TIMESTEP"), "DTINIT"), a.time_step_s, k10ColumnTolerance * a.time_step_s);
+    EXPECT_EQ(real_of(d.single.at("*CONTROL_TIMESTEP"), "TSSFAC"), 0.9);
+    for (const char* db : {"*DATABASE_GLSTAT", "*DATABASE_RBDOUT", "*DATABASE_BNDOUT", "*DATABASE_NODOUT"}) {
+      EXPECT_NEAR(real_of(d.single.at(db), "DT"), t.output_every_s, k10ColumnTolerance * t.output_every_s) << db;
+      EXPECT_EQ(integer_of(d.single.at(db), "BINARY"), 1) << db;
+    }
+    EXPECT_NEAR(real_of(d.single.at("*DATABASE_BINARY_DEMFOR"), "DT"), t.output_every_s,
+                k10ColumnTolerance * t.output_every_s);
+    EXPECT_NEAR(real_of(d.single.at("*DATABASE_BINARY_D3PLOT"), "DT"), t.end_s / 50, k10ColumnTolerance * t.end_s / 50);
+
+    // Parts, sections, materials.
+    const std::map<long long, std::pair<long long, long long>> parts = {
+        {1, {1, 1}}, {2, {1, 2}}, {bottom_pid, {2, bottom_pid}}, {top_pid, {2, top_pid}}, {membrane_pid, {3, membrane_pid}}};
+    EXPECT_EQ(d.part_section_material, parts);
+    EXPECT_EQ(d.section_elform, (std::map<long long, long long>{{1, 1}, {2, 2}, {3, 9}}));
+    EXPECT_EQ(integer_of(d.single.at("*SECTION_SHELL 2"), "NIP"), 2);
+    EXPECT_NEAR(d.section_thickness.at(2), a.plate_thickness_m, k10ColumnTolerance * a.plate_thickness_m);
+    EXPECT_NEAR(d.section_thickness.at(3), t_m, k10ColumnTolerance * t_m);
+    EXPECT_EQ(d.rigid_con1, (std::map<long long, long long>{{bottom_pid, 7}, {top_pid, 4}}));  // fixed; along z
+    for (long long mid : {bottom_pid, top_pid}) {
+      const auto& f = d.single.at("*MAT_RIGID " + std::to_string(mid));
+      const Species& s0 = config.specimen.grains[0].material;
+      EXPECT_NEAR(real_of(f, "RO"), s0.density_kg_m3, k10ColumnTolerance * s0.density_kg_m3);
+      EXPECT_NEAR(real_of(f, "E"), s0.youngs_modulus_Pa, k10ColumnTolerance * s0.youngs_modulus_Pa);
+      EXPECT_NEAR(real_of(f, "PR"), s0.poisson_ratio, k10ColumnTolerance * s0.poisson_ratio);
+    }
+    const auto& fabric = d.single.at("*MAT_FABRIC " + std::to_string(membrane_pid));
+    EXPECT_NEAR(real_of(fabric, "EA"), a.membrane_youngs_modulus_Pa, k10ColumnTolerance * a.membrane_youngs_modulus_Pa);
+    EXPECT_NEAR(real_of(fabric, "RO"), a.membrane_density_kg_m3, k10ColumnTolerance * a.membrane_density_kg_m3);
+    EXPECT_NEAR(real_of(fabric, "PRBA"), 1.0 / 3.0, k10ColumnTolerance);
+    EXPECT_EQ(real_of(fabric, "EB"), 0.0);
+    EXPECT_EQ(real_of(fabric, "PRAB"), 0.0);
+    EXPECT_EQ(real_of(d.single.at("*MAT_FABRIC card 2"), "CSE"), 1.0);  // the sleeve wrinkles
+    EXPECT_EQ(real_of(d.single.at("*MAT_FABRIC card 2"), "LRATIO"), 0.0);
+    EXPECT_EQ(integer_of(d.single.at("*MAT_FABRIC card 3"), "FVOPT"), 0);
+
+    // The spheres, read back from the deck: each inside the membrane's inner
+    // face (the polygon's inscribed circle) and between the plates' faces.
+    ASSERT_EQ(d.sphere_radius.size(), p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const long long nid = (long long)(i + 1);
+      const Vec& x = d.nodes.at(nid);
+      const double r = d.sphere_radius.at(nid);
+      EXPECT_EQ(d.sphere_part.at(nid), (long long)(p.species[i] + 1));
+      EXPECT_NEAR(r, p.radius_m[i], k10ColumnTolerance * p.radius_m[i]);
+      EXPECT_NEAR(x.x, p.x[i], k16ColumnTolerance * a.inner_radius_m);
+      EXPECT_NEAR(x.y, p.y[i], k16ColumnTolerance * a.inner_radius_m);
+      EXPECT_NEAR(x.z, p.z[i], k16ColumnTolerance * a.height_m);
+      EXPECT_LE(std::hypot(x.x, x.y) + p.radius_m[i], a.inner_radius_m + eps) << "sphere " << nid;
+      EXPECT_GE(x.z - p.radius_m[i], -eps) << "sphere " << nid;
+      EXPECT_LE(x.z + p.radius_m[i], a.height_m + eps) << "sphere " << nid;
+    }
+
+    // Plates: square grids whose faces (half a thickness from their nodes)
+    // are z = 0 and z = H, reaching past the membrane.
+    ASSERT_EQ(d.nodes.size(), p.size() + 2 * plate_nodes + membrane_nodes);
+    for (const auto& [pid, face_z, sign] : {std::tuple{bottom_pid, 0.0, 1.0}, std::tuple{top_pid, a.height_m, -1.0}}) {
+      const auto edges = edge_counts(d, pid);
+      double reach = 0;
+      for (long long eid : d.shells_of_part.at(pid)) {
+        const std::vector<long long>& n = d.shell_nodes.at(eid);
+        const Vec n1 = d.nodes.at(n[0]), n2 = d.nodes.at(n[1]), n3 = d.nodes.at(n[2]), n4 = d.nodes.at(n[3]);
+        for (const Vec& c : {n1, n2, n3, n4}) {
+          EXPECT_NEAR(c.z + sign * 0.5 * d.section_thickness.at(2), face_z, eps + k10ColumnTolerance * a.plate_thickness_m);
+          reach = std::max({reach, std::abs(c.x), std::abs(c.y)});
+        }
+        EXPECT_GT(sign * cross(minus(n2, n1), minus(n4, n1)).z, 0) << "plate shell " << eid << " faces away";
+        EXPECT_GT(sign * cross(minus(n3, n2), minus(n1, n2)).z, 0) << "plate shell " << eid << " is twisted";
+      }
+      EXPECT_GE(reach, a.membrane_node_radius_m + 0.5 * t_m) << "the plate does not cover the membrane";
+      // A plate is one piece: every inner edge shared by two shells, the
+      // square's rim by one.
+      int rim = 0;
+      for (const auto& [edge, n] : edges) {
+        EXPECT_LE(n, 2);
+        rim += n == 1;
+      }
+      EXPECT_EQ(rim, 4 * a.plate_cells);
+      EXPECT_EQ(d.shells_of_part.at(pid).size(), std::size_t(a.plate_cells * a.plate_cells));
+    }
+
+    // Membrane: nodes on the polygon from z = 0 to z = H; each facet's inner
+    // face touches the inscribed circle of the inner radius; every normal
+    // outwards; closed around, open at the ends (the rings tied to the plates).
     std::set<long long> bottom_ring, top_ring, membrane_set;
-    for (long long id = (long long)(p.size() + 2 * plate_nodes) + 1; id <= (long long)(nodes.size()); ++id) {
-      const Vec& x = nodes.at(id);
-      EXPECT_NEAR(std::hypot(x.x, x.y), centre_radius, 1e-9 * centre_radius) << id;
-      EXPECT_GE(x.z, bottom_z - 1e-12);
-      EXPECT_LE(x.z, top_z + 1e-12);
+    for (long long id = (long long)(p.size() + 2 * plate_nodes) + 1; id <= (long long)(d.nodes.size()); ++id) {
+      const Vec& x = d.nodes.at(id);
+      EXPECT_NEAR(std::hypot(x.x, x.y), a.membrane_node_radius_m, k16ColumnTolerance * 10 * a.inner_radius_m) << id;
+      EXPECT_GE(x.z, -eps);
+      EXPECT_LE(x.z, a.height_m + eps);
       membrane_set.insert(id);
-      if (std::abs(x.z - bottom_z) < 1e-12) bottom_ring.insert(id);
-      if (std::abs(x.z - top_z) < 1e-12) top_ring.insert(id);
+      if (std::abs(x.z) < eps) bottom_ring.insert(id);
+      if (std::abs(x.z - a.height_m) < eps) top_ring.insert(id);
     }
     EXPECT_EQ(bottom_ring.size(), std::size_t(a.sectors));
     EXPECT_EQ(top_ring.size(), std::size_t(a.sectors));
-    // Sets hold exactly their items.
-    auto as_set = [&](long long sid) { return std::set<long long>(set_items[sid].begin(), set_items[sid].end()); };
-    EXPECT_EQ(as_set(1), (std::set<long long>{1, 2}));
-    EXPECT_EQ(as_set(2), (std::set<long long>{bottom_pid, top_pid}));
-    EXPECT_EQ(as_set(3), (std::set<long long>{membrane_pid}));
-    EXPECT_EQ(as_set(4), bottom_ring);
-    EXPECT_EQ(as_set(5), top_ring);
-    EXPECT_EQ(as_set(6), membrane_set);
-    EXPECT_EQ(as_set(7), std::set<long long>(shells_of_part[membrane_pid].begin(), shells_of_part[membrane_pid].end()));
-    EXPECT_EQ(extra_nodes, (std::vector<std::pair<long long, long long>>{{bottom_pid, 4}, {top_pid, 5}}));
-
-    // Shells: the plates cover the membrane's ends, and every normal points
-    // where the contacts and the pressure need it.
-    EXPECT_EQ(shells_of_part[bottom_pid].size(), std::size_t(a.plate_cells * a.plate_cells));
-    EXPECT_EQ(shells_of_part[top_pid].size(), std::size_t(a.plate_cells * a.plate_cells));
-    EXPECT_EQ(shells_of_part[membrane_pid].size(), std::size_t(a.sectors * a.layers));
-    EXPECT_GT(a.plate_half_width_m, centre_radius + 0.5 * a.membrane_thickness_m);
-    for (const auto& [pid, ids] : shells_of_part)
-      for (long long eid : ids) {
-        const std::vector<long long>& n = shell_nodes.at(eid);
-        const Vec n1 = nodes.at(n[0]), n2 = nodes.at(n[1]), n4 = nodes.at(n[3]);
-        const Vec normal = cross(minus(n2, n1), minus(n4, n1));
-        if (pid == bottom_pid) {
-          EXPECT_GT(normal.z, 0) << eid;
-          EXPECT_NEAR(n1.z, bottom_z, 1e-12);
-        } else if (pid == top_pid) {
-          EXPECT_LT(normal.z, 0) << eid;
-          EXPECT_NEAR(n1.z, top_z, 1e-12);
-        } else {
-          EXPECT_GT(normal.x * n1.x + normal.y * n1.y, 0) << "membrane shell " << eid << " faces inwards";
-        }
+    const auto& membrane_shells = d.shells_of_part.at(membrane_pid);
+    EXPECT_EQ(membrane_shells.size(), std::size_t(a.sectors * a.layers));
+    for (long long eid : membrane_shells) {
+      const std::vector<long long>& n = d.shell_nodes.at(eid);
+      const Vec n1 = d.nodes.at(n[0]), n2 = d.nodes.at(n[1]), n4 = d.nodes.at(n[3]);
+      const Vec normal = cross(minus(n2, n1), minus(n4, n1));
+      EXPECT_GT(normal.x * n1.x + normal.y * n1.y, 0) << "membrane shell " << eid << " faces inwards";
+      const double facet_middle = 0.5 * std::hypot(n1.x + n2.x, n1.y + n2.y);
+      EXPECT_NEAR(facet_middle - 0.5 * d.section_thickness.at(3), a.inner_radius_m,
+                  k10ColumnTolerance * t_m + 1e-9 * a.inner_radius_m)
+          << "membrane shell " << eid;
+    }
+    int open_edges = 0;
+    for (const auto& [edge, n] : edge_counts(d, membrane_pid)) {
+      EXPECT_LE(n, 2);
+      if (n == 1) {
+        ++open_edges;
+        EXPECT_TRUE((bottom_ring.count(edge.first) && bottom_ring.count(edge.second)) ||
+                    (top_ring.count(edge.first) && top_ring.count(edge.second)))
+            << "an open edge inside the membrane";
       }
+    }
+    EXPECT_EQ(open_edges, 2 * a.sectors);
+
+    // Sets hold exactly their items; the pressure's segments are the
+    // membrane's shells, corner for corner.
+    auto as_set = [](const std::vector<long long>& v) { return std::set<long long>(v.begin(), v.end()); };
+    EXPECT_EQ(as_set(d.part_sets.at(1)), (std::set<long long>{1, 2}));
+    EXPECT_EQ(as_set(d.part_sets.at(2)), (std::set<long long>{bottom_pid, top_pid}));
+    EXPECT_EQ(as_set(d.part_sets.at(3)), (std::set<long long>{membrane_pid}));
+    EXPECT_EQ(as_set(d.node_sets.at(4)), bottom_ring);
+    EXPECT_EQ(as_set(d.node_sets.at(5)), top_ring);
+    EXPECT_EQ(as_set(d.node_sets.at(6)), membrane_set);
+    std::vector<std::vector<long long>> shells;
+    for (long long eid : membrane_shells) shells.push_back(d.shell_nodes.at(eid));
+    EXPECT_EQ(d.segment_sets.at(7), shells);
+    EXPECT_EQ(d.extra_nodes, (std::vector<std::pair<long long, long long>>{{bottom_pid, 4}, {top_pid, 5}}));
 
     // Couplings: the grains on the plates with their own law, on the
     // membrane with soilunit's membrane contact.
-    ASSERT_EQ(couplings.size(), 2u);
-    EXPECT_EQ(couplings[0], (std::vector<double>{2, 0.45, 0.1, 0.7}));
-    EXPECT_EQ(couplings[1], (std::vector<double>{3, config.membrane.membrane.friction, 0,
-                                                 config.membrane.membrane.contact_ndamp}));
+    ASSERT_EQ(d.couplings.size(), 2u);
+    EXPECT_EQ(d.couplings[0], (std::vector<double>{1, 2, 0.45, 0.1, 0.7}));
+    EXPECT_EQ(d.couplings[1], (std::vector<double>{1, 3, config.membrane.membrane.friction, 0,
+                                                   config.membrane.membrane.contact_ndamp}));
 
-    // Curves: the pressure rises from the grains' own stress to sigma_3 over
-    // the ramp and holds; the plate's stress follows it until shearing, then
-    // stops; the plate's speed is constant.
-    const auto& pressure = curves[1];
+    // Loads and motion.
+    const auto& load = d.single.at("*LOAD_SEGMENT_SET");
+    EXPECT_EQ(integer_of(load, "SSID"), 7);
+    EXPECT_EQ(integer_of(load, "LCID"), 1);
+    EXPECT_EQ(real_of(load, "SF"), 1.0);
+    EXPECT_EQ(real_of(load, "AT"), 0.0);
+    const auto& plate_load = d.single.at("*LOAD_RIGID_BODY");
+    EXPECT_EQ(integer_of(plate_load, "PID"), top_pid);
+    EXPECT_EQ(integer_of(plate_load, "DOF"), 3);
+    EXPECT_EQ(integer_of(plate_load, "LCID"), 2);
+    const double area = M_PI * a.inner_radius_m * a.inner_radius_m;
+    EXPECT_NEAR(real_of(plate_load, "SF"), area, k10ColumnTolerance * area);
+    const auto& motion = d.single.at("*BOUNDARY_PRESCRIBED_MOTION_RIGID");
+    EXPECT_EQ(integer_of(motion, "PID"), top_pid);
+    EXPECT_EQ(integer_of(motion, "DOF"), 3);
+    EXPECT_EQ(integer_of(motion, "VAD"), 0);
+    EXPECT_EQ(integer_of(motion, "LCID"), 3);
+    EXPECT_EQ(real_of(motion, "SF"), 1.0);
+    EXPECT_NEAR(real_of(motion, "BIRTH"), t.consolidated_s, k10ColumnTolerance * t.consolidated_s);
+
+    // Curves: times rising, from 0 to past the end; the pressure rises from
+    // the grains' own stress to sigma_3 over the ramp and holds; the plate's
+    // stress follows it until shearing, then stops; the plate's speed is
+    // constant.
+    for (const auto& [lcid, points] : d.curves) {
+      ASSERT_GE(points.size(), 2u) << "curve " << lcid;
+      EXPECT_EQ(points.front().first, 0.0) << "curve " << lcid;
+      EXPECT_GT(points.back().first, t.end_s) << "curve " << lcid;
+      for (std::size_t k = 1; k < points.size(); ++k) EXPECT_GT(points[k].first, points[k - 1].first) << lcid;
+    }
+    const auto& pressure = d.curves.at(1);
     ASSERT_EQ(pressure.size(), 3u);
-    EXPECT_EQ(pressure[0].first, 0.0);
     EXPECT_NEAR(pressure[0].second, t.start_pressure_Pa, k20ColumnTolerance * t.start_pressure_Pa);
     EXPECT_NEAR(pressure[1].first, t.ramp_s, k20ColumnTolerance * t.ramp_s);
     EXPECT_EQ(pressure[1].second, sigma3);
     EXPECT_EQ(pressure[2].second, sigma3);
-    EXPECT_GT(pressure[2].first, t.end_s);
-    const auto& plate = curves[2];
+    const auto& plate = d.curves.at(2);
     ASSERT_EQ(plate.size(), 5u);
     EXPECT_NEAR(plate[0].second, -t.start_pressure_Pa, k20ColumnTolerance * t.start_pressure_Pa);
+    EXPECT_NEAR(plate[1].first, t.ramp_s, k20ColumnTolerance * t.ramp_s);
     EXPECT_EQ(plate[1].second, -sigma3);
     EXPECT_NEAR(plate[2].first, t.consolidated_s, k20ColumnTolerance * t.consolidated_s);
     EXPECT_EQ(plate[2].second, -sigma3);
-    EXPECT_GT(plate[3].first, plate[2].first);
     EXPECT_LT(plate[3].first, t.consolidated_s + 2 * a.time_step_s);
     EXPECT_EQ(plate[3].second, 0.0);
     EXPECT_EQ(plate[4].second, 0.0);
-    const auto& speed = curves[3];
+    const auto& speed = d.curves.at(3);
     ASSERT_EQ(speed.size(), 2u);
     for (const auto& [time, v] : speed) EXPECT_NEAR(v, -t.plate_speed_m_s, k20ColumnTolerance * t.plate_speed_m_s);
-    EXPECT_GT(speed[1].first, t.end_s);
     if (::testing::Test::HasFailure()) std::cout << text.substr(0, 4000);
   }
+}
+
+TEST_F(LsdynaTriaxialDeck, ACylinderDepositedSpecimenIsTakenWhole) {
+  // A specimen that is not periodic (as gravity deposition into a cylinder
+  // leaves it): no carve, only lowered onto the bottom plate.
+  const decks::LsdynaTriaxialApparatus carved = decks::lsdyna_triaxial_apparatus(*config_, *specimen_);
+  lab::Specimen deposited = *specimen_;
+  deposited.state = carved.grains;
+  for (double& z : deposited.state.particles.z) z += 0.01;
+  const decks::LsdynaTriaxialApparatus a = decks::lsdyna_triaxial_apparatus(*config_, deposited);
+  ASSERT_EQ(a.grains.particles.size(), carved.grains.particles.size());
+  for (std::size_t i = 0; i < a.grains.particles.size(); ++i) {
+    EXPECT_EQ(a.grains.particles.x[i], carved.grains.particles.x[i]);
+    EXPECT_NEAR(a.grains.particles.z[i], carved.grains.particles.z[i], 1e-15);
+  }
+  EXPECT_NEAR(a.inner_radius_m, carved.inner_radius_m, 1e-15);
+  EXPECT_NEAR(a.height_m, carved.height_m, 1e-15);
 }
 
 TEST_F(LsdynaTriaxialDeck, RefusesWhatItCannotCarveOrWrite) {

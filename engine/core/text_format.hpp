@@ -1,5 +1,5 @@
-// Number formatting for what the commands print (the files they write keep
-// full precision): one printf-style helper instead of one per command.
+// Number formatting for what soilunit prints to people (the files it writes
+// keep full precision): one printf-style helper for every command and log.
 #pragma once
 
 #include <cstdio>
