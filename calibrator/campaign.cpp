@@ -14,11 +14,13 @@
 #include <optional>
 #include <ostream>
 
+#include "campaign_lock.hpp"
 #include "core/coefficients.hpp"
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
 #include "core/text_format.hpp"
 #include "evaluation_results.hpp"
+#include "fault_points.hpp"
 #include "lab/lab_program.hpp"
 
 namespace soilunit::calibrator {
@@ -37,16 +39,22 @@ std::string duration_text(double s) {
 class Campaign {
  public:
   Campaign(const Target& t, library::Library& lib, std::ostream& log)
-      : t_(t), lib_(lib), log_(log), start_(clock::now()) {
-    record_ = lib_.open_campaign(t_.name, library::hash_text(t_.canonical_text), json::parse(t_.canonical_text));
+      : t_(t), lib_(lib), log_(log), start_(clock::now()), record_(opened(t, lib)), lock_(lib, record_.id) {
+    library::fault_point("lock-taken");
+    if (const auto& stale = lock_.taken_over())
+      log_ << "  took over the lock of process " << stale->pid << " on " << stale->host << " (no longer running)\n";
   }
 
   CampaignResult run() {
     log_ << "campaign " << record_.id << " \"" << t_.name << "\" in " << lib_.path() << " (target " << t_.source
          << ", optimizer " << t_.optimizer << ", " << omp_get_max_threads() << " threads)" << std::endl;
-    if (record_.status == "done") {
+    // A stored unit is the campaign's result, whatever its status says (a
+    // library written before the unit and its status shared a transaction
+    // may hold a unit under "running").
+    {
       if (std::optional<library::SoilUnitRecord> unit = lib_.soil_unit_of_campaign(record_.id)) {
         // Finished before: report it instead of storing the same row again.
+        if (record_.status != "done") lib_.set_campaign_status(record_.id, "done");
         log_ << "  already finished: soil unit " << unit->id << " (run a changed target for a new campaign)\n";
         CampaignResult r;
         r.campaign_id = record_.id, r.soil_unit_id = unit->id, r.row = unit->row;
@@ -60,7 +68,6 @@ class Campaign {
     strength_values_ = start_values(Stage::kTest);
     if (!t_.free_in(Stage::kTest).empty()) strength_values_ = optimise(Stage::kTest);
     CampaignResult r = verify();
-    lib_.set_campaign_status(record_.id, "done");
     r.campaign_id = record_.id;
     r.computed = computed_, r.served_from_library = served_;
     r.wall_s = seconds_since(start_);
@@ -69,6 +76,12 @@ class Campaign {
 
  private:
   using Values = std::map<std::string, double>;
+
+  static library::CampaignRecord opened(const Target& t, library::Library& lib) {
+    library::CampaignRecord r = open_campaign_of(t, lib);
+    library::fault_point("campaign-opened");
+    return r;
+  }
 
   Values start_values(Stage stage) const {
     Values v;
@@ -97,7 +110,9 @@ class Campaign {
     }
     e.wall_s = seconds_since(t0);
     e.objective = evaluation_objective(t_, e);
+    library::fault_point("evaluation-computed");
     e.id = lib_.store_evaluation(e);
+    library::fault_point("evaluation-stored");
     ++computed_;
     compute_wall_ += e.wall_s;
     return e;
@@ -272,7 +287,9 @@ class Campaign {
     unit.campaign_id = record_.id;
     unit.source = "soilunit";
     unit.row = r.row;
-    r.soil_unit_id = lib_.store_soil_unit(unit, curves);
+    library::fault_point("unit-computed");
+    r.soil_unit_id = lib_.store_campaign_soil_unit(unit, curves);  // with the status "done"
+    library::fault_point("unit-stored");
     return r;
   }
 
@@ -389,7 +406,7 @@ class Campaign {
                          {"campaign_id", record_.id},
                          {"calibration_seeds", t_.calibration_seeds},
                          {"verification_seeds", t_.verification_seeds},
-                         {"test", "triaxial_periodic"},
+                         {"test", lab::triaxial_test_name(lab.apparatus)},  // as the strength stage ran it
                          {"optimizer", t_.optimizer},
                          {"local_damping", lab.test.local_damping}};
     return row;
@@ -400,6 +417,7 @@ class Campaign {
   std::ostream& log_;
   clock::time_point start_;
   library::CampaignRecord record_;
+  library::CampaignLock lock_;  ///< nested in the command's own, if it holds one
   Values density_values_, strength_values_;
   std::map<std::uint64_t, lab::Specimen> specimens_;
   std::size_t computed_ = 0, served_ = 0;
@@ -407,6 +425,11 @@ class Campaign {
 };
 
 }  // namespace
+
+library::CampaignRecord open_campaign_of(const Target& target, library::Library& library) {
+  return library.open_campaign(target.name, library::hash_text(target.canonical_text),
+                               json::parse(target.canonical_text));
+}
 
 CampaignResult run_campaign(const Target& target, library::Library& library, std::ostream& log) {
   return Campaign(target, library, log).run();

@@ -13,7 +13,8 @@
 // under its canonical parameter point before the optimizer sees it. Run the
 // same target again after a crash or kill and NLopt retraces the same points,
 // each served from the library, until it reaches the first point never
-// stored: no evaluation is lost or repeated.
+// stored: no evaluation is lost or repeated. One process runs a campaign at
+// a time (its lock), and a campaign stores one unit.
 #pragma once
 
 #include <cstdint>
@@ -38,8 +39,15 @@ struct CampaignResult {
   double wall_s = 0;
 };
 
+/// The campaign row of `target` (created if new; the same target always
+/// names the same campaign).
+library::CampaignRecord open_campaign_of(const Target& target, library::Library& library);
+
 /// Runs (or resumes) the campaign of `target` in `library`; progress lines go
-/// to `log` (one per evaluation: stage, k of n, objective, best, ETA).
+/// to `log` (one per evaluation: stage, k of n, objective, best, ETA). Holds
+/// the campaign's lock while it runs (library::CampaignLock: CampaignBusy
+/// if another live process runs it); the unit, its curves and the status
+/// "done" are stored in one transaction.
 CampaignResult run_campaign(const Target& target, library::Library& library, std::ostream& log);
 
 /// One stored evaluation's objective against its stage's goals (a packing's

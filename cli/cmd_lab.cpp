@@ -178,7 +178,7 @@ void run_triaxial_command(const LabArgs& args) {
   const json summary = {{"config", args.config},
                         {"soilunit_version", soilunit::version()},
                         {"git_commit", soilunit::git_commit()},
-                        {"test", membrane ? "triaxial_membrane" : "triaxial_periodic"},
+                        {"test", lab::triaxial_test_name(config.apparatus)},
                         {"apparatus", lab::apparatus_name(config.apparatus)},
                         {"threads", omp_get_max_threads()},
                         {"q_peak_Pa", q_peak},

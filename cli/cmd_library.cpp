@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "campaign.hpp"
+#include "campaign_lock.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/text_format.hpp"
@@ -113,7 +114,7 @@ void print_table(const std::vector<library::SoilUnitRecord>& units, std::ostream
   out << units.size() << " soil unit" << (units.size() == 1 ? "" : "s") << '\n';
 }
 
-void calibrate(const std::string& target_path, const std::string& db, int threads) {
+void calibrate(const std::string& target_path, const std::string& db, int threads, bool break_lock) {
   if (threads > 0) omp_set_num_threads(threads);
   const calibrator::Target target = calibrator::load_target(target_path);
   // A cross-check the target asks for must be possible before the campaign spends its budget.
@@ -122,6 +123,12 @@ void calibrate(const std::string& target_path, const std::string& db, int thread
     decks::require_triaxial_deck(engine, target.lab);
   }
   library::Library lib(db);
+  // The campaign's lock for the whole command, its cross-checks included: a
+  // second `calibrate` of the same target waits for none of this, it stops.
+  const library::CampaignLock lock(lib, calibrator::open_campaign_of(target, lib).id, break_lock);
+  if (const auto& stale = lock.taken_over())
+    std::cout << "took over the lock of process " << stale->pid << " on " << stale->host
+              << (break_lock ? " (--break-lock)\n" : " (no longer running)\n");
   const calibrator::CampaignResult r = calibrator::run_campaign(target, lib, std::cout);
   std::cout << "\nevaluations of campaign " << r.campaign_id << ":\n";
   calibrator::print_evaluation_table(target, lib.evaluations(r.campaign_id), std::cout);
@@ -278,13 +285,16 @@ void register_library_commands(CLI::App& app) {
     struct Args {
       std::string target, db = kDefaultDb;
       int threads = 0;
+      bool break_lock = false;
     };
     auto a = std::make_shared<Args>();
     CLI::App* c = app.add_subcommand("calibrate", "Run (or resume) a calibration campaign into the library");
     c->add_option("target", a->target, "target file (JSON; see targets/README.md)")->required();
     c->add_option("--db", a->db, "library database (SQLite)")->capture_default_str();
     c->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
-    c->callback([a]() { calibrate(a->target, a->db, a->threads); });
+    c->add_flag("--break-lock", a->break_lock,
+                "take the campaign's lock from a process on another host that is known to be gone");
+    c->callback([a]() { calibrate(a->target, a->db, a->threads, a->break_lock); });
   }
   {
     struct Args {

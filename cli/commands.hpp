@@ -18,6 +18,7 @@ inline constexpr int kExitSimulationError = 3;  ///< the run became unstable (Si
 inline constexpr int kExitOutputError = 4;      ///< a result file could not be written (OutputError)
 inline constexpr int kExitLibraryError = 5;     ///< the library database failed (LibraryError)
 inline constexpr int kExitEngineError = 6;      ///< another engine failed on a deck (decks::EngineRunError)
+inline constexpr int kExitCampaignBusy = 7;     ///< another live process runs the campaign (library::CampaignBusy)
 
 /// `soilunit run CONFIG.json [--out DIR] [--threads N]` (cmd_run.cpp).
 void register_run_command(CLI::App& app);

@@ -2,6 +2,7 @@
 // subcommand, and turns its errors into a message on stderr and an exit code.
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -10,6 +11,7 @@
 #include "core/version.hpp"
 #include "decks/engine_triaxial.hpp"
 #include "io/output.hpp"
+#include "library.hpp"
 #include "sqlite_handle.hpp"
 
 int main(int argc, char** argv) {
@@ -24,10 +26,27 @@ int main(int argc, char** argv) {
   soilunit::register_library_commands(app);
   soilunit::register_crosscheck_command(app);
   soilunit::register_convert_command(app);
+  // An unknown command reads as one, not as "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string commands;
+    const CLI::App& registered = app;
+    for (const CLI::App* sub : registered.get_subcommands([](const CLI::App*) { return true; })) {
+      known = known || sub->get_name() == argv[1];
+      commands += (commands.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "soilunit: input error: unknown command \"" << argv[1] << "\"; the commands are " << commands
+                << " (soilunit --help)\n";
+      return soilunit::kExitInputError;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message (or the help, or the version); every refused
+    // command line is bad input, exit 2, whatever CLI11's own code (105, 109...).
+    return app.exit(e) == 0 ? soilunit::kExitOk : soilunit::kExitInputError;
   } catch (const soilunit::InputError& e) {
     std::cerr << "soilunit: input error: " << e.what() << '\n';
     return soilunit::kExitInputError;
@@ -37,6 +56,9 @@ int main(int argc, char** argv) {
   } catch (const soilunit::OutputError& e) {
     std::cerr << "soilunit: output error: " << e.what() << '\n';
     return soilunit::kExitOutputError;
+  } catch (const soilunit::library::CampaignBusy& e) {
+    std::cerr << "soilunit: campaign busy: " << e.what() << '\n';
+    return soilunit::kExitCampaignBusy;
   } catch (const soilunit::library::LibraryError& e) {
     std::cerr << "soilunit: library error: " << e.what() << '\n';
     return soilunit::kExitLibraryError;

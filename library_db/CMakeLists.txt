@@ -1,7 +1,7 @@
 # libsoilunit_library: the SQLite soil-unit library (campaigns, evaluations,
 # soil units, curves). Depends on SQLite and nlohmann-json only.
 find_package(SQLite3 REQUIRED)
-add_library(soilunit_library sqlite_handle.cpp library.cpp)
+add_library(soilunit_library sqlite_handle.cpp library.cpp campaign_lock.cpp fault_points.cpp process_identity.cpp)
 target_include_directories(soilunit_library PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(soilunit_library PUBLIC SQLite::SQLite3 nlohmann_json::nlohmann_json soilunit_version)
 

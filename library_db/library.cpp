@@ -1,5 +1,7 @@
 #include "library.hpp"
+
 #include "core/version.hpp"
+#include "fault_points.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -77,6 +79,16 @@ CREATE TABLE crosschecks (
   created_at TEXT NOT NULL
 );
 CREATE INDEX crosschecks_unit ON crosschecks (soil_unit_id, engine);
+)sql",
+    // 2 -> 3: a campaign is run by one process at a time (issue 23).
+    R"sql(
+CREATE TABLE campaign_locks (
+  campaign_id INTEGER PRIMARY KEY REFERENCES campaigns(id) ON DELETE CASCADE,
+  pid INTEGER NOT NULL,
+  host TEXT NOT NULL,
+  process_start TEXT NOT NULL,
+  taken_at TEXT NOT NULL
+);
 )sql",
 };
 
@@ -192,6 +204,42 @@ CampaignRecord Library::open_campaign(const std::string& name, const std::string
   return c;
 }
 
+bool Library::take_campaign_lock(std::int64_t campaign_id, const ProcessIdentity& me, bool break_lock,
+                                 std::optional<ProcessIdentity>* taken_over) {
+  Transaction t(db_);  // BEGIN IMMEDIATE: two takers queue here
+  Statement s = db_.prepare("SELECT pid, host, process_start, taken_at FROM campaign_locks WHERE campaign_id = ?");
+  s.bind(1, campaign_id);
+  if (s.step()) {
+    ProcessIdentity owner{s.integer(0), s.text(1), s.text(2)};
+    const std::string since = s.text(3);
+    if (owner.pid == me.pid && owner.host == me.host && owner.start == me.start) return false;  // ours already
+    if (!break_lock && !provably_gone(owner))
+      throw CampaignBusy(db_.path() + ": campaign " + std::to_string(campaign_id) + " is being run by process " +
+                         std::to_string(owner.pid) + " on " + owner.host + " (since " + since +
+                         "); wait for it to finish. If that process is gone and ran on another host, rerun with "
+                         "--break-lock");
+    if (taken_over) *taken_over = owner;
+  }
+  Statement w = db_.prepare(
+      "INSERT OR REPLACE INTO campaign_locks (campaign_id, pid, host, process_start, taken_at) VALUES (?, ?, ?, ?, ?)");
+  w.bind(1, campaign_id).bind(2, std::int64_t(me.pid)).bind(3, me.host).bind(4, me.start).bind(5, now_utc()).run();
+  t.commit();
+  return true;
+}
+
+void Library::release_campaign_lock(std::int64_t campaign_id, const ProcessIdentity& me) {
+  Statement s = db_.prepare(
+      "DELETE FROM campaign_locks WHERE campaign_id = ? AND pid = ? AND host = ? AND process_start = ?");
+  s.bind(1, campaign_id).bind(2, std::int64_t(me.pid)).bind(3, me.host).bind(4, me.start).run();
+}
+
+std::optional<ProcessIdentity> Library::campaign_lock_owner(std::int64_t campaign_id) {
+  Statement s = db_.prepare("SELECT pid, host, process_start FROM campaign_locks WHERE campaign_id = ?");
+  s.bind(1, campaign_id);
+  if (!s.step()) return std::nullopt;
+  return ProcessIdentity{s.integer(0), s.text(1), s.text(2)};
+}
+
 void Library::set_campaign_status(std::int64_t id, const std::string& status) {
   Statement s = db_.prepare("UPDATE campaigns SET status = ? WHERE id = ?");
   s.bind(1, status).bind(2, id).run();
@@ -222,6 +270,7 @@ std::int64_t Library::store_evaluation(const EvaluationRecord& e) {
   s.bind(5, canonical(e.results)).bind(6, e.objective).bind(7, e.status).bind(8, e.particles).bind(9, e.steps);
   s.bind(10, e.wall_s).bind(11, e.threads).bind(12, now_utc()).run();
   const std::int64_t id = db_.last_insert_id();
+  fault_point("evaluation-transaction");
   t.commit();
   return id;
 }
@@ -236,6 +285,27 @@ std::vector<EvaluationRecord> Library::evaluations(std::int64_t campaign_id) {
 
 std::int64_t Library::store_soil_unit(const SoilUnitRecord& u, const std::vector<CurveRecord>& curves) {
   Transaction t(db_);
+  const std::int64_t id = insert_soil_unit(u, curves);
+  t.commit();
+  return id;
+}
+
+std::int64_t Library::store_campaign_soil_unit(const SoilUnitRecord& u, const std::vector<CurveRecord>& curves) {
+  if (!u.campaign_id) db_.fail("store_campaign_soil_unit: the unit names no campaign");
+  Transaction t(db_);
+  // Under the write lock: a unit already stored for the campaign is the
+  // campaign's unit; a second is never added.
+  Statement existing = db_.prepare("SELECT id FROM soil_units WHERE campaign_id = ? ORDER BY id LIMIT 1");
+  existing.bind(1, *u.campaign_id);
+  const std::int64_t id = existing.step() ? existing.integer(0) : insert_soil_unit(u, curves);
+  Statement status = db_.prepare("UPDATE campaigns SET status = 'done' WHERE id = ?");
+  status.bind(1, *u.campaign_id).run();
+  fault_point("unit-transaction");
+  t.commit();
+  return id;
+}
+
+std::int64_t Library::insert_soil_unit(const SoilUnitRecord& u, const std::vector<CurveRecord>& curves) {
   Statement s = db_.prepare(
       "INSERT INTO soil_units (campaign_id, source, density_state, psd, relative_density_pct, void_ratio, "
       "phi_peak_deg, phi_cv_deg, row_json, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
@@ -250,7 +320,6 @@ std::int64_t Library::store_soil_unit(const SoilUnitRecord& u, const std::vector
     Statement cs = db_.prepare("INSERT INTO curves (soil_unit_id, confining_Pa, series_json) VALUES (?, ?, ?)");
     cs.bind(1, id).bind(2, c.confining_Pa).bind(3, canonical(c.series)).run();
   }
-  t.commit();
   return id;
 }
 

@@ -3,8 +3,10 @@
 // curves (docs/physics.md §6, issue 4).
 //
 // Integrity: WAL journal (readers never block the campaign writing), foreign
-// keys on, and every evaluation and every soil unit (with its curves) written
-// in one transaction: a killed process leaves each row whole or absent.
+// keys on, and every evaluation and every soil unit (with its curves and the
+// campaign's status) written in one transaction: a killed process leaves
+// each row whole or absent. A campaign is run by one process at a time (its
+// lock row, campaign_lock.hpp).
 // Schema: versioned by PRAGMA user_version; migrations run in order on open
 // (schema.cpp), so an old library file opens in a newer soilunit.
 #pragma once
@@ -16,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "process_identity.hpp"
 #include "sqlite_handle.hpp"
 
 namespace soilunit::library {
@@ -88,6 +91,12 @@ struct CrosscheckRecord {
   std::string created_at;
 };
 
+/// A campaign another live process is running (its lock, take_campaign_lock).
+class CampaignBusy : public LibraryError {
+ public:
+  using LibraryError::LibraryError;
+};
+
 class Library {
  public:
   /// Opens (creating if needed) and migrates the library at `path`.
@@ -99,6 +108,16 @@ class Library {
   /// The campaign with this target hash, or a new one.
   CampaignRecord open_campaign(const std::string& name, const std::string& target_hash, const json& target);
   void set_campaign_status(std::int64_t campaign_id, const std::string& status);
+  /// Makes `me` the campaign's one runner (table campaign_locks, one
+  /// transaction): true if taken now, false if `me` held it already.
+  /// A lock whose owner is provably gone (process_identity.hpp) is taken
+  /// over, its owner written to *taken_over; so is any with break_lock.
+  /// Otherwise CampaignBusy naming the owner's pid, host and since when.
+  bool take_campaign_lock(std::int64_t campaign_id, const ProcessIdentity& me, bool break_lock = false,
+                          std::optional<ProcessIdentity>* taken_over = nullptr);
+  /// Drops the lock if `me` holds it.
+  void release_campaign_lock(std::int64_t campaign_id, const ProcessIdentity& me);
+  std::optional<ProcessIdentity> campaign_lock_owner(std::int64_t campaign_id);
   std::vector<CampaignRecord> campaigns();
 
   std::optional<EvaluationRecord> find_evaluation(std::int64_t campaign_id, const std::string& stage,
@@ -109,6 +128,10 @@ class Library {
 
   /// Stores a soil unit and its curves in one transaction; returns its id.
   std::int64_t store_soil_unit(const SoilUnitRecord& unit, const std::vector<CurveRecord>& curves);
+  /// A campaign's result: its unit and curves, and the campaign marked
+  /// "done", in one transaction. If the campaign has a unit already, that
+  /// one's id is returned and nothing is added (a campaign has one unit).
+  std::int64_t store_campaign_soil_unit(const SoilUnitRecord& unit, const std::vector<CurveRecord>& curves);
   std::vector<SoilUnitRecord> soil_units(const SoilUnitFilter& filter = {});
   std::optional<SoilUnitRecord> soil_unit(std::int64_t id);
   std::vector<CurveRecord> curves(std::int64_t soil_unit_id);
@@ -121,6 +144,7 @@ class Library {
   std::size_t count_source(const std::string& source);
 
  private:
+  std::int64_t insert_soil_unit(const SoilUnitRecord& unit, const std::vector<CurveRecord>& curves);
   Connection db_;
 };
 

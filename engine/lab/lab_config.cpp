@@ -139,6 +139,10 @@ const char* apparatus_name(TriaxialApparatus a) {
   return a == TriaxialApparatus::kMembrane ? "membrane" : "periodic_cell";
 }
 
+const char* triaxial_test_name(TriaxialApparatus a) {
+  return a == TriaxialApparatus::kMembrane ? "triaxial_membrane" : "triaxial_periodic";
+}
+
 std::vector<Species> LabConfig::species() const {
   std::vector<Species> out;
   for (const GrainClass& g : specimen.grains) out.push_back(g.material);

@@ -31,6 +31,9 @@ enum class PackingMethod { kIsotropicPeriodic, kGravityCylinder };
 
 enum class TriaxialApparatus { kPeriodicCell, kMembrane };
 const char* apparatus_name(TriaxialApparatus a);  ///< "periodic_cell" or "membrane"
+/// The test's name in a summary's or a library row's provenance:
+/// "triaxial_periodic" or "triaxial_membrane".
+const char* triaxial_test_name(TriaxialApparatus a);
 
 struct LabConfig {
   std::string source;  ///< the file name, for messages and provenance

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "campaign.hpp"
+#include "campaign_cli_fixture.hpp"
 #include "core/coefficients.hpp"
 #include "core/error.hpp"
 #include "library.hpp"
@@ -26,30 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-json tiny_target() {
-  return json::parse(R"({
-    "name": "tiny",
-    "density_state": "loose",
-    "lab": {
-      "specimen": {"particles": 150, "grains": [{"name": "a", "radius_m": 0.0025},
-                                                 {"name": "b", "radius_m": 0.0015625, "volume_fraction": 0.2}]},
-      "packing": {"pressure_Pa": 20000, "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3}},
-      "triaxial": {"confining_Pa": [60000], "max_axial_strain": 0.03, "record_every_strain": 0.002,
-                   "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.5}}
-    },
-    "free": [{"name": "packing.mu_sliding", "bounds": [0.0, 1.0]}, {"name": "test.mu_sliding", "bounds": [0.1, 1.0]}],
-    "goals": {"D_rel_pct": {"value": 20, "tolerance": 0.5}, "phi_peak_deg": {"value": 30, "tolerance": 0.2}},
-    "budget": {"density_evaluations": 5, "strength_evaluations": 4},
-    "seeds": {"calibration": [1], "verification": [7]}
-  })");
-}
-// (The primary class gets volume_fraction 0.8 from the config below.)
-
-std::string with_fractions(json t) {
-  t["lab"]["specimen"]["grains"][0]["volume_fraction"] = 0.8;
-  return t.dump();
-}
 
 TEST(Target, ErrorsNameTheFileAndKey) {
   json t = tiny_target();
@@ -244,34 +221,6 @@ TEST(Target, ShippedTargetsParseAndMatchTable3431) {
   EXPECT_NO_THROW(calibrator::load_target(dir / "quickstart.json"));
 }
 
-/// Runs the `calibrate` command on targets written into a scratch folder.
-class CampaignCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("soilunit_resume_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "tiny.json") << with_fractions(tiny_target());
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string command(const std::string& db, const std::string& target = "tiny.json") const {
-    return std::string("OMP_NUM_THREADS=1 \"") + SOILUNIT_BINARY + "\" calibrate \"" + (dir_ / target).string() +
-           "\" --db \"" + (dir_ / db).string() + "\"";
-  }
-  int run(const std::string& db, const std::string& log, const std::string& target = "tiny.json") const {
-    const int status = std::system((command(db, target) + " > \"" + (dir_ / log).string() + "\" 2>&1").c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string read(const std::string& name) const {
-    std::ifstream in(dir_ / name);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  fs::path dir_;
-};
-
 TEST_F(CampaignCli, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
   // The reference: one uninterrupted campaign.
   ASSERT_EQ(run("whole.db", "whole.log"), 0) << read("whole.log");
@@ -403,6 +352,28 @@ TEST_F(CampaignCli, ALammpsDialectCampaignStoresItsOwnParametersAndExportsThem) 
   EXPECT_NE(read("export.txt").find(mu), std::string::npos) << mu << "\n" << read("export.txt");
   EXPECT_NE(std::system((exe + "export " + id + " --format lsdyna" + db + out).c_str()), 0);
   EXPECT_NE(read("export.txt").find("calibrated in the lammps dialect"), std::string::npos) << read("export.txt");
+}
+
+TEST_F(CampaignCli, AMembraneTargetsRowNamesTheMembraneTest) {
+  // The row's provenance said "triaxial_periodic" whatever the apparatus.
+  json t = tiny_target();
+  t["name"] = "tiny-membrane";
+  t["lab"]["specimen"] = {{"particles", 150}, {"cell_aspect", 2},
+                          {"grains", json::array({{{"name", "a"}, {"radius_m", 0.0025}}})}};
+  t["lab"]["triaxial"]["apparatus"] = "membrane";
+  t["lab"]["triaxial"]["max_axial_strain"] = 0.02;
+  t["free"] = json::array({{{"name", "test.mu_sliding"}, {"bounds", {0.1, 1.0}}}});
+  t["goals"] = {{"phi_peak_deg", {{"value", 30}, {"tolerance", 5}}}};
+  t["budget"] = {{"density_evaluations", 1}, {"strength_evaluations", 1}};
+  std::ofstream(dir_ / "membrane.json") << t.dump();
+  ASSERT_EQ(run("membrane.db", "membrane.log", "membrane.json"), 0) << read("membrane.log");
+  library::Library lib((dir_ / "membrane.db").string());
+  ASSERT_EQ(lib.soil_units().size(), 1u);
+  EXPECT_EQ(lib.soil_units()[0].row["provenance"]["test"], "triaxial_membrane");
+  // The periodic campaign's row keeps its own name.
+  ASSERT_EQ(run("periodic.db", "periodic.log"), 0) << read("periodic.log");
+  library::Library periodic((dir_ / "periodic.db").string());
+  EXPECT_EQ(periodic.soil_units()[0].row["provenance"]["test"], "triaxial_periodic");
 }
 
 TEST_F(CampaignCli, UnstableRunsArePenalisedAndNoSoilUnitIsStoredFromThem) {

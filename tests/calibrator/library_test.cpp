@@ -65,13 +65,16 @@ TEST_F(LibraryTest, AVersionOneFileGainsTheCrosscheckTableAndKeepsItsRows) {
     u.row = sample_row("loose", 22.0, 7.0);
     id = lib.store_soil_unit(u, {});
   }
-  // Back to schema 1 as a file written before cross-checks existed.
+  // Back to schema 1 as a file written before cross-checks (and campaign locks) existed.
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE crosschecks; PRAGMA user_version = 1;", nullptr, nullptr, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE crosschecks; DROP TABLE campaign_locks; PRAGMA user_version = 1;", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
   sqlite3_close(db);
   library::Library lib(path_);
-  EXPECT_EQ(lib.schema_version(), 2);
+  EXPECT_EQ(lib.schema_version(), library::current_schema_version());
+  EXPECT_EQ(lib.schema_version(), 3);
   ASSERT_TRUE(lib.soil_unit(id).has_value());
   EXPECT_TRUE(lib.crosschecks(id).empty());
   library::CrosscheckRecord c;

@@ -1,0 +1,48 @@
+#include "fault_points.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+namespace soilunit::library {
+
+const char* const kFaultPoints[] = {"campaign-opened",   "lock-taken",        "evaluation-computed",
+                                    "evaluation-transaction", "evaluation-stored", "unit-computed",
+                                    "unit-transaction",  "unit-stored"};
+const int kFaultPointCount = int(sizeof kFaultPoints / sizeof kFaultPoints[0]);
+
+namespace {
+
+struct FaultSetting {
+  std::string name;  // empty: no fault
+  long hit = 1;      // the K-th visit dies
+  long seen = 0;
+};
+
+FaultSetting& setting() {
+  static FaultSetting s = [] {
+    FaultSetting f;
+    if (const char* v = std::getenv("SOILUNIT_FAULT_AT")) {
+      const std::string text = v;
+      const std::size_t colon = text.find(':');
+      f.name = text.substr(0, colon);
+      if (colon != std::string::npos) f.hit = std::strtol(text.c_str() + colon + 1, nullptr, 10);
+    }
+    return f;
+  }();
+  return s;
+}
+
+}  // namespace
+
+void fault_point(const char* name) {
+  FaultSetting& f = setting();
+  if (f.name.empty() || f.name != name || ++f.seen != f.hit) return;
+  std::fprintf(stderr, "soilunit: fault injection: killed at %s (visit %ld)\n", name, f.seen);
+  std::fflush(nullptr);
+  std::raise(SIGKILL);  // as kill -9: no destructor, no rollback, no cleanup
+}
+
+}  // namespace soilunit::library
