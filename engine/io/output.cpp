@@ -1,5 +1,7 @@
 #include "io/output.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
 #include <numeric>
@@ -32,14 +34,28 @@ void put_vec3(std::ostream& out, double x, double y, double z) {
 // ---------------------------------------------------------------------------
 
 AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path given = path_;
+  if (fs::is_symlink(fs::symlink_status(path_, error))) path_ = fs::weakly_canonical(path_, error);
+  const fs::file_status status = fs::status(path_, error);
+  if (fs::is_directory(status))
+    throw OutputError("cannot write " + given.string() + ": it is a directory (give a file name)");
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    // A device or FIFO: write into it, as any Unix tool would; renaming a
+    // file over it would replace the node.
+    out_.open(path_, std::ios::binary);
+    if (!out_) throw OutputError("cannot open " + given.string() + " for writing");
+    return;
+  }
   temporary_ = path_;
-  temporary_ += ".tmp";
+  temporary_ += ".tmp-" + std::to_string(::getpid());
   out_.open(temporary_, std::ios::binary | std::ios::trunc);
   if (!out_) throw OutputError("cannot create " + temporary_.string());
 }
 
 AtomicFile::~AtomicFile() {
-  if (committed_) return;
+  if (committed_ || temporary_.empty()) return;
   out_.close();
   std::error_code ignored;  // a destructor must not throw; the run is failing anyway
   std::filesystem::remove(temporary_, ignored);
@@ -48,7 +64,11 @@ AtomicFile::~AtomicFile() {
 void AtomicFile::commit() {
   out_.flush();
   out_.close();
-  if (!out_) throw OutputError("cannot write " + temporary_.string() + " (disk full?)");
+  if (!out_) throw OutputError("cannot write " + (temporary_.empty() ? path_ : temporary_).string() + " (disk full?)");
+  if (temporary_.empty()) {
+    committed_ = true;
+    return;
+  }
   std::error_code error;
   std::filesystem::rename(temporary_, path_, error);
   if (error)

@@ -1,7 +1,7 @@
 // Result files of a run: a CSV time series of global quantities and legacy
 // ASCII VTK snapshots of the particles (POLYDATA, opens in ParaView).
 //
-// Every file is written as "name.tmp" and renamed to "name" only once it is
+// Every file is written as "name.tmp-<pid>" and renamed to "name" once it is
 // complete, so a run that fails or is killed never leaves a half-written file
 // under the final name. Numbers are written as the shortest text that reads
 // back to the same double, so files from two runs compare exactly.
@@ -23,8 +23,11 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// A file written under "path.tmp" and renamed to "path" by commit(); removed
-/// by the destructor if never committed.
+/// A file written under "path.tmp-<pid>" and renamed to "path" by commit();
+/// removed by the destructor if never committed. What is at the path is
+/// never replaced by anything but a regular file: a symlink is followed (its
+/// target is written, the link kept), a device or FIFO (/dev/stdout) is
+/// written in place, a directory is refused (OutputError).
 class AtomicFile {
  public:
   explicit AtomicFile(std::filesystem::path path);
@@ -38,7 +41,7 @@ class AtomicFile {
 
  private:
   std::filesystem::path path_;
-  std::filesystem::path temporary_;
+  std::filesystem::path temporary_;  ///< empty when writing in place
   std::ofstream out_;
   bool committed_ = false;
 };

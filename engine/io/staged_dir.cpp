@@ -1,6 +1,10 @@
 #include "io/staged_dir.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
 
 #include <system_error>
 #include <vector>
@@ -11,14 +15,34 @@ namespace soilunit {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// Removes DIR/.partial-<pid> folders whose process no longer runs: what a
+/// killed run left (a live one's, another run writing here now, stays).
+void remove_abandoned_stagings(const fs::path& dir) {
+  std::error_code error;
+  std::vector<fs::path> abandoned;
+  for (const auto& entry : fs::directory_iterator(dir, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(".partial-", 0) != 0) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + 9, &end, 10);
+    if (pid <= 0 || *end != '\0') continue;
+    if (pid == long(::getpid()) || (::kill(pid_t(pid), 0) != 0 && errno == ESRCH)) abandoned.push_back(entry.path());
+  }
+  for (const fs::path& p : abandoned) fs::remove_all(p, error);
+}
+
+}  // namespace
+
 StagedOutputDir::StagedOutputDir(fs::path dir, std::function<bool(const std::string&)> owned)
     : dir_(std::move(dir)), owned_(std::move(owned)) {
   std::error_code error;
   created_dir_ = !fs::exists(dir_);
   fs::create_directories(dir_, error);
   if (error) throw OutputError("cannot create the output folder " + dir_.string() + ": " + error.message());
+  remove_abandoned_stagings(dir_);  // killed runs' (ours too, if a dead run had our pid)
   staging_ = dir_ / (".partial-" + std::to_string(::getpid()));
-  fs::remove_all(staging_, error);  // left over by a killed run with the same pid
   fs::create_directory(staging_, error);
   if (error) throw OutputError("cannot create " + staging_.string() + ": " + error.message());
 }

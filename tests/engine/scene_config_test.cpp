@@ -5,6 +5,9 @@
 // name in the error messages is checked too. Expected numbers are worked out
 // here independently (mixing means, the seeded uniform draws, the row counts).
 #include <gtest/gtest.h>
+#include <thread>
+#include <chrono>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -370,15 +373,56 @@ TEST_F(SceneConfigTest, PeriodicAxesWrapPositionsIntoTheCell) {
   EXPECT_DOUBLE_EQ(loaded.state.particles.y[0], 0.75);
 }
 
+std::string read_all(const fs::path& path);  // below, with the binary's tests
+
 TEST_F(SceneConfigTest, AbandonedAtomicFileLeavesNothing) {
   const fs::path path = dir_ / "series.csv";
+  const fs::path temporary = dir_ / ("series.csv.tmp-" + std::to_string(::getpid()));
+  // A user's own "series.csv.tmp" is not the writer's scratch file.
+  std::ofstream(dir_ / "series.csv.tmp") << "mine";
   {
     AtomicFile file(path);
     file.stream() << "half a row";
-    EXPECT_TRUE(fs::exists(dir_ / "series.csv.tmp"));
+    EXPECT_TRUE(fs::exists(temporary));
   }
   EXPECT_FALSE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(dir_ / "series.csv.tmp"));
+  EXPECT_FALSE(fs::exists(temporary));
+  EXPECT_EQ(read_all(dir_ / "series.csv.tmp"), "mine");
+}
+
+TEST_F(SceneConfigTest, AtomicFileNeverReplacesWhatIsNotARegularFile) {
+  // A symlink is followed: its target gets the text, the link stays a link.
+  std::ofstream(dir_ / "target.txt") << "old";
+  fs::create_symlink(dir_ / "target.txt", dir_ / "link.txt");
+  {
+    AtomicFile file(dir_ / "link.txt");
+    file.stream() << "new";
+    file.commit();
+  }
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.txt"));
+  EXPECT_EQ(read_all(dir_ / "target.txt"), "new");
+  // A FIFO (as a device) is written in place, not renamed over: before, the
+  // node became a regular file (as root, /dev/full did).
+  const fs::path fifo = dir_ / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path received = dir_ / "received.txt";
+  std::system(("timeout 10 cat \"" + fifo.string() + "\" > \"" + received.string() + "\" &").c_str());
+  {
+    AtomicFile file(fifo);
+    file.stream() << "through the pipe";
+    file.commit();
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo)) << "the FIFO was replaced";
+  for (int k = 0; k < 500 && read_all(received) != "through the pipe"; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(read_all(received), "through the pipe");
+  // A directory is refused, by name.
+  try {
+    AtomicFile file(dir_);
+    ADD_FAILURE() << "a directory was opened as a file";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
 }
 
 // ---------------------------------------------------------------------------
@@ -410,6 +454,23 @@ TEST_F(SceneConfigTest, BinaryExitsWithInputErrorAndWritesNothing) {
   const std::string log = read_all(dir_ / "log.txt");
   EXPECT_NE(log.find(file + ": /species/0/poisson_ratio: 0.5 is not allowed"), std::string::npos) << log;
   EXPECT_TRUE(empty_or_absent(out));
+}
+
+TEST_F(SceneConfigTest, EveryRefusedCommandLineExitsWithTheInputErrorCode) {
+  // CLI11's own codes (106 a missing command, 109 an extra argument, 104 a
+  // value that does not convert) were undocumented; all are bad input, 2.
+  const fs::path log = dir_ / "cli.txt";
+  EXPECT_EQ(run_binary("bogus", log), 2);
+  EXPECT_NE(read_all(log).find("unknown command \"bogus\"; the commands are run, bench"), std::string::npos)
+      << read_all(log);
+  EXPECT_EQ(run_binary("query --bogus", log), 2) << read_all(log);
+  EXPECT_NE(read_all(log).find("--bogus"), std::string::npos) << read_all(log);
+  EXPECT_EQ(run_binary("show not-a-number", log), 2) << read_all(log);
+  EXPECT_EQ(run_binary("run", log), 2) << read_all(log);  // a required argument missing
+  EXPECT_EQ(run_binary("", log), 2) << read_all(log);     // no command at all
+  EXPECT_EQ(run_binary("--version", log), 0) << read_all(log);
+  EXPECT_EQ(run_binary("calibrate --help", log), 0) << read_all(log);
+  EXPECT_NE(read_all(log).find("--break-lock"), std::string::npos) << read_all(log);
 }
 
 TEST_F(SceneConfigTest, BinaryFailingMidRunLeavesNoHalfWrittenOutput) {
@@ -480,8 +541,19 @@ TEST_F(SceneConfigTest, BinaryRunWritesParsableCsvAndVtk) {
   scene["output"] = {{"csv_every_steps", 10}, {"vtk_every_steps", 10}};
   const std::string file = write("good.json", scene.dump());
   const fs::path out = dir_ / "out";
+  // What a killed run left: its staging folder, its pid gone (a child that
+  // has exited). A live process's (this test's) is another run's, and stays.
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  fs::create_directories(out / (".partial-" + std::to_string(child)));
+  std::ofstream(out / (".partial-" + std::to_string(child)) / "series.csv") << "half";
+  const fs::path live = out / (".partial-" + std::to_string(::getpid()));
+  fs::create_directories(live);
   const int code = run_binary("run \"" + file + "\" --out \"" + out.string() + "\" --threads 1", dir_ / "log.txt");
   ASSERT_EQ(code, 0) << read_all(dir_ / "log.txt");
+  EXPECT_TRUE(fs::exists(live)) << "a live process's staging folder was removed";
+  fs::remove(live);
 
   // Samples at steps 0, 10, 20 and the last step, 25.
   EXPECT_EQ(csv_rows(out / "series.csv"), 4u);
@@ -499,7 +571,7 @@ TEST_F(SceneConfigTest, BinaryRunWritesParsableCsvAndVtk) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos);
     EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos);
   }
-  EXPECT_EQ(files, 6u);  // series.csv, summary.json, 4 snapshots
+  EXPECT_EQ(files, 6u);  // series.csv, summary.json, 4 snapshots: the abandoned staging folder is gone
 }
 
 }  // namespace
