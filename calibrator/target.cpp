@@ -170,8 +170,9 @@ void read_goals(const Obj& root, Target& t) {
 void read_budget(const Obj& root, Target& t) {
   if (root.has("budget")) {
     const Obj b = root.object("budget", {"density_evaluations", "strength_evaluations", "wall_s"}, "budget");
-    t.density_evaluations = b.whole("density_evaluations", t.density_evaluations, 1, "density_evaluations");
-    t.strength_evaluations = b.whole("strength_evaluations", t.strength_evaluations, 1, "strength_evaluations");
+    // At most 100,000 per stage: NLopt counts in an int, and each is a lab test of seconds or more.
+    t.density_evaluations = b.whole("density_evaluations", t.density_evaluations, 1, 100000, "density_evaluations");
+    t.strength_evaluations = b.whole("strength_evaluations", t.strength_evaluations, 1, 100000, "strength_evaluations");
     t.wall_s = b.number("wall_s", t.wall_s, positive("the wall-time budget"));
   }
   t.optimizer = root.string("optimizer", t.optimizer);

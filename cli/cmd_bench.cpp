@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "contact/relations.hpp"
 #include "core/types.hpp"
 #include "forces/forces.hpp"
@@ -327,7 +328,7 @@ void register_bench_command(CLI::App& app) {
   bed->add_option("--settle-steps", args->settle_steps, "untimed-for-merit settling steps before the timed phase");
   bed->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS)")->check(CLI::Range(1, 1024));
   bed->add_option("--rolling", args->mu_rolling, "rolling friction coefficient mu_r (0: off)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(kFinite & CLI::Range(0.0, 10.0));
   bed->add_option("--seed", args->seed, "seed of the lattice jitter and initial velocities");
   bed->add_flag("--clamp", args->clamp, "clamp the normal force at zero (the peers do not; off by default)");
   bed->add_option("--compile-in", args->compile_in,
@@ -368,9 +369,9 @@ void register_bench_command(CLI::App& app) {
 
   auto impact = std::make_shared<ImpactBenchArgs>();
   CLI::App* imp = bench->add_subcommand("impact", "Restitution error of a head-on impact against the time-step factor");
-  imp->add_option("--ndamp", impact->ndamp, "NDAMP values")->check(CLI::Range(0.0, 0.99))->delimiter(',');
+  imp->add_option("--ndamp", impact->ndamp, "NDAMP values")->check(kFinite & CLI::Range(0.0, 0.99))->delimiter(',');
   imp->add_option("--factors", impact->factors, "time-step factors f in dt = f dt_c")
-      ->check(CLI::Range(1e-4, 1.0))
+      ->check(kFinite & CLI::Range(1e-4, 1.0))
       ->delimiter(',');
   imp->add_flag("!--no-clamp", impact->clamp, "unclamped dashpot (compare with Eqn 2.4.5.2)");
   imp->callback([impact]() { run_impact_bench(*impact); });

@@ -15,7 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "core/error.hpp"
+#include "existing_library.hpp"
 #include "core/text_format.hpp"
 #include "crosscheck.hpp"
 #include "lab/lab_config.hpp"
@@ -42,7 +44,7 @@ void crosscheck(const CrosscheckArgs& a) {
   o.work_dir = a.work.empty() ? std::filesystem::path("crosscheck_" + name + "_" + a.engine) : std::filesystem::path(a.work);
   calibrator::CrosscheckOutcome out;
   if (a.id >= 0) {
-    library::Library lib(a.db);
+    library::Library lib = existing_library(a.db);
     out = calibrator::crosscheck_soil_unit(lib, a.id, o, std::cout);
   } else {
     std::cout << "soilunit crosscheck: " << a.config << " in " << a.engine << "\n";
@@ -62,7 +64,7 @@ void crosscheck(const CrosscheckArgs& a) {
 void register_crosscheck_command(CLI::App& app) {
   auto a = std::make_shared<CrosscheckArgs>();
   CLI::App* c = app.add_subcommand("crosscheck", "Run a soil unit's triaxial test in another engine and store the differences");
-  c->add_option("id", a->id, "soil unit id (see `soilunit query`)");
+  c->add_option("id", a->id, "soil unit id (see `soilunit query`)")->check(kRowId);
   c->add_option("--config", a->config, "a lab config instead of a soil unit (nothing is stored)");
   c->add_option("--engine", a->engine, "the other engine")->check(CLI::IsMember({"lammps", "liggghts"}))->capture_default_str();
   c->add_option("--np", a->ranks, "MPI ranks of the engine (mpirun -np K)")->check(CLI::Range(1, 4096));

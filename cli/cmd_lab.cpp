@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "core/stopwatch.hpp"
 #include "core/version.hpp"
 #include "io/json_reader.hpp"
@@ -232,7 +233,7 @@ void register_lab_commands(CLI::App& app) {
   tx->add_option("config", tx_args->config, "lab-test config (JSON; see configs/README.md)")->required();
   tx->add_option("--confining", tx_args->confining_Pa, "confining stresses [Pa], comma separated")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+      ->check(kFinite & CLI::PositiveNumber);
   tx->add_option("--specimen", tx_args->specimen, "a specimen.json from `soilunit pack` (default: pack one)");
   tx->add_option("--out", tx_args->out_dir, "output folder")->capture_default_str();
   tx->add_option("--threads", tx_args->threads, "OpenMP threads")->check(CLI::Range(1, 1024));

@@ -22,7 +22,9 @@
 #include "campaign.hpp"
 #include "campaign_lock.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "core/error.hpp"
+#include "existing_library.hpp"
 #include "core/text_format.hpp"
 #include "crosscheck.hpp"
 #include "decks/engine_triaxial.hpp"
@@ -78,10 +80,10 @@ struct FilterArgs {
     app->add_option("--state", state, "density state (loose, loose-medium, medium-mono, ...)");
     app->add_option("--psd", psd, "mono or binary")->check(CLI::IsMember({"mono", "binary"}));
     app->add_option("--source", source, "soilunit or report")->check(CLI::IsMember({"soilunit", "report"}));
-    app->add_option("--phi-min", phi_min, "lowest phi_peak [deg]");
-    app->add_option("--phi-max", phi_max, "highest phi_peak [deg]");
-    app->add_option("--drel-min", drel_min, "lowest relative density [%]");
-    app->add_option("--drel-max", drel_max, "highest relative density [%]");
+    app->add_option("--phi-min", phi_min, "lowest phi_peak [deg]")->check(kFinite);
+    app->add_option("--phi-max", phi_max, "highest phi_peak [deg]")->check(kFinite);
+    app->add_option("--drel-min", drel_min, "lowest relative density [%]")->check(kFinite);
+    app->add_option("--drel-max", drel_max, "highest relative density [%]")->check(kFinite);
     app->add_option("--verified", verified, "only rows cross-checked in this engine (soilunit crosscheck)")
         ->check(CLI::IsMember({"lammps", "liggghts"}));
   }
@@ -168,7 +170,7 @@ void calibrate(const std::string& target_path, const std::string& db, int thread
 }
 
 void show(std::int64_t id, const std::string& db) {
-  library::Library lib(db);
+  library::Library lib = existing_library(db);
   const std::optional<library::SoilUnitRecord> u = lib.soil_unit(id);
   if (!u) throw InputError(db, "", "no soil unit with id " + std::to_string(id) + " (see `soilunit query`)");
   std::cout << "soil unit " << u->id << " (" << u->source << ", created " << u->created_at << ")\n";
@@ -255,11 +257,25 @@ void import_reference(const std::string& db, const std::string& file) {
   json table;
   try {
     table = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw InputError(file, "", std::string("malformed JSON: ") + e.what());
   }
   if (!table.contains("rows") || !table["rows"].is_array())
     throw InputError(file, "/rows", "expected the rows of Table 3.4.4.1");
+  // Every row whole before any is stored: what the library's readers and
+  // exports take from a row, of the kind they take it as.
+  for (std::size_t k = 0; k < table["rows"].size(); ++k) {
+    const json& row = table["rows"][k];
+    const std::string at = "/rows/" + std::to_string(k);
+    if (!row.is_object()) throw InputError(file, at, "expected a row object, got " + row.dump());
+    for (const char* key : {"density_state", "psd"})
+      if (!row.contains(key) || !row[key].is_string())
+        throw InputError(file, at + "/" + key, "a row needs \"" + std::string(key) + "\" as text");
+    for (const char* key : {"radius_1_m", "young_1_Pa"})
+      if (!row.contains(key) || !row[key].is_number() || !(row[key].get<double>() > 0))
+        throw InputError(file, at + "/" + key, "a row needs \"" + std::string(key) + "\" as a positive number" +
+                                                   (row.contains(key) ? ", got " + row[key].dump() : ""));
+  }
   library::Library lib(db);
   if (lib.count_source("report") > 0) {
     std::cout << "the report's Table 3.4.4.1 is already in " << db << " (" << lib.count_source("report")
@@ -308,7 +324,7 @@ void register_library_commands(CLI::App& app) {
     a->filter.add_to(c);
     c->add_flag("--json", a->json_out, "print JSON instead of a table");
     c->callback([a]() {
-      library::Library lib(a->db);
+      library::Library lib = existing_library(a->db);
       const auto units = lib.soil_units(a->filter.filter());
       if (a->json_out) std::cout << export_json(units).dump(2) << '\n';
       else print_table(units, std::cout);
@@ -321,7 +337,7 @@ void register_library_commands(CLI::App& app) {
     };
     auto a = std::make_shared<Args>();
     CLI::App* c = app.add_subcommand("show", "Show one soil unit: parameters, properties, curves");
-    c->add_option("id", a->id, "soil unit id (see `soilunit query`)")->required();
+    c->add_option("id", a->id, "soil unit id (see `soilunit query`)")->required()->check(kRowId);
     c->add_option("--db", a->db, "library database")->capture_default_str();
     c->callback([a]() { show(a->id, a->db); });
   }
@@ -339,13 +355,13 @@ void register_library_commands(CLI::App& app) {
         ->check(CLI::IsMember({"csv", "json", "markdown", "lsdyna", "liggghts", "lammps"}));
     c->add_option("--db", a->db, "library database")->capture_default_str();
     c->add_option("--out", a->out, "output file (default: standard output); with --deck, the deck's folder");
-    c->add_option("id", a->id, "one soil unit (instead of filters); needed by --deck");
+    c->add_option("id", a->id, "one soil unit (instead of filters); needed by --deck")->check(kRowId);
     c->add_option("--deck", a->deck, "a runnable deck of the row's test: triaxial (periodic cell; LS-DYNA: membrane) or specimen")
         ->check(CLI::IsMember({"triaxial", "specimen"}));
     c->add_option("--seed", a->seed, "--deck: the specimen's seed (default: the row's first verification seed)");
     a->filter.add_to(c);
     c->callback([a]() {
-      library::Library lib(a->db);
+      library::Library lib = existing_library(a->db);
       if (!a->deck.empty()) {
         export_deck(lib, a->id, a->deck, a->format, a->seed, a->out);
         return;

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
 #include "core/version.hpp"
@@ -157,7 +158,7 @@ void register_shear_command(CLI::App& app) {
       ->required();
   cmd->add_option("--normal", args->normal_Pa, "normal stresses [Pa], comma separated")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+      ->check(kFinite & CLI::PositiveNumber);
   cmd->add_option("--specimen", args->specimen, "a specimen.json from `soilunit pack` (default: deposit one)");
   cmd->add_option("--out", args->out_dir, "output folder")->capture_default_str();
   cmd->add_option("--threads", args->threads, "OpenMP threads")->check(CLI::Range(1, 1024));

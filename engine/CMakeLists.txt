@@ -11,7 +11,7 @@ endfunction()
 
 # Ground types: particles, species and pair coefficients, the cell, walls, bonds.
 soilunit_layer(core
-  SOURCES core/materials.cpp core/coefficients.cpp core/particles.cpp core/domain.cpp core/walls.cpp
+  SOURCES core/materials.cpp core/coefficients.cpp core/particles.cpp core/domain.cpp core/walls.cpp core/memory_budget.cpp
   BELOW Eigen3::Eigen OpenMP::OpenMP_CXX soilunit_version)
 # Contact laws as stateless kernels, and the report's closed-form relations.
 soilunit_layer(contact SOURCES contact/relations.cpp contact/dialect_conversion.cpp contact/submodels/registry.cpp

@@ -151,6 +151,27 @@ std::string hash_text(const std::string& text) {
 }
 
 Library::Library(const std::string& path) : db_(path) {
+  // Another program's database is refused before anything is written to it
+  // (the WAL switch below rewrites its header; migrations would add tables).
+  // One read transaction: the version and the tables of one snapshot (another
+  // opener may be migrating the new file meanwhile).
+  {
+    std::string tables;
+    db_.execute("BEGIN");
+    try {
+      if (schema_version() == 0) {
+        Statement s = db_.prepare("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name");
+        while (s.step()) tables += (tables.empty() ? "" : ", ") + s.text(0);
+      }
+    } catch (const LibraryError&) {
+      db_.execute("ROLLBACK");
+      throw;
+    }
+    db_.execute("COMMIT");
+    if (!tables.empty())
+      throw LibraryError(path + ": an SQLite database of another program (tables: " + tables +
+                         "), not a soilunit library; give --db a file of its own");
+  }
   // Switching a new file to WAL needs an exclusive lock, and SQLite does not
   // call the busy handler for it: while another opener holds the file the
   // pragma fails at once with "database is locked". Retry for up to 10 s.

@@ -109,6 +109,12 @@ json parse_strict(const std::string& text, const std::string& file) {
     if (const auto close = detail.find("] "); detail.rfind("[json.exception", 0) == 0 && close != std::string::npos)
       detail = detail.substr(close + 2);
     throw InputError(file, "", "malformed JSON at byte " + std::to_string(e.byte) + ": " + detail);
+  } catch (const json::exception& e) {
+    // A number past a double ("1e999": out_of_range.406) and the like.
+    std::string detail = e.what();
+    if (const auto close = detail.find("] "); detail.rfind("[json.exception", 0) == 0 && close != std::string::npos)
+      detail = detail.substr(close + 2);
+    throw InputError(file, "", "malformed JSON: " + detail + " (numbers must fit a double)");
   }
 }
 

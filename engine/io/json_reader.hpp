@@ -107,6 +107,12 @@ class Obj {
   std::uint64_t whole(const char* key, std::uint64_t fallback, std::uint64_t min, const char* quantity) const {
     return has(key) ? checked_whole(get(key), at(key), min, quantity) : fallback;
   }
+  /// As above, at most `max` (a count past any machine, or a budget that
+  /// would overflow the optimizer's int, is refused here, not wrapped later).
+  std::uint64_t whole(const char* key, std::uint64_t fallback, std::uint64_t min, std::uint64_t max,
+                      const char* quantity) const {
+    return has(key) ? checked_whole(get(key), at(key), min, quantity, max) : fallback;
+  }
   std::uint64_t whole(const char* key, std::uint64_t min, const char* quantity) const {
     require(key);
     return checked_whole(get(key), at(key), min, quantity);
@@ -161,12 +167,13 @@ class Obj {
     return d;
   }
 
-  std::uint64_t checked_whole(const json& v, const std::string& path, std::uint64_t min,
-                              const char* quantity) const {
-    const std::string rule = std::string(quantity) + " must be a whole number >= " + std::to_string(min);
+  std::uint64_t checked_whole(const json& v, const std::string& path, std::uint64_t min, const char* quantity,
+                              std::uint64_t max = std::numeric_limits<std::uint64_t>::max()) const {
+    const std::string rule = std::string(quantity) + " must be a whole number >= " + std::to_string(min) +
+                             (max < std::numeric_limits<std::uint64_t>::max() ? " and <= " + std::to_string(max) : "");
     if (!v.is_number_unsigned()) fail(path, v.dump() + " is not allowed; " + rule);
     const std::uint64_t n = v.get<std::uint64_t>();
-    if (n < min) fail(path, v.dump() + " is not allowed; " + rule);
+    if (n < min || n > max) fail(path, v.dump() + " is not allowed; " + rule);
     return n;
   }
 

@@ -1,5 +1,7 @@
 #include "io/particle_generators.hpp"
 
+#include "core/memory_budget.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -120,8 +122,10 @@ void generate_lattice(const Obj& o, const SpeciesTable& table, ParticleSink& sin
                                     " is less than the diameter " + format_number(2 * radius) +
                                     " m; neighbouring spheres would overlap");
   }
-  const std::uint64_t sites = counts[0] * counts[1] * counts[2];
+  const std::uint64_t sites = saturating_product(saturating_product(counts[0], counts[1]), counts[2]);
   const std::uint64_t max_count = o.whole("max_count", sites, 0, "max_count");
+  if (const std::string why = particles_beyond_memory(std::min(sites, max_count)); !why.empty())
+    o.fail(o.at("counts"), counts_json.dump() + " is not allowed: " + why);
   const double jitter = o.number("jitter_m", 0.0, non_negative("the position jitter"));
   const double velocity_jitter = o.number("velocity_jitter_m_s", 0.0, non_negative("the velocity jitter"));
   const Vec3 velocity = o.vec3("velocity_m_s", Vec3::Zero(), any_finite("each component"));
@@ -166,6 +170,8 @@ void generate_random(const Obj& o, const SpeciesTable& table, ParticleSink& sink
                                        format_number(r_min));
   }
   const std::uint64_t count = o.whole("count", 0, "the count");
+  if (const std::string why = particles_beyond_memory(count); !why.empty())
+    o.fail(o.at("count"), std::to_string(count) + " is not allowed: " + why);
   const Vec3 lo = o.vec3("region_min_m", any_finite("each coordinate"));
   const Vec3 hi = o.vec3("region_max_m", any_finite("each coordinate"));
   for (int k = 0; k < 3; ++k) {

@@ -164,8 +164,10 @@ RunSettings read_run(const Obj& root) {
   RunSettings run;
   if (root.has("duration_s") == root.has("steps"))
     root.fail("", "give exactly one of \"duration_s\" or \"steps\" (the run length)");
-  run.duration_s = root.number("duration_s", 0.0, positive("the duration"));
-  run.steps = root.whole("steps", 0, 0, "steps");
+  // At most 1e6 s: at the engine's steps of microseconds, 1e12 steps; a longer
+  // run is a typo, and 1e300 would overflow the step count.
+  run.duration_s = root.number("duration_s", 0.0, {"the duration [s]", 0.0, 1e6, false, true});
+  run.steps = root.whole("steps", 0, 0, std::uint64_t(1e15), "steps");
   return run;
 }
 
@@ -185,7 +187,9 @@ OutputSettings read_output(const Obj& root) {
 std::uint64_t RunSettings::steps_for(double dt_s) const {
   if (duration_s <= 0) return steps;
   // The tolerance keeps 0.1 s / 1e-4 s at 1000 steps despite rounding.
-  return static_cast<std::uint64_t>(std::ceil(duration_s / dt_s - 1e-9));
+  const double steps_wanted = std::ceil(duration_s / dt_s - 1e-9);
+  if (!(steps_wanted < 1.8e19)) return std::numeric_limits<std::uint64_t>::max();  // never a wrapped count
+  return static_cast<std::uint64_t>(steps_wanted);
 }
 
 Scene parse_scene(const std::string& json_text, const std::string& source, const std::filesystem::path& base_dir) {

@@ -1,5 +1,7 @@
 #include "lab/lab_config.hpp"
 
+#include "core/memory_budget.hpp"
+
 
 #include "contact/submodels/registry.hpp"
 #include "io/dialect_reader.hpp"
@@ -36,8 +38,14 @@ std::vector<double> read_stresses(const Obj& o, const char* key, const char* wha
   const json& list = o.array(key);
   if (list.empty()) o.fail(o.at(key), std::string("give at least one value (") + what + ")");
   std::vector<double> out;
-  for (std::size_t k = 0; k < list.size(); ++k)
-    out.push_back(o.checked_number(list[k], o.at(key) + "/" + std::to_string(k), positive(what)));
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const double v = o.checked_number(list[k], o.at(key) + "/" + std::to_string(k), positive(what));
+    for (std::size_t j = 0; j < out.size(); ++j)
+      if (out[j] == v)
+        o.fail(o.at(key) + "/" + std::to_string(k), list[k].dump() + " is given twice (also at " + o.at(key) + "/" +
+                                                        std::to_string(j) + "); each is tested once");
+    out.push_back(v);
+  }
   return out;
 }
 
@@ -173,6 +181,8 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
   const Obj sp =
       root.object("specimen", {"particles", "seed", "initial_solid_fraction", "cell_aspect", "grains"}, "specimen");
   c.specimen.particles = sp.whole("particles", 10, "the number of particles");
+  if (const std::string why = particles_beyond_memory(c.specimen.particles); !why.empty())
+    sp.fail(sp.at("particles"), std::to_string(c.specimen.particles) + " is not allowed: " + why);
   c.specimen.seed = sp.whole("seed", c.specimen.seed, 0, "the seed");
   c.specimen.initial_solid_fraction = sp.number("initial_solid_fraction", c.specimen.initial_solid_fraction,
                                                 {"the initial solid fraction", 0.0, 0.35, false, true});
@@ -191,8 +201,10 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
     if (gc.material.name.empty() || table.index.count(gc.material.name))
       g.fail(g.at("name"), "\"" + gc.material.name + "\" is not allowed; grain names must be non-empty and unique");
     gc.radius_m = g.number("radius_m", positive("the radius"));
-    gc.volume_fraction = g.number("volume_fraction", grains.size() == 1 ? 1.0 : -1.0,
-                                  {"the volume fraction", 0.0, 1.0, false, true});
+    if (grains.size() > 1 && !g.has("volume_fraction"))
+      g.fail(g.at("name"), "grain class \"" + gc.material.name + "\" needs a \"volume_fraction\" (" +
+                               std::to_string(grains.size()) + " classes: their fractions of the solid volume, summing to 1)");
+    gc.volume_fraction = g.number("volume_fraction", 1.0, {"the volume fraction", 0.0, 1.0, false, true});
     gc.material.density_kg_m3 = g.number("density_kg_m3", gc.material.density_kg_m3, positive("the density"));
     gc.material.youngs_modulus_Pa =
         g.number("youngs_modulus_Pa", gc.material.youngs_modulus_Pa, positive("Young's modulus"));

@@ -173,6 +173,7 @@ std::string markdown(const std::vector<library::SoilUnitRecord>& units, const Cr
       {"contact law (engine dialect)", [](const json& r) { return row_dialect(r); }},
       {"PSD", [](const json& r) { return r.value("psd", "-"); }},
       {"R1 / R2 [mm]", [](const json& r) {
+         if (!field(r, "radius_1_m").is_number()) return std::string("-");  // a row without it prints, not throws
          std::string s = short_num(json(field(r, "radius_1_m").get<double>() * 1e3), "%.2f");
          if (field(r, "radius_2_m").is_number()) s += " / " + short_num(json(r["radius_2_m"].get<double>() * 1e3), "%.2f");
          return s;
@@ -183,6 +184,7 @@ std::string markdown(const std::vector<library::SoilUnitRecord>& units, const Cr
       {"relative density D_rel [%]", scalar("relative_density_pct", "%.1f")},
       {"particle density [kg/m3]", scalar("particle_density_kg_m3", "%.0f")},
       {"Young's modulus E1 / E2 [MPa]", [](const json& r) {
+         if (!field(r, "young_1_Pa").is_number()) return std::string("-");
          std::string s = short_num(json(field(r, "young_1_Pa").get<double>() / 1e6), "%.1f");
          if (field(r, "young_2_Pa").is_number()) s += " / " + short_num(json(r["young_2_Pa"].get<double>() / 1e6), "%.1f");
          return s;
