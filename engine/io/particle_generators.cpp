@@ -152,6 +152,8 @@ void generate_lattice(const Obj& o, const SpeciesTable& table, ParticleSink& sin
 
 /// Attempts per sphere before random insertion gives up (the region is full).
 constexpr std::uint64_t kInsertionAttemptsPerSphere = 1000;
+/// Jamming solid fraction of random sequential insertion of equal spheres.
+constexpr double kRandomInsertionJamming = 0.38;
 
 void generate_random(const Obj& o, const SpeciesTable& table, ParticleSink& sink) {
   const std::uint16_t species = table.lookup(o, "species");
@@ -180,6 +182,18 @@ void generate_random(const Obj& o, const SpeciesTable& table, ParticleSink& sink
                                        ", less than the largest diameter " + format_number(2 * r_max) + " m");
   }
   const bool no_overlap = o.boolean("no_overlap", true);
+  // Random sequential insertion of equal spheres jams near a solid fraction
+  // of 0.38 (Feder 1980; Torquato et al. 2006): past it the attempts of the
+  // loop below would run out only after minutes. Refused at once instead.
+  if (no_overlap) {
+    const double region = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    const double fraction = double(count) * 4.0 / 3.0 * kPi * r_min * r_min * r_min / region;
+    if (fraction > kRandomInsertionJamming)
+      o.fail(o.at("count"), std::to_string(count) + " spheres of at least " + format_number(r_min) +
+                                " m would fill " + format_number(fraction) + " of the region; random insertion "
+                                "jams near " + format_number(kRandomInsertionJamming) +
+                                ": enlarge the region or lower \"count\"");
+  }
   UniformSampler rng(o.whole("seed", 1, 0, "the seed"));
 
   // Overlaps are avoided with every sphere already in the scene, from any generator.

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -90,6 +91,17 @@ TEST(HostileInput, CountsBeyondTheMachinesMemoryAreRefusedBeforeAllocation) {
                                              {"region_min_m", {-0.1, -0.1, -0.1}}, {"region_max_m", {0.1, 0.1, 1.3}}}}}});
   why = refusal([&] { scene_of(j); });
   EXPECT_NE(why.find("/particles/0/random/count: 1000000000000 is not allowed"), std::string::npos) << why;
+  // Within memory but past what random insertion can place: refused at once
+  // (it spun through 1,000 attempts a sphere before). 0.2 x 0.2 x 1.4 m of
+  // 1 mm spheres at a solid fraction of 0.5 is 6.7 million spheres.
+  j["particles"][0]["random"]["count"] = 6700000;
+  const auto start = std::chrono::steady_clock::now();
+  why = refusal([&] { scene_of(j); });
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+  EXPECT_NE(why.find("/particles/0/random/count: 6700000 spheres of at least 0.001 m would fill 0.5"),
+            std::string::npos)
+      << why;
+  EXPECT_NE(why.find("random insertion jams near 0.38"), std::string::npos) << why;
   json lab = json::parse(kLab);
   lab["specimen"]["particles"] = 1000000000000;
   why = refusal([&] { lab::parse_lab_config(lab.dump(), "lab.json"); });
