@@ -6,6 +6,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <random>
@@ -244,6 +245,20 @@ bool parse_csv_numbers(const std::string& line, std::vector<double>& out) {
   return true;
 }
 
+/// A header names its columns: no field reads as a number, not even "nan" or
+/// "inf" (a first row of numbers with a NaN in it is a bad row, not a header).
+bool looks_like_header(const std::string& line) {
+  std::stringstream fields(line);
+  std::string field;
+  while (std::getline(fields, field, ',')) {
+    const std::string t = trim(field);
+    char* end = nullptr;
+    std::strtod(t.c_str(), &end);
+    if (t.empty() || end != t.c_str()) return false;
+  }
+  return true;
+}
+
 void generate_from_file(const Obj& o, const SpeciesTable& table, const std::filesystem::path& base_dir,
                         ParticleSink& sink) {
   const std::uint16_t species = table.lookup(o, "species");
@@ -264,7 +279,7 @@ void generate_from_file(const Obj& o, const SpeciesTable& table, const std::file
     const std::string where = name + " line " + std::to_string(line_no);
     if (!parse_csv_numbers(t, v)) {
       // The first line may be a header such as "x_m,y_m,z_m,radius_m".
-      if (first_data_line) {
+      if (first_data_line && looks_like_header(t)) {
         first_data_line = false;
         continue;
       }

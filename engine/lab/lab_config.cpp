@@ -200,7 +200,9 @@ LabConfig parse_lab_config(const std::string& text, const std::string& source) {
     gc.material.name = g.string("name");
     if (gc.material.name.empty() || table.index.count(gc.material.name))
       g.fail(g.at("name"), "\"" + gc.material.name + "\" is not allowed; grain names must be non-empty and unique");
-    gc.radius_m = g.number("radius_m", positive("the radius"));
+    // At most 10 m: a grain is a soil particle (boulders stop near 1 m); 1e200
+    // overflowed the step and the cell into messages about other things.
+    gc.radius_m = g.number("radius_m", {"the radius [m]", 0.0, 10.0, false, true});
     if (grains.size() > 1 && !g.has("volume_fraction"))
       g.fail(g.at("name"), "grain class \"" + gc.material.name + "\" needs a \"volume_fraction\" (" +
                                std::to_string(grains.size()) + " classes: their fractions of the solid volume, summing to 1)");

@@ -382,9 +382,13 @@ CompiledModel compile_model(SimModel spec, const SimState& state, const Features
     cm.dt_s = m.time_step_factor * dt_c;
     if (!std::isfinite(cm.dt_s) && p.size() > 0)
       throw InputError(m.source, "/time_step_s",
-                       std::string("the ") +
-                           contact::chosen_sub_model(m.law.dialect, m.law.sub_models, contact::SubModelKind::kNormal).name +
-                           " normal model has no constant stiffness to derive a step from; give time_step_s");
+                       m.law.dialect == Dialect::kLsDyna
+                           ? std::string("the critical step is not a finite number (a radius, density or stiffness far "
+                                         "out of range?); check them, or give time_step_s")
+                           : std::string("the ") +
+                                 contact::chosen_sub_model(m.law.dialect, m.law.sub_models,
+                                                           contact::SubModelKind::kNormal).name +
+                                 " normal model has no constant stiffness to derive a step from; give time_step_s");
     if (cm.dt_s > dt_damp) {
       cm.dt_s = dt_damp;
       cm.time_step_limited_by_damping = true;

@@ -117,6 +117,14 @@ TEST(HostileInput, ABudgetPastTheOptimizersCountIsRefused) {
   EXPECT_NE(why.find("t.json: /budget/density_evaluations: 4294967297 is not allowed"), std::string::npos) << why;
 }
 
+TEST(HostileInput, AGrainRadiusPastAnySoilIsRefusedByName) {
+  // Was: exit 1, "chosen_sub_model: no such sub-model", from the step's message.
+  json lab = json::parse(kLab);
+  lab["specimen"]["grains"][0]["radius_m"] = 1e200;
+  const std::string why = refusal([&] { lab::parse_lab_config(lab.dump(), "lab.json"); });
+  EXPECT_NE(why.find("lab.json: /specimen/grains/0/radius_m: 1e+200 is not allowed"), std::string::npos) << why;
+}
+
 TEST(HostileInput, DuplicateConfinementsAndMissingFractionsAreNamed) {
   // Was: the second curve overwrote the first.
   json lab = json::parse(kLab);

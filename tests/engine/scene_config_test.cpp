@@ -362,6 +362,19 @@ TEST_F(SceneConfigTest, ParticlesOutsideTheDomainAreNamed) {
     const std::string file = write("file.json", scene.dump());
     expect_input_error([&] { load_scene(file); }, {file, "/particles/0/file/path", "out.csv line 2", "y = -0.5"});
   }
+  {
+    // A first row of numbers holding a NaN is a bad row, not a header (it
+    // was skipped as one, silently dropping the sphere).
+    json scene = minimal_scene();
+    scene["particles"] = json::parse(R"([{"file": {"path": "nan.csv"}}])");
+    write("nan.csv", "0.5,nan,0.5,0.01\n0.5,0.6,0.5,0.01\n");
+    const std::string file = write("nan.json", scene.dump());
+    expect_input_error([&] { load_scene(file); }, {file, "/particles/0/file/path", "nan.csv line 1", "0.5,nan,0.5,0.01"});
+    // A real header still is one.
+    write("header.csv", "x_m, y_m, z_m, radius_m\n0.5,0.6,0.5,0.01\n");
+    scene["particles"] = json::parse(R"([{"file": {"path": "header.csv"}}])");
+    EXPECT_EQ(load_scene(write("header.json", scene.dump())).state.particles.size(), 1u);
+  }
 }
 
 TEST_F(SceneConfigTest, PeriodicAxesWrapPositionsIntoTheCell) {
