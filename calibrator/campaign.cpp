@@ -39,8 +39,7 @@ std::string duration_text(double s) {
 class Campaign {
  public:
   Campaign(const Target& t, library::Library& lib, std::ostream& log)
-      : t_(t), lib_(lib), log_(log), start_(clock::now()), record_(opened(t, lib)), lock_(lib, record_.id) {
-    library::fault_point("lock-taken");
+      : t_(t), lib_(lib), log_(log), start_(clock::now()), record_(open_campaign_of(t, lib)), lock_(lib, record_.id) {
     if (const auto& stale = lock_.taken_over())
       log_ << "  took over the lock of process " << stale->pid << " on " << stale->host << " (no longer running)\n";
   }
@@ -77,11 +76,6 @@ class Campaign {
  private:
   using Values = std::map<std::string, double>;
 
-  static library::CampaignRecord opened(const Target& t, library::Library& lib) {
-    library::CampaignRecord r = open_campaign_of(t, lib);
-    library::fault_point("campaign-opened");
-    return r;
-  }
 
   Values start_values(Stage stage) const {
     Values v;
@@ -427,8 +421,10 @@ class Campaign {
 }  // namespace
 
 library::CampaignRecord open_campaign_of(const Target& target, library::Library& library) {
-  return library.open_campaign(target.name, library::hash_text(target.canonical_text),
-                               json::parse(target.canonical_text));
+  library::CampaignRecord r = library.open_campaign(target.name, library::hash_text(target.canonical_text),
+                                                    json::parse(target.canonical_text));
+  library::fault_point("campaign-opened");
+  return r;
 }
 
 CampaignResult run_campaign(const Target& target, library::Library& library, std::ostream& log) {

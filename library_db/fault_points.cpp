@@ -29,6 +29,15 @@ FaultSetting& setting() {
       const std::size_t colon = text.find(':');
       f.name = text.substr(0, colon);
       if (colon != std::string::npos) f.hit = std::strtol(text.c_str() + colon + 1, nullptr, 10);
+      bool known = false;
+      for (int k = 0; k < kFaultPointCount; ++k) known = known || f.name == kFaultPoints[k];
+      // Armed by mistake or misspelt, it must not pass unnoticed.
+      if (!known || f.hit < 1)
+        std::fprintf(stderr, "soilunit: SOILUNIT_FAULT_AT=%s names no fault point and visit (NAME or NAME:K, K >= 1); "
+                             "ignored\n", v);
+      else
+        std::fprintf(stderr, "soilunit: fault injection armed: SIGKILL at %s, visit %ld\n", f.name.c_str(), f.hit);
+      if (!known || f.hit < 1) f.name.clear();
     }
     return f;
   }();

@@ -4,10 +4,11 @@
 // ends in the library an uninterrupted run leaves.
 //
 // SOILUNIT_FAULT_AT=NAME kills the process the first time it reaches point
-// NAME; NAME:K the K-th time. Unset (always, outside the tests) each point
-// costs one comparison. The points, in the order a campaign reaches them:
-//   campaign-opened            after the campaign row's transaction
-//   lock-taken                 after the campaign's lock is taken
+// NAME; NAME:K the K-th time (K from 1). Unset (always, outside the tests)
+// each point costs one comparison; set, the process says so on stderr at
+// its first point. The points, in the order `calibrate` reaches them:
+//   campaign-opened            after the campaign row's transaction, no lock yet
+//   lock-taken                 after the lock row's transaction
 //   evaluation-computed        an evaluation's result in memory, not yet stored
 //   evaluation-transaction     inside its INSERT's transaction, before COMMIT
 //   evaluation-stored          after that COMMIT

@@ -157,20 +157,30 @@ Library::Library(const std::string& path) : db_(path) {
   // opener may be migrating the new file meanwhile).
   {
     std::string tables;
+    bool ours = false;
+    int version = 0;
     db_.execute("BEGIN");
     try {
-      if (schema_version() == 0) {
-        Statement s = db_.prepare("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name");
-        while (s.step()) tables += (tables.empty() ? "" : ", ") + s.text(0);
+      version = schema_version();
+      Statement s = db_.prepare("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name");
+      while (s.step()) {
+        tables += (tables.empty() ? "" : ", ") + s.text(0);
+        ours = ours || s.text(0) == "campaigns";
       }
     } catch (const LibraryError&) {
       db_.execute("ROLLBACK");
       throw;
     }
     db_.execute("COMMIT");
-    if (!tables.empty())
+    // A file with tables but no campaigns table is not a soilunit library,
+    // whatever its user_version says (other programs set it too).
+    if (!tables.empty() && !ours)
       throw LibraryError(path + ": an SQLite database of another program (tables: " + tables +
                          "), not a soilunit library; give --db a file of its own");
+    if (version > current_schema_version())
+      throw LibraryError(path + ": library schema version " + std::to_string(version) +
+                         " is newer than this soilunit (" + std::to_string(current_schema_version()) +
+                         "); upgrade soilunit");
   }
   // Switching a new file to WAL needs an exclusive lock, and SQLite does not
   // call the busy handler for it: while another opener holds the file the
@@ -234,6 +244,10 @@ bool Library::take_campaign_lock(std::int64_t campaign_id, const ProcessIdentity
     ProcessIdentity owner{s.integer(0), s.text(1), s.text(2)};
     const std::string since = s.text(3);
     if (owner.pid == me.pid && owner.host == me.host && owner.start == me.start) return false;  // ours already
+    if (break_lock && owner.host == me.host && !provably_gone(owner))
+      throw CampaignBusy(db_.path() + ": campaign " + std::to_string(campaign_id) + " is being run by process " +
+                         std::to_string(owner.pid) + " on this host (since " + since +
+                         "), which is still running; --break-lock takes only a lock held on another host");
     if (!break_lock && !provably_gone(owner))
       throw CampaignBusy(db_.path() + ": campaign " + std::to_string(campaign_id) + " is being run by process " +
                          std::to_string(owner.pid) + " on " + owner.host + " (since " + since +

@@ -1,6 +1,7 @@
 // Who a process is, well enough to tell later whether it is still running:
-// its pid and host, and on Linux its start time since boot and the boot's
-// ID, so a reused pid or a reboot does not pass for the same process. The
+// its pid and host, and on Linux the boot's ID, its PID namespace and its
+// start time since boot, so a reused pid, a reboot or a container does not
+// pass for the same process. The
 // campaign lock (library.hpp) stores it.
 #pragma once
 
@@ -11,14 +12,15 @@ namespace soilunit::library {
 struct ProcessIdentity {
   long long pid = 0;
   std::string host;
-  std::string start;  ///< "<boot id>/<start ticks>" on Linux, else ""
+  std::string start;  ///< "<boot id>/<pid namespace>/<start ticks>" on Linux, else ""
 };
 
 ProcessIdentity this_process();
 
 /// True only where it can be proven: on this host, no process with that
 /// pid, or one that started at another time or in another boot. A process
-/// on another host is never provably gone.
+/// on another host, or in another PID namespace of this boot (a container
+/// sharing the host name), is never provably gone.
 bool provably_gone(const ProcessIdentity& p);
 
 }  // namespace soilunit::library

@@ -37,7 +37,13 @@ AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
   namespace fs = std::filesystem;
   std::error_code error;
   const fs::path given = path_;
-  if (fs::is_symlink(fs::symlink_status(path_, error))) path_ = fs::weakly_canonical(path_, error);
+  // Follow links (a chain too, up to 40) to what they name, existing or not:
+  // the link stays, its target is written.
+  for (int hops = 0; hops < 40 && fs::is_symlink(fs::symlink_status(path_, error)); ++hops) {
+    const fs::path target = fs::read_symlink(path_, error);
+    if (error) throw OutputError("cannot read the link " + given.string() + ": " + error.message());
+    path_ = target.is_absolute() ? target : path_.parent_path() / target;
+  }
   const fs::file_status status = fs::status(path_, error);
   if (fs::is_directory(status))
     throw OutputError("cannot write " + given.string() + ": it is a directory (give a file name)");

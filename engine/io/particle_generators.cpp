@@ -134,8 +134,10 @@ void generate_lattice(const Obj& o, const SpeciesTable& table, ParticleSink& sin
 
   // x fastest, then y, then z: the bed fills layer by layer from the bottom.
   std::uint64_t made = 0;
-  for (std::uint64_t iz = 0; iz < counts[2]; ++iz) {
-    for (std::uint64_t iy = 0; iy < counts[1]; ++iy) {
+  // Every loop stops at max_count: [1, 2^32, 2^32] sites with max_count 10
+  // would otherwise spin through 1.8e19 empty rows.
+  for (std::uint64_t iz = 0; iz < counts[2] && made < max_count; ++iz) {
+    for (std::uint64_t iy = 0; iy < counts[1] && made < max_count; ++iy) {
       for (std::uint64_t ix = 0; ix < counts[0] && made < max_count; ++ix, ++made) {
         Vec3 p = origin + Vec3(ix * spacing.x(), iy * spacing.y(), iz * spacing.z());
         // Draw order per site: 3 position jitters, then 3 velocity jitters.

@@ -17,16 +17,24 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Removes DIR/.partial-<pid> folders whose process no longer runs: what a
-/// killed run left (a live one's, another run writing here now, stays).
+std::string host_name() {
+  char b[256] = {};
+  if (::gethostname(b, sizeof b - 1) != 0) return "unknown-host";
+  return b;
+}
+
+/// Removes DIR/.partial-<host>-<pid> folders of this host whose process no
+/// longer runs: what a killed run left. Another host's (a shared folder, a
+/// cluster's scratch space) is never touched: its pids are not ours.
 void remove_abandoned_stagings(const fs::path& dir) {
   std::error_code error;
+  const std::string prefix = ".partial-" + host_name() + "-";
   std::vector<fs::path> abandoned;
   for (const auto& entry : fs::directory_iterator(dir, error)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind(".partial-", 0) != 0) continue;
+    if (name.rfind(prefix, 0) != 0) continue;
     char* end = nullptr;
-    const long pid = std::strtol(name.c_str() + 9, &end, 10);
+    const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
     if (pid <= 0 || *end != '\0') continue;
     if (pid == long(::getpid()) || (::kill(pid_t(pid), 0) != 0 && errno == ESRCH)) abandoned.push_back(entry.path());
   }
@@ -42,7 +50,7 @@ StagedOutputDir::StagedOutputDir(fs::path dir, std::function<bool(const std::str
   fs::create_directories(dir_, error);
   if (error) throw OutputError("cannot create the output folder " + dir_.string() + ": " + error.message());
   remove_abandoned_stagings(dir_);  // killed runs' (ours too, if a dead run had our pid)
-  staging_ = dir_ / (".partial-" + std::to_string(::getpid()));
+  staging_ = dir_ / (".partial-" + host_name() + "-" + std::to_string(::getpid()));
   fs::create_directory(staging_, error);
   if (error) throw OutputError("cannot create " + staging_.string() + ": " + error.message());
 }

@@ -1,5 +1,5 @@
 // An output folder with all-or-nothing semantics: a command writes its files
-// into DIR/.partial-<pid> and moves them into DIR only when it has finished,
+// into DIR/.partial-<host>-<pid> and moves them into DIR only when it has finished,
 // so a failed run leaves DIR as it was (and a killed one only a hidden folder).
 #pragma once
 

@@ -32,6 +32,8 @@ class CampaignDurability : public CampaignCli {
     whole_ = lib.evaluations(lib.campaigns()[0].id);
     ASSERT_EQ(lib.soil_units().size(), 1u);
     whole_row_ = lib.soil_units()[0].row;
+    whole_curves_ = lib.curves(lib.soil_units()[0].id);
+    ASSERT_FALSE(whole_curves_.empty());
   }
 
   /// The library at `db` is the uninterrupted run's, whole and unlocked.
@@ -51,7 +53,12 @@ class CampaignDurability : public CampaignCli {
     const std::vector<library::SoilUnitRecord> units = lib.soil_units();
     ASSERT_EQ(units.size(), 1u) << what << ": one soil unit";
     EXPECT_EQ(units[0].row, whole_row_) << what;
-    EXPECT_EQ(lib.curves(units[0].id).size(), 1u) << what << ": the unit's curve, once";
+    const std::vector<library::CurveRecord> curves = lib.curves(units[0].id);
+    ASSERT_EQ(curves.size(), whole_curves_.size()) << what << ": the unit's curves, once";
+    for (std::size_t k = 0; k < curves.size(); ++k) {
+      EXPECT_EQ(curves[k].confining_Pa, whole_curves_[k].confining_Pa) << what;
+      EXPECT_EQ(curves[k].series, whole_curves_[k].series) << what;
+    }
     EXPECT_FALSE(lib.campaign_lock_owner(c.id).has_value()) << what << ": the lock is released";
     EXPECT_EQ(integrity(dir_ / db), "ok") << what;
   }
@@ -65,6 +72,16 @@ class CampaignDurability : public CampaignCli {
     ASSERT_EQ(signal, SIGKILL) << fault << " (exit " << code << "): the fault must kill the run\n" << read("fault.log");
     EXPECT_NE(read("fault.log").find("killed at " + fault.substr(0, fault.find(':'))), std::string::npos);
     EXPECT_EQ(integrity(dir_ / db), "ok") << fault << ": the killed library";
+    {
+      // What the kill left is consistent by itself (the rerun would mend a
+      // unit stored under "running", so check before it): a unit exactly when
+      // the campaign is "done", never two.
+      library::Library killed((dir_ / db).string());
+      const std::size_t units = killed.soil_units().size();
+      EXPECT_LE(units, 1u) << fault;
+      if (!killed.campaigns().empty())
+        EXPECT_EQ(units == 1, killed.campaigns()[0].status == "done") << fault << ": a unit without its status";
+    }
     ASSERT_EQ(run(db, "rerun.log"), 0) << fault << "\n" << read("rerun.log");
     expect_same_as_whole(db, "killed at " + fault);
     if (!third_run) return;
@@ -75,6 +92,7 @@ class CampaignDurability : public CampaignCli {
 
   std::vector<library::EvaluationRecord> whole_;
   nlohmann::json whole_row_;
+  std::vector<library::CurveRecord> whole_curves_;
 };
 
 }  // namespace soilunit

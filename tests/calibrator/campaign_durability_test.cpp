@@ -54,6 +54,11 @@ TEST_F(CampaignDurability, ASecondRunnerOfALiveCampaignStopsAndNamesTheOwner) {
   EXPECT_NE(read("busy.log").find("is being run by process " + std::to_string(me.pid) + " on " + me.host),
             std::string::npos)
       << read("busy.log");
+  // --break-lock is for a lock held on another host, not a live one here.
+  const int status = std::system((command("busy.db") + " --break-lock > \"" + (dir_ / "break.log").string() +
+                                  "\" 2>&1").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 7) << read("break.log");
+  EXPECT_NE(read("break.log").find("which is still running"), std::string::npos) << read("break.log");
   {
     library::Library lib((dir_ / "busy.db").string());
     EXPECT_TRUE(lib.evaluations(id).empty()) << "the second runner computed nothing";

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -91,6 +92,17 @@ TEST(HostileInput, CountsBeyondTheMachinesMemoryAreRefusedBeforeAllocation) {
                                              {"region_min_m", {-0.1, -0.1, -0.1}}, {"region_max_m", {0.1, 0.1, 1.3}}}}}});
   why = refusal([&] { scene_of(j); });
   EXPECT_NE(why.find("/particles/0/random/count: 1000000000000 is not allowed"), std::string::npos) << why;
+  // A site count past any machine capped by max_count: 10 spheres, at once
+  // (the outer loops ran through 1.8e19 empty rows).
+  json capped = j;
+  capped["particles"] = json::array({{{"lattice", {{"species", "sphere"}, {"radius_m", 0.001}, {"origin_m", {0, 0, 0.05}},
+                                                   {"spacing_m", {0.05, 0.005, 0.05}}, {"counts", {1, 4294967296, 4294967296}},
+                                                   {"max_count", 10}}}}});
+  {
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_EQ(scene_of(capped).state.particles.size(), 10u);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+  }
   // Within memory but past what random insertion can place: refused at once
   // (it spun through 1,000 attempts a sphere before). 0.2 x 0.2 x 1.4 m of
   // 1 mm spheres at a solid fraction of 0.5 is 6.7 million spheres.
@@ -191,13 +203,21 @@ TEST_F(HostileCommandLine, ReadingCommandsNeedAnExistingSoilunitLibrary) {
   ASSERT_EQ(sqlite3_open(other.c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE people (name TEXT)", nullptr, nullptr, nullptr), SQLITE_OK);
   sqlite3_close(db);
+  // Its user_version is its own business: 2 is not soilunit's schema 2.
+  ASSERT_EQ(sqlite3_open(other.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "PRAGMA user_version = 2", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  std::ifstream before_in(other, std::ios::binary);
+  const std::string bytes_before((std::istreambuf_iterator<char>(before_in)), std::istreambuf_iterator<char>());
   const auto size_before = fs::file_size(other);
   EXPECT_EQ(run("query --db other.db"), 5) << out();
   EXPECT_NE(out().find("other.db: an SQLite database of another program (tables: people)"), std::string::npos)
       << out();
   EXPECT_EQ(run("import-reference --db other.db"), 5) << out();
   EXPECT_EQ(fs::file_size(other), size_before);
-  EXPECT_FALSE(fs::exists(dir_ / "other.db-wal"));
+  std::ifstream after_in(other, std::ios::binary);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(after_in)), std::istreambuf_iterator<char>()), bytes_before)
+      << "the other program's file was changed (its journal mode, its tables)";
 }
 
 TEST_F(HostileCommandLine, AReferenceTableRowWithoutItsRadiusIsRefusedWhole) {

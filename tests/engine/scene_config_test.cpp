@@ -414,6 +414,15 @@ TEST_F(SceneConfigTest, AtomicFileNeverReplacesWhatIsNotARegularFile) {
   }
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.txt"));
   EXPECT_EQ(read_all(dir_ / "target.txt"), "new");
+  // A link to a file not yet there, relative: the file is made, the link kept.
+  fs::create_symlink("made.txt", dir_ / "dangling.txt");
+  {
+    AtomicFile file(dir_ / "dangling.txt");
+    file.stream() << "made";
+    file.commit();
+  }
+  EXPECT_TRUE(fs::is_symlink(dir_ / "dangling.txt"));
+  EXPECT_EQ(read_all(dir_ / "made.txt"), "made");
   // A FIFO (as a device) is written in place, not renamed over: before, the
   // node became a regular file (as root, /dev/full did).
   const fs::path fifo = dir_ / "pipe";
@@ -559,14 +568,23 @@ TEST_F(SceneConfigTest, BinaryRunWritesParsableCsvAndVtk) {
   const pid_t child = ::fork();
   if (child == 0) ::_exit(0);
   ::waitpid(child, nullptr, 0);
-  fs::create_directories(out / (".partial-" + std::to_string(child)));
-  std::ofstream(out / (".partial-" + std::to_string(child)) / "series.csv") << "half";
-  const fs::path live = out / (".partial-" + std::to_string(::getpid()));
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  const std::string here = std::string(".partial-") + host + "-";
+  fs::create_directories(out / (here + std::to_string(child)));
+  std::ofstream(out / (here + std::to_string(child)) / "series.csv") << "half";
+  // A live run's, and another host's (a shared folder: its pids are not ours), stay.
+  const fs::path live = out / (here + std::to_string(::getpid()));
+  const fs::path remote = out / (".partial-another-host.example-" + std::to_string(child));
   fs::create_directories(live);
+  fs::create_directories(remote);
   const int code = run_binary("run \"" + file + "\" --out \"" + out.string() + "\" --threads 1", dir_ / "log.txt");
   ASSERT_EQ(code, 0) << read_all(dir_ / "log.txt");
   EXPECT_TRUE(fs::exists(live)) << "a live process's staging folder was removed";
+  EXPECT_TRUE(fs::exists(remote)) << "another host's staging folder was removed";
+  EXPECT_FALSE(fs::exists(out / (here + std::to_string(child)))) << "the killed run's staging folder stayed";
   fs::remove(live);
+  fs::remove(remote);
 
   // Samples at steps 0, 10, 20 and the last step, 25.
   EXPECT_EQ(csv_rows(out / "series.csv"), 4u);

@@ -1,7 +1,8 @@
 // Command lines assembled at random from soilunit's reading commands, their
 // options and hostile values, run against a small library (the report's
-// table). Each must exit 0 or a documented refusal (2 bad input, 5 a
-// library that is not one), with a message on a refusal; exit 1, any other
+// table). Each must exit 0 or a documented refusal (2 bad input, 4 an
+// output that cannot be written, 5 a library that is not one), with a
+// message on a refusal; exit 1, any other
 // code or a signal is a finding. Deterministic for a seed.
 #pragma once
 
@@ -66,7 +67,7 @@ inline CommandTally fuzz_command_lines(const std::filesystem::path& dir, std::si
       finding = "killed by a signal";
     } else if (WEXITSTATUS(status) == 0) {
       ++t.succeeded;
-    } else if (WEXITSTATUS(status) == 2 || WEXITSTATUS(status) == 5) {
+    } else if (WEXITSTATUS(status) == 2 || WEXITSTATUS(status) == 4 || WEXITSTATUS(status) == 5) {
       ++t.refused;
       if (e.str().empty()) finding = "refused without a message";
     } else {
