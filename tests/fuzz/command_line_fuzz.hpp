@@ -7,8 +7,10 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -75,6 +77,27 @@ inline CommandTally fuzz_command_lines(const std::filesystem::path& dir, std::si
     }
     if (!finding.empty() && t.findings.size() < 20) t.findings.push_back("soilunit " + line + ": " + finding);
   }
+  return t;
+}
+
+/// fuzz_command_lines in a fresh scratch folder holding the report's table
+/// as lib.db and a text file that is not a library; prints the counts.
+inline CommandTally fuzz_command_lines_on_a_small_library(std::size_t runs, std::uint64_t seed) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("soilunit_cli_fuzz_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  CommandTally t;
+  const std::string setup = "cd '" + dir.string() + "' && '" + SOILUNIT_BINARY + "' import-reference --db lib.db > /dev/null";
+  if (std::system(setup.c_str()) != 0) {
+    t.findings.push_back("import-reference failed: no library to fuzz against");
+    return t;
+  }
+  std::ofstream(dir / "notes.txt") << "not a library";
+  t = fuzz_command_lines(dir, runs, seed);
+  std::printf("command lines %zu, succeeded %zu, refused %zu, findings %zu\n", t.runs, t.succeeded, t.refused,
+              t.findings.size());
+  fs::remove_all(dir);
   return t;
 }
 

@@ -30,21 +30,10 @@ TEST(InputFuzz, EveryMutantIsAcceptedOrRefusedByName) {
 }
 
 TEST(CommandLineFuzz, EveryCommandLineExitsWithADocumentedCode) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("soilunit_cli_fuzz_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  ASSERT_EQ(std::system(("cd '" + dir.string() + "' && '" + SOILUNIT_BINARY + "' import-reference --db lib.db > /dev/null")
-                            .c_str()),
-            0);
-  std::ofstream(dir / "notes.txt") << "not a library";
-  const fuzz::CommandTally t = fuzz::fuzz_command_lines(dir, 150, 1);
-  std::cout << "command lines " << t.runs << ", succeeded " << t.succeeded << ", refused " << t.refused
-            << ", findings " << t.findings.size() << "\n";
+  const fuzz::CommandTally t = fuzz::fuzz_command_lines_on_a_small_library(150, 1);
   for (const std::string& f : t.findings) ADD_FAILURE() << f;
   EXPECT_GT(t.succeeded, 10u);
   EXPECT_GT(t.refused, 50u);
-  fs::remove_all(dir);
 }
 
 }  // namespace
