@@ -50,17 +50,15 @@ class Campaign {
     // A stored unit is the campaign's result, whatever its status says (a
     // library written before the unit and its status shared a transaction
     // may hold a unit under "running").
-    {
-      if (std::optional<library::SoilUnitRecord> unit = lib_.soil_unit_of_campaign(record_.id)) {
-        // Finished before: report it instead of storing the same row again.
-        if (record_.status != "done") lib_.set_campaign_status(record_.id, "done");
-        log_ << "  already finished: soil unit " << unit->id << " (run a changed target for a new campaign)\n";
-        CampaignResult r;
-        r.campaign_id = record_.id, r.soil_unit_id = unit->id, r.row = unit->row;
-        r.served_from_library = lib_.evaluations(record_.id).size();
-        r.wall_s = seconds_since(start_);
-        return r;
-      }
+    if (std::optional<library::SoilUnitRecord> unit = lib_.soil_unit_of_campaign(record_.id)) {
+      // Finished before: report it instead of storing the same row again.
+      if (record_.status != "done") lib_.set_campaign_status(record_.id, "done");
+      log_ << "  already finished: soil unit " << unit->id << " (run a changed target for a new campaign)\n";
+      CampaignResult r;
+      r.campaign_id = record_.id, r.soil_unit_id = unit->id, r.row = unit->row;
+      r.served_from_library = lib_.evaluations(record_.id).size();
+      r.wall_s = seconds_since(start_);
+      return r;
     }
     density_values_ = start_values(Stage::kPacking);
     if (!t_.free_in(Stage::kPacking).empty()) density_values_ = optimise(Stage::kPacking);
@@ -75,7 +73,6 @@ class Campaign {
 
  private:
   using Values = std::map<std::string, double>;
-
 
   Values start_values(Stage stage) const {
     Values v;
