@@ -22,6 +22,7 @@
 #include "evaluation_results.hpp"
 #include "fault_points.hpp"
 #include "lab/lab_program.hpp"
+#include "suggest.hpp"
 
 namespace soilunit::calibrator {
 namespace {
@@ -38,8 +39,9 @@ std::string duration_text(double s) {
 
 class Campaign {
  public:
-  Campaign(const Target& t, library::Library& lib, std::ostream& log)
-      : t_(t), lib_(lib), log_(log), start_(clock::now()), record_(open_campaign_of(t, lib)), lock_(lib, record_.id) {
+  Campaign(const Target& t, library::Library& lib, std::ostream& log, const CampaignOptions& options)
+      : t_(t), options_(options), lib_(lib), log_(log), start_(clock::now()), record_(open_campaign_of(t, lib)),
+        lock_(lib, record_.id) {
     if (const auto& stale = lock_.taken_over())
       log_ << "  took over the lock of process " << stale->pid << " on " << stale->host << " (no longer running)\n";
   }
@@ -60,10 +62,11 @@ class Campaign {
       r.wall_s = seconds_since(start_);
       return r;
     }
+    if (t_.start_from_library) warm_start();
     density_values_ = start_values(Stage::kPacking);
-    if (!t_.free_in(Stage::kPacking).empty()) density_values_ = optimise(Stage::kPacking);
+    if (options_.search && !t_.free_in(Stage::kPacking).empty()) density_values_ = optimise(Stage::kPacking);
     strength_values_ = start_values(Stage::kTest);
-    if (!t_.free_in(Stage::kTest).empty()) strength_values_ = optimise(Stage::kTest);
+    if (options_.search && !t_.free_in(Stage::kTest).empty()) strength_values_ = optimise(Stage::kTest);
     CampaignResult r = verify();
     r.campaign_id = record_.id;
     r.computed = computed_, r.served_from_library = served_;
@@ -73,6 +76,67 @@ class Campaign {
 
  private:
   using Values = std::map<std::string, double>;
+
+  /// "start": "library": the free parameters start from the library's
+  /// suggestion for the goals, within its confidence box. The suggestion is
+  /// stored as the campaign's first record (stage "warm-start"), so a resumed
+  /// campaign starts from the same point whatever the library has learnt since.
+  void warm_start() {
+    library::EvaluationRecord record;
+    if (auto stored = lib_.find_evaluation(record_.id, "warm-start", "{}")) {
+      record = *stored;
+    } else {
+      record.campaign_id = record_.id, record.stage = "warm-start", record.params_key = "{}", record.params = json::object();
+      record.threads = omp_get_max_threads();
+      const auto t0 = clock::now();
+      SuggestRequest request;
+      for (const Goal& g : t_.goals) {
+        if (g.property == "phi_peak_deg") request.phi_peak_deg = g.value, request.phi_tolerance_deg = g.tolerance;
+        if (g.property == "D_rel_pct") request.d_rel_pct = g.value, request.d_rel_tolerance_pct = g.tolerance;
+      }
+      request.psd = t_.psd;
+      request.group_key = compatibility_key(t_);
+      // The coefficients this target fixes stay fixed: the surrogate searches only its free ones.
+      request.pinned = full_parameter_point(t_, {});
+      for (const FreeParameter& p : t_.free) request.pinned.erase(p.name);
+      try {
+        record.results = suggestion_json(suggest(lib_, request));
+        record.status = "ok";
+      } catch (const CannotSuggest& e) {
+        record.results = {{"cold_start", e.what()}};
+        record.status = "cold";
+      }
+      record.wall_s = seconds_since(t0);
+      record.id = lib_.store_evaluation(record);
+    }
+    if (record.status != "ok") {
+      log_ << "  warm start: the library cannot suggest (" << record.results.value("cold_start", std::string()) <<
+              "); starting from the given values\n";
+      return;
+    }
+    const json& r = record.results;
+    log_ << "  warm start from the library (campaigns";
+    for (const json& id : r["campaign_ids"]) log_ << " " << id.get<std::int64_t>();
+    log_ << ", " << r["strength_samples"].get<std::size_t>() << " triaxial evaluations): predicted phi_peak "
+         << brief(r["predicted"]["phi_peak_deg"]["mean"].get<double>(), "%.2f") << " +- "
+         << brief(r["predicted"]["phi_peak_deg"]["sd"].get<double>(), "%.2f") << " deg, D_rel "
+         << brief(r["predicted"]["D_rel_pct"]["mean"].get<double>(), "%.1f") << " +- "
+         << brief(r["predicted"]["D_rel_pct"]["sd"].get<double>(), "%.1f") << "%\n";
+    for (FreeParameter& p : t_.free) {
+      if (!r["parameters"].contains(p.name)) continue;
+      const double start = r["parameters"][p.name].get<double>();
+      double lo = std::max(p.lower, r["confidence_box"][p.name][0].get<double>());
+      double hi = std::min(p.upper, r["confidence_box"][p.name][1].get<double>());
+      // At least a twentieth of the given range around the start: room for
+      // the simplex's first steps where the surrogate is sharp.
+      const double min_half_width = 0.025 * (p.upper - p.lower);
+      lo = std::max(p.lower, std::min(lo, start - min_half_width));
+      hi = std::min(p.upper, std::max(hi, start + min_half_width));
+      log_ << "    " << p.name << ": start " << brief(start, "%.4g") << " in [" << brief(lo, "%.4g") << ", "
+           << brief(hi, "%.4g") << "] (given [" << brief(p.lower, "%g") << ", " << brief(p.upper, "%g") << "])\n";
+      p.lower = lo, p.upper = hi, p.start = std::clamp(start, lo, hi);
+    }
+  }
 
   Values start_values(Stage stage) const {
     Values v;
@@ -191,14 +255,21 @@ class Campaign {
       // Mean of every measured property over the calibration seeds.
       library::EvaluationRecord e;
       Properties mean;
+      std::map<std::string, std::size_t> measured_by;
       double wall = 0;
       bool stable = true;
       for (std::uint64_t seed : t_.calibration_seeds) {
         e = density ? density_evaluation(values, seed) : strength_evaluation(values, seed, "strength");
         wall += e.wall_s;
         stable = stable && e.status == "ok";
-        for (const auto& [k, v] : properties_of(e.results)) mean[k] += v / double(t_.calibration_seeds.size());
+        for (const auto& [k, v] : properties_of(e.results)) {
+          mean[k] += v / double(t_.calibration_seeds.size());
+          ++measured_by[k];
+        }
       }
+      // A property some seed could not measure (E50 of a curve without a
+      // loading branch) has no mean: its goal then scores the penalty.
+      std::erase_if(mean, [&](const auto& kv) { return measured_by[kv.first] != t_.calibration_seeds.size(); });
       for (const auto& [k, v] : mean) e.results[k] = v;
       e.wall_s = wall;
       e.status = stable ? "ok" : "unstable";
@@ -274,6 +345,18 @@ class Campaign {
       }
       curves.push_back({t.confining_Pa, series});
     }
+    if (options_.require_goals_met) {
+      std::string missed;
+      for (const auto& [name, g] : r.row["goals"].items())
+        if (!g["met"].get<bool>())
+          missed += (missed.empty() ? "" : "; ") + name + " " + brief(g["measured"].get<double>(), "%.2f") + " (goal " +
+                    brief(g["value"].get<double>(), "%g") + " +- " + brief(g["tolerance"].get<double>(), "%g") + ")";
+      if (!missed.empty()) {
+        lib_.set_campaign_status(record_.id, "rejected");
+        throw GoalsNotMet("campaign " + std::to_string(record_.id) + " \"" + t_.name + "\": the verification seeds missed " +
+                          missed + "; no soil unit stored (campaign status \"rejected\", its evaluations kept)");
+      }
+    }
     library::SoilUnitRecord unit;
     unit.campaign_id = record_.id;
     unit.source = "soilunit";
@@ -304,6 +387,33 @@ class Campaign {
     const double mean = sum / double(runs.size());
     for (const json& r : runs) sq += (get(r) - mean) * (get(r) - mean);
     return {mean, runs.size() > 1 ? std::sqrt(sq / double(runs.size() - 1)) : 0.0};
+  }
+
+  /// Every per-confinement property (kPerConfinementProperties) as
+  /// {"70000": {"E50_Pa": mean, ...}, ...}, its spread in uncertainty as
+  /// "E50_Pa@70000". Null where a seed could not measure it (or an older
+  /// library's evaluation did not record it).
+  static json by_confinement(const std::vector<json>& runs, const std::vector<double>& confining_Pa, json& uncertainty) {
+    json out = json::object();
+    for (double sigma3 : confining_Pa) {
+      const std::string key = brief(sigma3, "%.0f");
+      for (const std::string& property : kPerConfinementProperties) {
+        bool measured = true;
+        for (const json& r : runs) {
+          const json* v = r.contains("tests") && r["tests"].contains(key) && r["tests"][key].contains(property)
+                              ? &r["tests"][key][property] : nullptr;
+          measured = measured && v && v->is_number();
+        }
+        if (!measured) {
+          out[key][property] = nullptr, uncertainty[confinement_goal_name(property, sigma3)] = nullptr;
+          continue;
+        }
+        const auto [mean, sd] = stats(runs, [&](const json& r) { return r["tests"][key][property].get<double>(); });
+        out[key][property] = mean;
+        uncertainty[confinement_goal_name(property, sigma3)] = sd;
+      }
+    }
+    return out;
   }
 
   json soil_unit_row(const std::vector<json>& runs) const {
@@ -367,6 +477,7 @@ class Campaign {
     }
     row["q_peak_Pa"] = q_peak;
     row["q_ultimate_Pa"] = q_ult;
+    row["by_confinement"] = by_confinement(runs, lab.confining_Pa, uncertainty);
     put("phi_peak_deg", [](const json& r) { return r.at("phi_peak_deg").get<double>(); });
     put("phi_secant_deg", [](const json& r) { return r.at("phi_secant_deg").get<double>(); });
     put("phi_cv_deg", [](const json& r) { return r.at("phi_cv_deg").get<double>(); });
@@ -379,8 +490,9 @@ class Campaign {
       double measured = std::nan("");
       if (g.property == "D_rel_pct") {
         measured = row["relative_density_pct"].get<double>();
-      } else if (g.property.rfind("q_peak_Pa@", 0) == 0) {
-        measured = row["q_peak_Pa"].value(g.property.substr(10), std::nan(""));
+      } else if (std::string property; const auto at = confinement_of_goal(g.property, &property)) {
+        const json& v = row["by_confinement"][*at][property];
+        measured = v.is_number() ? v.get<double>() : std::nan("");
       } else {
         measured = row.value(g.property, std::nan(""));
       }
@@ -403,7 +515,8 @@ class Campaign {
     return row;
   }
 
-  const Target& t_;
+  Target t_;  ///< a copy: a warm start moves its free parameters' starts and bounds
+  CampaignOptions options_;
   library::Library& lib_;
   std::ostream& log_;
   clock::time_point start_;
@@ -424,8 +537,9 @@ library::CampaignRecord open_campaign_of(const Target& target, library::Library&
   return r;
 }
 
-CampaignResult run_campaign(const Target& target, library::Library& library, std::ostream& log) {
-  return Campaign(target, library, log).run();
+CampaignResult run_campaign(const Target& target, library::Library& library, std::ostream& log,
+                            const CampaignOptions& options) {
+  return Campaign(target, library, log, options).run();
 }
 
 double evaluation_objective(const Target& target, const library::EvaluationRecord& e) {
@@ -445,6 +559,7 @@ void print_evaluation_table(const Target& target, const std::vector<library::Eva
   double total = 0;
   std::size_t k = 0;
   for (const library::EvaluationRecord& e : evaluations) {
+    if (e.stage == "warm-start") continue;  // the surrogate's suggestion, not a lab test
     total += e.wall_s;
     const double phi = e.results.value("phi_peak_deg", std::nan(""));
     const double d = e.results.value("D_rel_pct", std::nan(""));
@@ -455,7 +570,7 @@ void print_evaluation_table(const Target& target, const std::vector<library::Eva
                   std::isfinite(d - d_goal) ? brief(std::abs(d - d_goal), "%.1f").c_str() : "-");
     out << line;
   }
-  out << "  " << evaluations.size() << " evaluations, " << brief(total, "%.1f") << " s of computing\n";
+  out << "  " << k << " evaluations, " << brief(total, "%.1f") << " s of computing\n";
 }
 
 }  // namespace soilunit::calibrator

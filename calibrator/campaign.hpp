@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <stdexcept>
 #include <vector>
 
 #include "library.hpp"
@@ -39,6 +40,22 @@ struct CampaignResult {
   double wall_s = 0;
 };
 
+struct CampaignOptions {
+  /// false: no search, the free parameters' start values are verified as
+  /// they stand (soilunit suggest --verify).
+  bool search = true;
+  /// true: the unit is stored only if every goal is met on the verification
+  /// seeds; otherwise the campaign ends "rejected", its evaluations kept, and
+  /// GoalsNotMet is thrown.
+  bool require_goals_met = false;
+};
+
+/// A verification that missed a goal under CampaignOptions::require_goals_met.
+class GoalsNotMet : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// The campaign row of `target` (created if new; the same target always
 /// names the same campaign).
 library::CampaignRecord open_campaign_of(const Target& target, library::Library& library);
@@ -48,7 +65,8 @@ library::CampaignRecord open_campaign_of(const Target& target, library::Library&
 /// the campaign's lock while it runs (library::CampaignLock: CampaignBusy
 /// if another live process runs it); the unit, its curves and the status
 /// "done" are stored in one transaction.
-CampaignResult run_campaign(const Target& target, library::Library& library, std::ostream& log);
+CampaignResult run_campaign(const Target& target, library::Library& library, std::ostream& log,
+                            const CampaignOptions& options = {});
 
 /// One stored evaluation's objective against its stage's goals (a packing's
 /// against the density goals, a triaxial's against the strength goals):

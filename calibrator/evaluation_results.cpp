@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "campaign.hpp"
 #include "core/text_format.hpp"
@@ -37,7 +38,7 @@ json pack_results(const lab::PackResult& r) {
 StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen& specimen) {
   StrengthOutcome out;
   std::vector<lab::TestProperties> props;
-  json per = json::object();
+  json per = json::object(), per_confinement = json::object();
   for (double sigma3 : lab.confining_Pa) {
     lab::TriaxialTest t = lab::run_triaxial(lab, specimen, sigma3);
     props.push_back(t.properties);
@@ -49,6 +50,19 @@ StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen&
                                 {"e0", t.void_ratio0},
                                 {"D_rel0_pct", 100 * t.relative_density0},
                                 {"max_inertial_number", t.properties.max_inertial_number}};
+    // Per-confinement properties, also as top-level numbers ("E50_Pa@70000")
+    // so their goals are averaged over seeds and scored like the angles.
+    // An unmeasured one (NaN: no half-peak crossing) is stored as null.
+    const std::map<std::string, double> measured = {
+        {"q_peak_Pa", t.properties.q_peak_Pa},        {"q_ultimate_Pa", t.properties.q_ultimate_Pa},
+        {"E50_Pa", t.properties.e50_Pa},              {"poisson_ratio", t.properties.poisson_ratio},
+        {"psi_max_deg", t.properties.psi_max_deg},    {"phi_cv_deg", t.properties.phi_cv_deg}};
+    for (const auto& [key, value] : measured) {
+      const json v = std::isfinite(value) ? json(value) : json(nullptr);
+      per[brief(sigma3, "%.0f")][key] = v;
+      per_confinement[confinement_goal_name(key, sigma3)] = v;
+    }
+    per[brief(sigma3, "%.0f")]["strain_at_half_peak"] = t.properties.strain_at_half_peak;
     out.tests.push_back(std::move(t));
   }
   const lab::CombinedProperties c = lab::combine(props);
@@ -56,10 +70,7 @@ StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen&
                  {"phi_cv_deg", c.phi_cv_deg},     {"psi_max_deg", c.psi_max_deg},
                  {"cohesion_Pa", c.cohesion_Pa},   {"bolton_phi_peak_deg", c.bolton_phi_peak_deg},
                  {"tests", per}};
-  // Per-confinement peaks also as top-level numbers, so q_peak goals are
-  // averaged over seeds and scored like the angles.
-  for (std::size_t k = 0; k < props.size(); ++k)
-    out.results[q_peak_goal_name(lab.confining_Pa[k])] = props[k].q_peak_Pa;
+  for (const auto& [key, value] : per_confinement.items()) out.results[key] = value;
   return out;
 }
 

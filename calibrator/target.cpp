@@ -141,9 +141,10 @@ void read_free_parameters(const Obj& root, Target& t) {
 /// "goals": the density and strength goals, each stage with free parameters
 /// needing one.
 void read_goals(const Obj& root, Target& t) {
-  // q_peak goals name their confinement: "q_peak_Pa@70000" (Pa, as in lab.triaxial.confining_Pa).
+  // Per-confinement goals name their confinement: "E50_Pa@70000" (Pa, as in lab.triaxial.confining_Pa).
   std::vector<std::string> goal_names = kGoalProperties;
-  for (double sigma3 : t.lab.confining_Pa) goal_names.push_back(q_peak_goal_name(sigma3));
+  for (const std::string& property : kPerConfinementProperties)
+    for (double sigma3 : t.lab.confining_Pa) goal_names.push_back(confinement_goal_name(property, sigma3));
   const Obj goals = root.object("goals", Keys(goal_names.begin(), goal_names.end()), "goals");
   for (const std::string& property : goal_names) {
     if (!goals.has(property.c_str())) continue;
@@ -209,11 +210,27 @@ void read_seeds(const Obj& root, Target& t) {
 
 bool is_density_property(const std::string& property) { return property == "D_rel_pct" || property == "void_ratio"; }
 
-std::string q_peak_goal_name(double confining_Pa) {
+const std::vector<std::string> kPerConfinementProperties = {"q_peak_Pa",   "q_ultimate_Pa", "E50_Pa",
+                                                             "poisson_ratio", "psi_max_deg", "phi_cv_deg"};
+
+std::string confinement_goal_name(const std::string& property, double confining_Pa) {
   char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "q_peak_Pa@%.0f", confining_Pa);
-  return buffer;
+  std::snprintf(buffer, sizeof buffer, "@%.0f", confining_Pa);
+  return property + buffer;
 }
+
+std::optional<std::string> confinement_of_goal(const std::string& name, std::string* property) {
+  const auto at = name.find('@');
+  if (at == std::string::npos) return std::nullopt;
+  const std::string key = name.substr(0, at);
+  if (std::find(kPerConfinementProperties.begin(), kPerConfinementProperties.end(), key) ==
+      kPerConfinementProperties.end())
+    return std::nullopt;
+  if (property) *property = key;
+  return name.substr(at + 1);
+}
+
+std::string q_peak_goal_name(double confining_Pa) { return confinement_goal_name("q_peak_Pa", confining_Pa); }
 
 std::vector<const FreeParameter*> Target::free_in(Stage stage) const {
   std::vector<const FreeParameter*> out;
@@ -269,11 +286,34 @@ lab::LabConfig apply_parameters(const Target& target, const std::map<std::string
   return lab;
 }
 
+std::map<std::string, double> full_parameter_point(const Target& target, const std::map<std::string, double>& values) {
+  const lab::LabConfig lab = apply_parameters(target, values);
+  std::map<std::string, double> point;
+  for (Stage stage : {Stage::kPacking, Stage::kTest})
+    for (const std::string& key : parameter_keys(lab.law)) {
+      FreeParameter p;
+      p.stage = stage, p.key = key;
+      point[(stage == Stage::kPacking ? "packing." : "test.") + key] = current_value(lab, p);
+    }
+  for (const FreeParameter& p : target.free)
+    if (p.species) point[p.name] = current_value(lab, p);
+  return point;
+}
+
+std::string compatibility_key(const Target& target) {
+  json lab = target.lab_json;
+  for (const char* stage : {"packing", "triaxial"})
+    if (lab.contains(stage) && lab[stage].contains("pair_defaults"))
+      for (const std::string& key : parameter_keys(target.lab.law)) lab[stage]["pair_defaults"].erase(key);
+  // Key order of the JSON object is sorted (nlohmann::json's map): the dump is canonical.
+  return target.psd + " " + lab.dump();
+}
+
 Target parse_target(const std::string& text, const std::string& source) {
   const json doc = parse_strict(text, source);
   const Obj root(source, doc, "",
                  {"description", "name", "density_state", "psd", "lab", "free", "goals", "budget", "optimizer", "seeds",
-                  "crosscheck"},
+                  "crosscheck", "start"},
                  "a calibration target");
   Target t;
   t.source = source;
@@ -302,6 +342,18 @@ Target parse_target(const std::string& text, const std::string& source) {
   read_goals(root, t);
   read_budget(root, t);
   read_seeds(root, t);
+  const std::string start = root.string("start", "given");
+  if (start != "given" && start != "library")
+    root.fail(root.at("start"), "\"" + start + "\" is not allowed; \"given\" (the free parameters' start values) or "
+                                "\"library\" (the library's suggestion for the goals, soilunit suggest)");
+  t.start_from_library = start == "library";
+  if (t.start_from_library) {
+    bool phi = false, d_rel = false;
+    for (const Goal& g : t.goals) phi = phi || g.property == "phi_peak_deg", d_rel = d_rel || g.property == "D_rel_pct";
+    if (!phi || !d_rel)
+      root.fail(root.at("start"), "\"library\" needs the goals the library's surrogate predicts: phi_peak_deg and "
+                                  "D_rel_pct");
+  }
   t.lab.specimen.seed = t.calibration_seeds.front();
   if (root.has("crosscheck")) {
     const json& engines = root.array("crosscheck");

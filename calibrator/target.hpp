@@ -37,7 +37,9 @@ struct FreeParameter {
 /// A goal: measured property within value +- tolerance. Objective terms are
 /// ((measured - value) / tolerance)^2.
 struct Goal {
-  std::string property;  ///< D_rel_pct, void_ratio, phi_peak_deg, phi_cv_deg, psi_max_deg, q_peak_Pa@<confining Pa>
+  /// D_rel_pct, void_ratio, phi_peak_deg, phi_cv_deg, psi_max_deg, or a
+  /// per-confinement property "KEY@<confining Pa>" (kPerConfinementProperties)
+  std::string property;
   double value = 0;
   double tolerance = 1;
 };
@@ -64,6 +66,10 @@ struct Target {
   /// ["lammps", "liggghts"]; docs/decks.md). Not part of the campaign's identity: adding
   /// it to a finished target runs only the cross-check.
   std::vector<std::string> crosscheck_engines;
+  /// "start": "library": the search starts from the library's suggestion for
+  /// the target's goals (suggest.hpp), in the surrogate's confidence box;
+  /// "given" (the default): from the free parameters' start values.
+  bool start_from_library = false;
   /// Canonical text of the whole target: its hash names the campaign.
   std::string canonical_text;
 
@@ -77,9 +83,32 @@ Target parse_target(const std::string& text, const std::string& source);
 /// Applies parameter values (by FreeParameter::name) to a copy of the lab config.
 lab::LabConfig apply_parameters(const Target& target, const std::map<std::string, double>& values);
 
+/// Every parameter a campaign of this target could free, at `values` (the
+/// free ones given there, the rest as the lab config fixes them): each
+/// tunable key of both stages on the first species' self pair
+/// ("packing.mu_sliding", "test.mu_jamming", ...), and the target's own
+/// "@species" parameters. Campaigns that free different keys of the same lab
+/// are compared on this common point (the library's surrogate, suggest.hpp).
+std::map<std::string, double> full_parameter_point(const Target& target, const std::map<std::string, double>& values);
+
+/// Equal for targets that differ only in tunable coefficients (the same
+/// specimen, grains, law, apparatus and test settings, and psd): their
+/// evaluations sample one response surface.
+std::string compatibility_key(const Target& target);
+
 /// Whether a goal property is measured by the density stage.
 bool is_density_property(const std::string& property);
-/// The goal name of the peak deviatoric stress at one confinement: "q_peak_Pa@70000".
+/// What each triaxial test measures at its own confinement, by the key its
+/// goals, results and library rows use: q_peak_Pa, q_ultimate_Pa, E50_Pa
+/// (secant at half the peak), poisson_ratio (small strain), psi_max_deg, phi_cv_deg.
+extern const std::vector<std::string> kPerConfinementProperties;
+/// The name of a per-confinement property at one confinement, as goals and
+/// results spell it: "E50_Pa@70000" (Pa, to the unit).
+std::string confinement_goal_name(const std::string& property, double confining_Pa);
+/// The confinement key of a per-confinement name ("70000" of "E50_Pa@70000"),
+/// with the property in *property; nullopt for any other name.
+std::optional<std::string> confinement_of_goal(const std::string& name, std::string* property = nullptr);
+/// "q_peak_Pa@70000".
 std::string q_peak_goal_name(double confining_Pa);
 
 }  // namespace soilunit::calibrator

@@ -19,6 +19,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "suggest.hpp"
+
 #include "campaign.hpp"
 #include "campaign_lock.hpp"
 #include "commands.hpp"
@@ -98,13 +100,21 @@ struct FilterArgs {
   }
 };
 
-void print_table(const std::vector<library::SoilUnitRecord>& units, std::ostream& out) {
+/// With `ranked` (query --near), a distance column first.
+void print_table(const std::vector<library::SoilUnitRecord>& units, std::ostream& out,
+                 const std::vector<calibrator::RankedUnit>* ranked = nullptr) {
   char line[256];
+  if (ranked) out << "distance ";
   std::snprintf(line, sizeof line, "%-4s %-8s %-14s %-6s %7s %6s %8s %6s %10s %10s %10s\n", "id", "source", "state",
                 "psd", "D_rel%", "e", "phi_pk", "phi_cv", "mu", "mu_roll", "jamming");
   out << line;
-  for (const library::SoilUnitRecord& u : units) {
+  for (std::size_t k = 0; k < units.size(); ++k) {
+    const library::SoilUnitRecord& u = units[k];
     const json& r = u.row;
+    if (ranked) {
+      std::snprintf(line, sizeof line, "%8.2f ", (*ranked)[k].distance);
+      out << line;
+    }
     std::snprintf(line, sizeof line, "%-4lld %-8s %-14s %-6s %7s %6s %8s %6s %10s %10s %10s\n",
                   static_cast<long long>(u.id), u.source.c_str(), r.value("density_state", "").c_str(),
                   r.value("psd", "").c_str(), cell(r, "relative_density_pct", "%.1f").c_str(),
@@ -169,15 +179,52 @@ void calibrate(const std::string& target_path, const std::string& db, int thread
             << "  ./build/soilunit export --format markdown --db " << db << '\n';
 }
 
+/// One line per confinement: each property's mean +- its spread over the
+/// verification seeds, in the units a modeller reads (kPa, MPa, deg).
+void print_by_confinement(const json& row) {
+  struct Column {
+    const char* key;
+    const char* label;
+    double scale;
+    const char* unit;
+    const char* format;
+  };
+  static const Column columns[] = {{"q_peak_Pa", "q_peak", 1e3, " kPa", "%.1f"},
+                                   {"q_ultimate_Pa", "q_ult", 1e3, " kPa", "%.1f"},
+                                   {"E50_Pa", "E50", 1e6, " MPa", "%.2f"},
+                                   {"poisson_ratio", "nu", 1, "", "%.3f"},
+                                   {"psi_max_deg", "psi_max", 1, " deg", "%.2f"},
+                                   {"phi_cv_deg", "phi_cv", 1, " deg", "%.2f"}};
+  const json spread = row.value("uncertainty_std", json::object());
+  for (const auto& [confinement, values] : row["by_confinement"].items()) {
+    std::cout << "  at " << brief(std::stod(confinement) / 1e3, "%g") << " kPa:";
+    for (const Column& c : columns) {
+      const json& v = values.contains(c.key) ? values[c.key] : json(nullptr);
+      std::cout << (&c == columns ? " " : ", ") << c.label << " ";
+      if (!v.is_number()) {
+        std::cout << "-";
+        continue;
+      }
+      std::cout << brief(v.get<double>() / c.scale, c.format);
+      const std::string sd_key = std::string(c.key) + "@" + confinement;
+      if (spread.contains(sd_key) && spread[sd_key].is_number())
+        std::cout << " +- " << brief(spread[sd_key].get<double>() / c.scale, c.format);
+      std::cout << c.unit;
+    }
+    std::cout << '\n';
+  }
+}
+
 void show(std::int64_t id, const std::string& db) {
   library::Library lib = existing_library(db);
   const std::optional<library::SoilUnitRecord> u = lib.soil_unit(id);
   if (!u) throw InputError(db, "", "no soil unit with id " + std::to_string(id) + " (see `soilunit query`)");
   std::cout << "soil unit " << u->id << " (" << u->source << ", created " << u->created_at << ")\n";
   for (const auto& [k, v] : u->row.items()) {
-    if (k == "provenance" || k == "uncertainty_std" || k == "goals") continue;
+    if (k == "provenance" || k == "uncertainty_std" || k == "goals" || k == "by_confinement") continue;
     std::cout << "  " << k << ": " << v.dump() << '\n';
   }
+  if (u->row.contains("by_confinement")) print_by_confinement(u->row);
   if (u->row.contains("uncertainty_std")) std::cout << "  uncertainty (std over seeds): " << u->row["uncertainty_std"].dump() << '\n';
   if (u->row.contains("goals")) std::cout << "  goals: " << u->row["goals"].dump() << '\n';
   if (u->row.contains("provenance")) std::cout << "  provenance: " << u->row["provenance"].dump() << '\n';
@@ -317,14 +364,39 @@ void register_library_commands(CLI::App& app) {
       std::string db = kDefaultDb;
       FilterArgs filter;
       bool json_out = false;
+      std::vector<double> near;
+      double phi_tolerance = 1, d_rel_tolerance = 3;
     };
     auto a = std::make_shared<Args>();
     CLI::App* c = app.add_subcommand("query", "List soil units of the library");
     c->add_option("--db", a->db, "library database")->capture_default_str();
     a->filter.add_to(c);
     c->add_flag("--json", a->json_out, "print JSON instead of a table");
+    c->add_option("--near", a->near, "PHI,DREL: rank rows by distance to phi_peak PHI [deg] and D_rel DREL [%]")
+        ->delimiter(',')->expected(2)->check(kFinite);
+    c->add_option("--phi-tolerance", a->phi_tolerance, "--near: one distance unit of phi_peak [deg]")
+        ->capture_default_str()->check(kFinite)->check(CLI::PositiveNumber);
+    c->add_option("--drel-tolerance", a->d_rel_tolerance, "--near: one distance unit of D_rel [%]")
+        ->capture_default_str()->check(kFinite)->check(CLI::PositiveNumber);
     c->callback([a]() {
       library::Library lib = existing_library(a->db);
+      if (!a->near.empty()) {
+        const std::vector<calibrator::RankedUnit> ranked = calibrator::rank_units_near(
+            lib, a->near[0], a->near[1], a->phi_tolerance, a->d_rel_tolerance, a->filter.filter());
+        std::vector<library::SoilUnitRecord> units;
+        for (const calibrator::RankedUnit& r : ranked) units.push_back(r.unit);
+        if (a->json_out) {
+          json out = export_json(units);
+          for (std::size_t k = 0; k < ranked.size(); ++k) out[k]["distance"] = ranked[k].distance;
+          std::cout << out.dump(2) << '\n';
+          return;
+        }
+        std::cout << "nearest to phi_peak " << brief(a->near[0], "%g") << " deg, D_rel " << brief(a->near[1], "%g")
+                  << "% (distance sqrt(dphi^2 / " << brief(a->phi_tolerance, "%g") << "^2 + dD^2 / "
+                  << brief(a->d_rel_tolerance, "%g") << "^2)):\n";
+        print_table(units, std::cout, &ranked);
+        return;
+      }
       const auto units = lib.soil_units(a->filter.filter());
       if (a->json_out) std::cout << export_json(units).dump(2) << '\n';
       else print_table(units, std::cout);

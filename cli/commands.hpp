@@ -19,6 +19,10 @@ inline constexpr int kExitOutputError = 4;      ///< a result file could not be 
 inline constexpr int kExitLibraryError = 5;     ///< the library database failed (LibraryError)
 inline constexpr int kExitEngineError = 6;      ///< another engine failed on a deck (decks::EngineRunError)
 inline constexpr int kExitCampaignBusy = 7;     ///< another live process runs the campaign (library::CampaignBusy)
+/// The library cannot answer: a request outside what it has sampled
+/// (calibrator::CannotSuggest), or a suggestion that missed it on its
+/// verification seeds (calibrator::GoalsNotMet).
+inline constexpr int kExitCannotAnswer = 8;
 
 /// `soilunit run CONFIG.json [--out DIR] [--threads N]` (cmd_run.cpp).
 void register_run_command(CLI::App& app);
@@ -34,6 +38,8 @@ void register_study_command(CLI::App& app);
 void register_library_commands(CLI::App& app);
 /// `soilunit crosscheck ...` (cmd_crosscheck.cpp).
 void register_crosscheck_command(CLI::App& app);
+/// `soilunit suggest ...` (cmd_suggest.cpp).
+void register_suggest_command(CLI::App& app);
 /// `soilunit convert ...` (cmd_convert.cpp).
 void register_convert_command(CLI::App& app);
 

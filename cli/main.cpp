@@ -11,7 +11,9 @@
 #include "core/version.hpp"
 #include "decks/engine_triaxial.hpp"
 #include "io/output.hpp"
+#include "campaign.hpp"
 #include "library.hpp"
+#include "suggest.hpp"
 #include "sqlite_handle.hpp"
 
 int main(int argc, char** argv) {
@@ -26,6 +28,7 @@ int main(int argc, char** argv) {
   soilunit::register_library_commands(app);
   soilunit::register_crosscheck_command(app);
   soilunit::register_convert_command(app);
+  soilunit::register_suggest_command(app);
   // An unknown command reads as one, not as "A subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
@@ -59,6 +62,12 @@ int main(int argc, char** argv) {
   } catch (const soilunit::library::CampaignBusy& e) {
     std::cerr << "soilunit: campaign busy: " << e.what() << '\n';
     return soilunit::kExitCampaignBusy;
+  } catch (const soilunit::calibrator::CannotSuggest& e) {
+    std::cerr << "soilunit: the library cannot answer: " << e.what() << '\n';
+    return soilunit::kExitCannotAnswer;
+  } catch (const soilunit::calibrator::GoalsNotMet& e) {
+    std::cerr << "soilunit: the suggestion missed the request: " << e.what() << '\n';
+    return soilunit::kExitCannotAnswer;
   } catch (const soilunit::library::LibraryError& e) {
     std::cerr << "soilunit: library error: " << e.what() << '\n';
     return soilunit::kExitLibraryError;

@@ -12,6 +12,28 @@ double degrees(double radians) { return radians * 180.0 / kPi; }
 
 double mobilised_angle_deg(double s1, double s3) { return s1 + s3 > 0 ? degrees(std::asin((s1 - s3) / (s1 + s3))) : 0.0; }
 
+/// E50 and the small-strain Poisson ratio (TestProperties), measured from
+/// the curve's first point.
+void half_peak_stiffness(const std::vector<TriaxialPoint>& c, TestProperties& t) {
+  const TriaxialPoint& start = c.front();
+  const double half_Pa = 0.5 * (t.q_peak_Pa - start.q_Pa);
+  t.e50_Pa = t.poisson_ratio = std::nan("");
+  if (!(half_Pa > 0)) return;
+  std::size_t k = 1;
+  while (k < c.size() && c[k].q_Pa - start.q_Pa < half_Pa) ++k;
+  if (k == c.size()) return;
+  // Linear between the points either side of the crossing.
+  const double q_a = c[k - 1].q_Pa - start.q_Pa, q_b = c[k].q_Pa - start.q_Pa;
+  const double w = q_b > q_a ? (half_Pa - q_a) / (q_b - q_a) : 1.0;
+  const double strain = c[k - 1].axial_strain + w * (c[k].axial_strain - c[k - 1].axial_strain) - start.axial_strain;
+  t.strain_at_half_peak = strain;
+  if (strain > 0) t.e50_Pa = half_Pa / strain;
+  std::vector<double> x, y;
+  for (std::size_t j = 0; j <= k && c[j].axial_strain - start.axial_strain <= strain; ++j)
+    x.push_back(c[j].axial_strain), y.push_back(c[j].volumetric_strain);
+  if (x.size() >= 3) t.poisson_ratio = 0.5 * (1 - fit_line(x, y).second);
+}
+
 }  // namespace
 
 std::pair<double, double> fit_line(const std::vector<double>& x, const std::vector<double>& y) {
@@ -59,6 +81,7 @@ TestProperties test_properties(const TriaxialRun& run, double confining_Pa, doub
     best = std::max(best, -d / (2 - d));
   }
   t.psi_max_deg = degrees(std::asin(std::clamp(best, -1.0, 1.0)));
+  half_peak_stiffness(c, t);
   for (const TriaxialPoint& pt : c) {
     t.max_inertial_number = std::max(t.max_inertial_number, pt.inertial_number);
     if (pt.axial_strain > 0) t.max_kinetic_energy_ratio = std::max(t.max_kinetic_energy_ratio, pt.kinetic_energy_ratio);

@@ -29,6 +29,16 @@ struct TestProperties {
   /// (compression positive; Vermeer & de Borst 1984), d from a least-squares
   /// slope over a window of the curve.
   double psi_max_deg = 0;
+  /// Secant Young's modulus at half the peak: E50 = (q_peak - q0) / 2 over the
+  /// axial strain at which q - q0 first reaches it (q0, eps0: the consolidated
+  /// state), the stiffness a modeller reads off a drained triaxial curve.
+  double e50_Pa = 0;
+  double strain_at_half_peak = 0;
+  /// Small-strain Poisson ratio, nu = -d eps_r / d eps_a = (1 - d eps_v / d eps_a) / 2
+  /// (eps_v = eps_a + 2 eps_r, compression positive), the slope a least-squares fit
+  /// over the curve from the consolidated state to the half-peak strain (the
+  /// range E50 measures, before dilation sets in); NaN with fewer than three points there.
+  double poisson_ratio = 0;
   double max_inertial_number = 0;
   double max_kinetic_energy_ratio = 0;
 };

@@ -195,6 +195,20 @@ std::string markdown(const std::vector<library::SoilUnitRecord>& units, const Cr
   for (const PairCoefficientInfo* info : pair_coefficients_in_row_order())
     if (info->report_line > 0)
       lines.push_back({info->report_label, [key = info->row_key](const json& r) { return short_num(field(r, key)); }});
+  // A per-confinement property with its seed-to-seed spread ("45.3 +- 2.1"), in `scale` units.
+  auto at_confinement = [](const char* key, const char* s, double scale, const char* format) {
+    return [key, s, scale, format](const json& r) {
+      if (!r.contains("by_confinement") || !r["by_confinement"].contains(s) || !r["by_confinement"][s].contains(key) ||
+          !r["by_confinement"][s][key].is_number())
+        return std::string("-");
+      std::string cell = short_num(json(r["by_confinement"][s][key].get<double>() / scale), format);
+      const std::string spread_key = std::string(key) + "@" + s;
+      if (r.contains("uncertainty_std") && r["uncertainty_std"].contains(spread_key) &&
+          r["uncertainty_std"][spread_key].is_number())
+        cell += " ± " + short_num(json(r["uncertainty_std"][spread_key].get<double>() / scale), format);
+      return cell;
+    };
+  };
   const std::vector<Line> strength = {
       {"peak shear strength q at 70 kPa [kPa]", q("q_peak_Pa", "70000")},
       {"peak shear strength q at 140 kPa [kPa]", q("q_peak_Pa", "140000")},
@@ -203,6 +217,11 @@ std::string markdown(const std::vector<library::SoilUnitRecord>& units, const Cr
       {"peak friction angle [deg]", scalar("phi_peak_deg", "%.1f")},
       {"secant friction angle [deg]", scalar("phi_secant_deg", "%.1f")},
       {"constant-volume friction angle [deg]", scalar("phi_cv_deg", "%.1f")},
+      {"peak dilation angle [deg]", scalar("psi_max_deg", "%.1f")},
+      {"secant stiffness E50 at 70 kPa [MPa]", at_confinement("E50_Pa", "70000", 1e6, "%.1f")},
+      {"secant stiffness E50 at 140 kPa [MPa]", at_confinement("E50_Pa", "140000", 1e6, "%.1f")},
+      {"small-strain Poisson's ratio at 70 kPa", at_confinement("poisson_ratio", "70000", 1, "%.2f")},
+      {"small-strain Poisson's ratio at 140 kPa", at_confinement("poisson_ratio", "140000", 1, "%.2f")},
   };
   lines.insert(lines.end(), strength.begin(), strength.end());
   for (const Line& l : lines) {

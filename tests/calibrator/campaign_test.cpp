@@ -182,6 +182,50 @@ TEST(Target, PeakStrengthGoalsNameAConfinementOfTheTarget) {
   }
 }
 
+TEST(Target, EveryPerConfinementPropertyIsAGoal) {
+  json t = tiny_target();  // confining_Pa [60000]
+  for (const char* key : {"q_ultimate_Pa", "E50_Pa", "poisson_ratio", "psi_max_deg", "phi_cv_deg"})
+    t["goals"][std::string(key) + "@60000"] = {{"value", 1.0}, {"tolerance", 1.0}};
+  const calibrator::Target target = calibrator::parse_target(with_fractions(t), "t.json");
+  EXPECT_EQ(target.goals_in(calibrator::Stage::kTest).size(), 6u) << "phi_peak and five at 60 kPa";
+  std::string property;
+  EXPECT_EQ(calibrator::confinement_of_goal("E50_Pa@60000", &property), std::optional<std::string>("60000"));
+  EXPECT_EQ(property, "E50_Pa");
+  EXPECT_EQ(calibrator::confinement_of_goal("phi_peak_deg"), std::nullopt);
+  EXPECT_EQ(calibrator::confinement_of_goal("stiffness@60000"), std::nullopt) << "not a per-confinement property";
+  t["goals"]["E50_Pa@70000"] = {{"value", 1e7}, {"tolerance", 1e6}};
+  try {
+    calibrator::parse_target(with_fractions(t), "bad.json");
+    FAIL() << "E50 at a confinement the target does not test";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: /goals"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("E50_Pa@70000"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("E50_Pa@60000"), std::string::npos) << "lists the allowed: " << e.what();
+  }
+}
+
+TEST(Target, StartFromTheLibraryNeedsTheGoalsItPredicts) {
+  json t = tiny_target();
+  t["start"] = "library";
+  EXPECT_TRUE(calibrator::parse_target(with_fractions(t), "t.json").start_from_library);
+  t["start"] = "surrogate";
+  try {
+    calibrator::parse_target(with_fractions(t), "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: /start: \"surrogate\" is not allowed"), std::string::npos) << e.what();
+  }
+  t["start"] = "library";
+  t["goals"].erase("D_rel_pct");
+  t["free"].erase(0);  // no density stage left
+  try {
+    calibrator::parse_target(with_fractions(t), "bad.json");
+    FAIL() << "the surrogate predicts phi_peak and D_rel; a warm start needs both goals";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("D_rel_pct"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Target, PerSpeciesParameterSetsItsSelfPairAndRemixesUnlikePairs) {
   json t = tiny_target();
   t["free"].push_back({{"name", "test.mu_rolling@b"}, {"bounds", {0.0, 0.4}}});
@@ -243,6 +287,10 @@ TEST_F(CampaignCli, KilledCampaignResumesWithoutLosingOrRepeatingEvaluations) {
   for (const library::EvaluationRecord& e : whole) {
     if (e.stage == "strength") {
       EXPECT_TRUE(e.results.contains("q_peak_Pa@60000")) << "per-confinement peak, for q goals";
+      for (const std::string& key : calibrator::kPerConfinementProperties)
+        EXPECT_TRUE(e.results.contains(key + "@60000")) << key;
+      ASSERT_TRUE(e.results["E50_Pa@60000"].is_number()) << "a loading branch within 3% strain: " << e.results.dump();
+      EXPECT_GT(e.results["E50_Pa@60000"].get<double>(), 0.0);
     }
   }
 

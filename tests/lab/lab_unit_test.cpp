@@ -276,6 +276,53 @@ TEST(MacroProperties, DilationAngleFromVolumetricSlope) {
   test::expect_abs(std::asin(1.0 / 3) * 180 / kPi, t.phi_cv_deg, 1e-9, "phi at sigma1 = 2 sigma3");
 }
 
+/// A drained curve from a Duncan–Chang hyperbola, q - q0 = e / (a + b e)
+/// (e the axial strain from the consolidated state), with the volumetric
+/// strain of a linear elastic solid, eps_v = (1 - 2 nu) eps_a, to 3% and
+/// dilating after.
+lab::TriaxialRun hyperbolic_run(double a, double b, double nu, double q0_Pa, double eps0) {
+  lab::TriaxialRun run;
+  for (int k = 0; k <= 2000; ++k) {
+    const double e = 1e-4 * k;
+    lab::TriaxialPoint p;
+    p.axial_strain = eps0 + e;
+    p.volumetric_strain = e < 0.03 ? (1 - 2 * nu) * e : (1 - 2 * nu) * 0.03 - 0.3 * (e - 0.03);
+    p.q_Pa = q0_Pa + e / (a + b * e);
+    p.sigma_lateral_Pa = 100e3, p.sigma_axial_Pa = 100e3 + p.q_Pa;
+    run.curve.push_back(p);
+  }
+  return run;
+}
+
+TEST(MacroProperties, SecantModulusAtHalfPeakOfAHyperbola) {
+  // Initial modulus 1/a = 50 MPa, asymptote 1/b = 400 kPa; over 20% strain
+  // q_peak - q0 = 0.2 / (a + 0.2 b); at half of it, e50 = a h / (1 - b h).
+  const double a = 1.0 / 50e6, b = 1.0 / 400e3, q0 = 2e3;
+  const lab::TestProperties t = lab::test_properties(hyperbolic_run(a, b, 0.25, q0, 0.001), 100e3);
+  const double h = 0.5 * 0.2 / (a + 0.2 * b);
+  const double e50 = a * h / (1 - b * h);
+  // The crossing is interpolated linearly between points 1e-4 apart; the
+  // hyperbola's curvature there (q'' e^2 / 8 over q ~ 1e-4 relative) bounds the error.
+  test::expect_rel(e50, t.strain_at_half_peak, 1e-3, "strain at half the peak");
+  test::expect_rel(h / e50, t.e50_Pa, 1e-3, "E50");
+  // Volumetric strain linear in the axial strain up to 3% (beyond e50 ~ 0.4%): exact.
+  test::expect_abs(0.25, t.poisson_ratio, 1e-9, "small-strain Poisson ratio");
+}
+
+TEST(MacroProperties, StiffnessIsNotANumberWithoutALoadingBranch) {
+  // A flat curve has no half-peak crossing: E50 and nu are unmeasured, not 0.
+  lab::TriaxialRun run;
+  for (int k = 0; k <= 10; ++k) {
+    lab::TriaxialPoint p;
+    p.axial_strain = 0.001 * k;
+    p.q_Pa = 1e3;
+    run.curve.push_back(p);
+  }
+  const lab::TestProperties t = lab::test_properties(run, 100e3);
+  EXPECT_TRUE(std::isnan(t.e50_Pa));
+  EXPECT_TRUE(std::isnan(t.poisson_ratio));
+}
+
 constexpr const char* kMinimalConfig = R"({
   "specimen": {"particles": 100, "grains": [{"name": "a", "radius_m": 0.001}]},
   "packing": {"pair_defaults": {"mu_sliding": 0.3}},
