@@ -204,7 +204,7 @@ class Campaign {
       all.insert(values.begin(), values.end());
       const lab::LabConfig lab = apply_parameters(t_, all);
       const lab::Specimen& specimen = specimen_for(seed);
-      StrengthOutcome out = strength_results(lab, specimen);
+      StrengthOutcome out = strength_results(lab, specimen, t_.measured_curves);
       particles = std::int64_t(specimen.state.particles.size());
       steps = std::int64_t(out.steps);
       if (tests) *tests = std::move(out.tests);
@@ -482,6 +482,10 @@ class Campaign {
     put("phi_secant_deg", [](const json& r) { return r.at("phi_secant_deg").get<double>(); });
     put("phi_cv_deg", [](const json& r) { return r.at("phi_cv_deg").get<double>(); });
     put("psi_max_deg", [](const json& r) { return r.at("psi_max_deg").get<double>(); });
+    if (!t_.measured_curves.empty())
+      put("curve_misfit", [](const json& r) {
+        return r.contains("curve_misfit") && r["curve_misfit"].is_number() ? r["curve_misfit"].get<double>() : std::nan("");
+      });
     row["uncertainty_std"] = uncertainty;
     json packing = json::object();
     for (const auto& [k, v] : density_values_) packing[k] = v;

@@ -35,8 +35,10 @@ json pack_results(const lab::PackResult& r) {
           {"time_step_s", r.time_step_s}};
 }
 
-StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen& specimen) {
+StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen& specimen,
+                                 const std::vector<MeasuredCurve>& measured) {
   StrengthOutcome out;
+  MisfitSum misfit;
   std::vector<lab::TestProperties> props;
   json per = json::object(), per_confinement = json::object();
   for (double sigma3 : lab.confining_Pa) {
@@ -53,16 +55,22 @@ StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen&
     // Per-confinement properties, also as top-level numbers ("E50_Pa@70000")
     // so their goals are averaged over seeds and scored like the angles.
     // An unmeasured one (NaN: no half-peak crossing) is stored as null.
-    const std::map<std::string, double> measured = {
+    const std::map<std::string, double> properties = {
         {"q_peak_Pa", t.properties.q_peak_Pa},        {"q_ultimate_Pa", t.properties.q_ultimate_Pa},
         {"E50_Pa", t.properties.e50_Pa},              {"poisson_ratio", t.properties.poisson_ratio},
         {"psi_max_deg", t.properties.psi_max_deg},    {"phi_cv_deg", t.properties.phi_cv_deg}};
-    for (const auto& [key, value] : measured) {
+    for (const auto& [key, value] : properties) {
       const json v = std::isfinite(value) ? json(value) : json(nullptr);
       per[brief(sigma3, "%.0f")][key] = v;
       per_confinement[confinement_goal_name(key, sigma3)] = v;
     }
     per[brief(sigma3, "%.0f")]["strain_at_half_peak"] = t.properties.strain_at_half_peak;
+    for (const MeasuredCurve& m : measured) {
+      if (std::abs(m.confining_Pa - sigma3) > 0.5) continue;
+      const MisfitSum one = curve_misfit(m, t.run.curve);
+      per[brief(sigma3, "%.0f")]["curve_misfit"] = std::isfinite(one.rms()) ? json(one.rms()) : json(nullptr);
+      misfit.squared += one.squared, misfit.count += one.count;
+    }
     out.tests.push_back(std::move(t));
   }
   const lab::CombinedProperties c = lab::combine(props);
@@ -71,6 +79,7 @@ StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen&
                  {"cohesion_Pa", c.cohesion_Pa},   {"bolton_phi_peak_deg", c.bolton_phi_peak_deg},
                  {"tests", per}};
   for (const auto& [key, value] : per_confinement.items()) out.results[key] = value;
+  if (!measured.empty()) out.results["curve_misfit"] = std::isfinite(misfit.rms()) ? json(misfit.rms()) : json(nullptr);
   return out;
 }
 

@@ -31,8 +31,10 @@ struct StrengthOutcome {
   std::uint64_t steps = 0;
 };
 
-/// Runs the lab's triaxial tests at each confinement on the specimen.
-StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen& specimen);
+/// Runs the lab's triaxial tests at each confinement on the specimen; with
+/// measured curves, also their misfit ("curve_misfit", overall and per test).
+StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen& specimen,
+                                 const std::vector<MeasuredCurve>& measured = {});
 
 /// The numbers of a results object, by key.
 Properties properties_of(const nlohmann::json& results);

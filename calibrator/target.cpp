@@ -145,6 +145,7 @@ void read_goals(const Obj& root, Target& t) {
   std::vector<std::string> goal_names = kGoalProperties;
   for (const std::string& property : kPerConfinementProperties)
     for (double sigma3 : t.lab.confining_Pa) goal_names.push_back(confinement_goal_name(property, sigma3));
+  if (!t.measured_curves.empty()) goal_names.push_back("curve_misfit");
   const Obj goals = root.object("goals", Keys(goal_names.begin(), goal_names.end()), "goals");
   for (const std::string& property : goal_names) {
     if (!goals.has(property.c_str())) continue;
@@ -156,6 +157,11 @@ void read_goals(const Obj& root, Target& t) {
     t.goals.push_back(goal);
   }
   if (t.goals.empty()) goals.fail(goals.path(), "give at least one goal; allowed: " + join(goal_names));
+  if (!t.measured_curves.empty() && std::none_of(t.goals.begin(), t.goals.end(), [](const Goal& g) {
+        return g.property == "curve_misfit";
+      }))
+    goals.fail(goals.path(), "the target gives measured_curves but no \"curve_misfit\" goal to calibrate to them "
+                             "(e.g. {\"value\": 0, \"tolerance\": 0.05}: 5% RMS of the peak deviator)");
   for (Stage stage : {Stage::kPacking, Stage::kTest}) {
     // Goals without free parameters are allowed: the stage is skipped and
     // the goals are checked on the verification seeds only (a target that
@@ -165,6 +171,20 @@ void read_goals(const Obj& root, Target& t) {
     if (!t.free_in(stage).empty() && t.goals_in(stage).empty())
       root.fail("/goals", std::string("the ") + what + " stage has free parameters but no goal");
   }
+}
+
+/// "measured_curves": a CSV file (relative to the target's folder) or, as
+/// the library stores a target, the curves inline.
+void read_curves_of_target(const Obj& root, Target& t) {
+  if (!root.has("measured_curves")) return;
+  const json& v = root.get("measured_curves");
+  if (v.is_string()) {
+    const std::filesystem::path file = std::filesystem::path(t.source).parent_path() / v.get<std::string>();
+    t.measured_curves = read_measured_curves(file, t.lab.confining_Pa, t.lab.triaxial.max_axial_strain);
+    return;
+  }
+  t.measured_curves = measured_curves_from_json(v, t.source, root.at("measured_curves"), t.lab.confining_Pa,
+                                                t.lab.triaxial.max_axial_strain);
 }
 
 /// "budget" and "optimizer".
@@ -313,7 +333,7 @@ Target parse_target(const std::string& text, const std::string& source) {
   const json doc = parse_strict(text, source);
   const Obj root(source, doc, "",
                  {"description", "name", "density_state", "psd", "lab", "free", "goals", "budget", "optimizer", "seeds",
-                  "crosscheck", "start"},
+                  "crosscheck", "start", "measured_curves"},
                  "a calibration target");
   Target t;
   t.source = source;
@@ -339,6 +359,7 @@ Target parse_target(const std::string& text, const std::string& source) {
     root.fail(root.at("psd"), "\"binary\" needs two grain classes in /lab/specimen/grains");
 
   read_free_parameters(root, t);
+  read_curves_of_target(root, t);
   read_goals(root, t);
   read_budget(root, t);
   read_seeds(root, t);
@@ -384,6 +405,13 @@ Target parse_target(const std::string& text, const std::string& source) {
     }
   }
   json canonical = doc;
+  // The curves themselves, not their file's name: the campaign follows the
+  // data, and its stored target reads back without the file.
+  if (!t.measured_curves.empty()) {
+    const json& v = doc["measured_curves"];
+    canonical["measured_curves"] =
+        measured_curves_json(v.is_string() ? v.get<std::string>() : v.value("file", std::string()), t.measured_curves);
+  }
   canonical.erase("description");
   canonical.erase("crosscheck");
   t.canonical_text = canonical.dump();

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lab/lab_config.hpp"
+#include "measured_curves.hpp"
 
 namespace soilunit::calibrator {
 
@@ -70,6 +71,9 @@ struct Target {
   /// the target's goals (suggest.hpp), in the surrogate's confidence box;
   /// "given" (the default): from the free parameters' start values.
   bool start_from_library = false;
+  /// "measured_curves": laboratory curves the goal "curve_misfit" scores
+  /// the strength stage against (measured_curves.hpp); empty if none.
+  std::vector<MeasuredCurve> measured_curves;
   /// Canonical text of the whole target: its hash names the campaign.
   std::string canonical_text;
 
