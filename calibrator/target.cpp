@@ -333,7 +333,7 @@ Target parse_target(const std::string& text, const std::string& source) {
   const json doc = parse_strict(text, source);
   const Obj root(source, doc, "",
                  {"description", "name", "density_state", "psd", "lab", "free", "goals", "budget", "optimizer", "seeds",
-                  "crosscheck", "start", "measured_curves"},
+                  "crosscheck", "start", "measured_curves", "full_size_check"},
                  "a calibration target");
   Target t;
   t.source = source;
@@ -363,6 +363,21 @@ Target parse_target(const std::string& text, const std::string& source) {
   read_goals(root, t);
   read_budget(root, t);
   read_seeds(root, t);
+  if (root.has("full_size_check")) {
+    const json& v = root.get("full_size_check");
+    if (v.is_boolean()) {
+      t.full_size_check = v.get<bool>();
+    } else {
+      const Obj f = root.object("full_size_check", {"particles", "seeds"}, "the full-size check");
+      t.full_size_check = true;
+      t.full_size_particles = f.whole("particles", 0, 10, 100000000, "the full-size specimen's particles");
+      if (f.has("seeds")) {
+        const json& list = f.array("seeds");
+        for (std::size_t k = 0; k < list.size(); ++k)
+          t.full_size_seeds.push_back(f.checked_whole(list[k], f.at("seeds") + "/" + std::to_string(k), 0, "a seed"));
+      }
+    }
+  }
   const std::string start = root.string("start", "given");
   if (start != "given" && start != "library")
     root.fail(root.at("start"), "\"" + start + "\" is not allowed; \"given\" (the free parameters' start values) or "
@@ -414,6 +429,7 @@ Target parse_target(const std::string& text, const std::string& source) {
   }
   canonical.erase("description");
   canonical.erase("crosscheck");
+  canonical.erase("full_size_check");
   t.canonical_text = canonical.dump();
   return t;
 }

@@ -67,6 +67,12 @@ struct Target {
   /// ["lammps", "liggghts"]; docs/decks.md). Not part of the campaign's identity: adding
   /// it to a finished target runs only the cross-check.
   std::vector<std::string> crosscheck_engines;
+  /// "full_size_check": true (or {"particles": N, "seeds": [...]}): once the
+  /// unit is stored, rerun it on the full-size REV (full_size_check.hpp). Not
+  /// part of the campaign's identity, like the cross-checks.
+  bool full_size_check = false;
+  std::uint64_t full_size_particles = 0;  ///< 0: the report's REV
+  std::vector<std::uint64_t> full_size_seeds;  ///< empty: the first verification seed
   /// "start": "library": the search starts from the library's suggestion for
   /// the target's goals (suggest.hpp), in the surrogate's confidence box;
   /// "given" (the default): from the free parameters' start values.

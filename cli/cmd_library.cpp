@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "full_size_check.hpp"
 #include "suggest.hpp"
 
 #include "campaign.hpp"
@@ -172,6 +173,20 @@ void calibrate(const std::string& target_path, const std::string& db, int thread
     std::cout << "  " << c.engine_version << ": dphi_peak " << brief(c.delta_phi_peak_deg, "%+.2f") << " deg, de0 "
               << brief(c.delta_e0, "%+.4f") << "; stored with soil unit " << r.soil_unit_id << "\n";
   }
+  // The full-size check the target asks for: once per row.
+  if (target.full_size_check) {
+    const std::vector<library::FullSizeCheckRecord> done = lib.full_size_checks(r.soil_unit_id);
+    if (!done.empty()) {
+      std::cout << "\nsoil unit " << r.soil_unit_id << " has its full-size check: " << calibrator::full_size_summary(done.back())
+                << '\n';
+    } else {
+      calibrator::FullSizeOptions o;
+      o.particles = target.full_size_particles, o.seeds = target.full_size_seeds;
+      std::cout << '\n';
+      const library::FullSizeCheckRecord c = calibrator::full_size_check(lib, r.soil_unit_id, o, std::cout);
+      std::cout << "  stored with soil unit " << r.soil_unit_id << ": " << calibrator::full_size_summary(c) << '\n';
+    }
+  }
   std::cout << "\nnext:\n"
             << "  ./build/soilunit show " << r.soil_unit_id << " --db " << db << '\n'
             << "  ./build/soilunit query --db " << db << '\n'
@@ -228,6 +243,8 @@ void show(std::int64_t id, const std::string& db) {
   if (u->row.contains("uncertainty_std")) std::cout << "  uncertainty (std over seeds): " << u->row["uncertainty_std"].dump() << '\n';
   if (u->row.contains("goals")) std::cout << "  goals: " << u->row["goals"].dump() << '\n';
   if (u->row.contains("provenance")) std::cout << "  provenance: " << u->row["provenance"].dump() << '\n';
+  for (const library::FullSizeCheckRecord& c : lib.full_size_checks(id))
+    std::cout << "  full-size check " << c.id << " (" << c.created_at << "): " << calibrator::full_size_summary(c) << '\n';
   for (const library::CrosscheckRecord& c : lib.crosschecks(id))
     std::cout << "  cross-check " << c.id << " (" << c.created_at << "): " << library::crosscheck_summary(c) << '\n';
   for (const library::CurveRecord& c : lib.curves(id)) {
@@ -441,7 +458,8 @@ void register_library_commands(CLI::App& app) {
       if (a->id >= 0) {
         const std::optional<library::SoilUnitRecord> u = lib.soil_unit(a->id);
         if (!u) throw InputError(a->db, "", "no soil unit with id " + std::to_string(a->id) + " (see `soilunit query`)");
-        const std::string text = export_units({*u}, a->format, {{u->id, lib.crosschecks(u->id)}});
+        const std::string text =
+            export_units({*u}, a->format, {{u->id, lib.crosschecks(u->id)}}, {{u->id, lib.full_size_checks(u->id)}});
         if (a->out.empty()) std::cout << text;
         else {
           AtomicFile file(a->out);
@@ -452,8 +470,9 @@ void register_library_commands(CLI::App& app) {
       }
       const std::vector<library::SoilUnitRecord> units = lib.soil_units(a->filter.filter());
       CrosscheckIndex checks;
-      for (const library::SoilUnitRecord& u : units) checks[u.id] = lib.crosschecks(u.id);
-      const std::string text = export_units(units, a->format, checks);
+      FullSizeIndex full_size;
+      for (const library::SoilUnitRecord& u : units) checks[u.id] = lib.crosschecks(u.id), full_size[u.id] = lib.full_size_checks(u.id);
+      const std::string text = export_units(units, a->format, checks, full_size);
       if (a->out.empty()) {
         std::cout << text;
       } else {

@@ -38,6 +38,8 @@ void register_study_command(CLI::App& app);
 void register_library_commands(CLI::App& app);
 /// `soilunit crosscheck ...` (cmd_crosscheck.cpp).
 void register_crosscheck_command(CLI::App& app);
+/// `soilunit fullsize ...` (cmd_fullsize.cpp).
+void register_fullsize_command(CLI::App& app);
 /// `soilunit suggest ...` (cmd_suggest.cpp).
 void register_suggest_command(CLI::App& app);
 /// `soilunit convert ...` (cmd_convert.cpp).

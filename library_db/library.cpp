@@ -90,6 +90,22 @@ CREATE TABLE campaign_locks (
   taken_at TEXT NOT NULL
 );
 )sql",
+    // 3 -> 4: a soil unit's parameters rerun on the full-size REV (issue 24).
+    R"sql(
+CREATE TABLE full_size_checks (
+  id INTEGER PRIMARY KEY,
+  soil_unit_id INTEGER NOT NULL REFERENCES soil_units(id) ON DELETE CASCADE,
+  particles INTEGER NOT NULL,
+  phi_peak_deg REAL NOT NULL,
+  delta_phi_peak_deg REAL NOT NULL,
+  wall_s REAL NOT NULL,
+  result_json TEXT NOT NULL,
+  soilunit_version TEXT NOT NULL,
+  git_commit TEXT NOT NULL,
+  created_at TEXT NOT NULL
+);
+CREATE INDEX full_size_checks_unit ON full_size_checks (soil_unit_id);
+)sql",
 };
 
 std::string now_utc() {
@@ -420,6 +436,34 @@ std::int64_t Library::store_crosscheck(const CrosscheckRecord& c) {
   const std::int64_t id = db_.last_insert_id();
   t.commit();
   return id;
+}
+
+std::int64_t Library::store_full_size_check(const FullSizeCheckRecord& c) {
+  Transaction t(db_);
+  Statement s = db_.prepare(
+      "INSERT INTO full_size_checks (soil_unit_id, particles, phi_peak_deg, delta_phi_peak_deg, wall_s, result_json, "
+      "soilunit_version, git_commit, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  s.bind(1, c.soil_unit_id).bind(2, c.particles).bind(3, c.phi_peak_deg).bind(4, c.delta_phi_peak_deg);
+  s.bind(5, c.wall_s).bind(6, canonical(c.result)).bind(7, std::string(version())).bind(8, std::string(git_commit()));
+  s.bind(9, now_utc()).run();
+  const std::int64_t id = db_.last_insert_id();
+  t.commit();
+  return id;
+}
+
+std::vector<FullSizeCheckRecord> Library::full_size_checks(std::int64_t soil_unit_id) {
+  Statement s = db_.prepare(
+      "SELECT id, soil_unit_id, particles, phi_peak_deg, delta_phi_peak_deg, wall_s, result_json, created_at "
+      "FROM full_size_checks WHERE soil_unit_id = ? ORDER BY id");
+  s.bind(1, soil_unit_id);
+  std::vector<FullSizeCheckRecord> out;
+  while (s.step()) {
+    FullSizeCheckRecord c;
+    c.id = s.integer(0), c.soil_unit_id = s.integer(1), c.particles = s.integer(2), c.phi_peak_deg = s.real(3);
+    c.delta_phi_peak_deg = s.real(4), c.wall_s = s.real(5), c.result = json::parse(s.text(6)), c.created_at = s.text(7);
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 std::vector<CrosscheckRecord> Library::crosschecks(std::int64_t soil_unit_id) {

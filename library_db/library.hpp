@@ -91,6 +91,21 @@ struct CrosscheckRecord {
   std::string created_at;
 };
 
+/// A soil unit's parameters rerun on the full-size REV (the report's 100 mm x
+/// 200 mm specimen, by solids volume): phi_peak there and its difference from
+/// the row's calibration-size value; every property, per seed and
+/// confinement, beside the row's in `result`.
+struct FullSizeCheckRecord {
+  std::int64_t id = 0;
+  std::int64_t soil_unit_id = 0;
+  std::int64_t particles = 0;
+  double phi_peak_deg = 0;
+  double delta_phi_peak_deg = 0;  ///< full size - calibration size
+  double wall_s = 0;
+  json result;
+  std::string created_at;
+};
+
 /// A campaign another live process is running (its lock, take_campaign_lock).
 class CampaignBusy : public LibraryError {
  public:
@@ -140,6 +155,9 @@ class Library {
   /// Stores one cross-check (one transaction); returns its id.
   std::int64_t store_crosscheck(const CrosscheckRecord& c);
   std::vector<CrosscheckRecord> crosschecks(std::int64_t soil_unit_id);
+  /// Stores one full-size check (one transaction); returns its id.
+  std::int64_t store_full_size_check(const FullSizeCheckRecord& c);
+  std::vector<FullSizeCheckRecord> full_size_checks(std::int64_t soil_unit_id);
   /// Soil units already stored from the report (import-reference is idempotent).
   std::size_t count_source(const std::string& source);
 

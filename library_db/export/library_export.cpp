@@ -148,7 +148,8 @@ std::string csv(const std::vector<library::SoilUnitRecord>& units) {
   return out.str();
 }
 
-std::string markdown(const std::vector<library::SoilUnitRecord>& units, const CrosscheckIndex& crosschecks) {
+std::string markdown(const std::vector<library::SoilUnitRecord>& units, const CrosscheckIndex& crosschecks,
+                     const FullSizeIndex& full_size) {
   // Table 3.4.4.1 layout: one column per soil unit, one row per property.
   std::ostringstream out;
   out << "| property |";
@@ -229,6 +230,21 @@ std::string markdown(const std::vector<library::SoilUnitRecord>& units, const Cr
     for (const auto& u : units) out << " " << l.value(u.row) << " |";
     out << '\n';
   }
+  // The latest full-size check (soilunit fullsize): the row's parameters on the report's REV.
+  out << "| full-size REV check |";
+  for (const auto& u : units) {
+    const auto it = full_size.find(u.id);
+    std::string cell = "-";
+    if (it != full_size.end() && !it->second.empty()) {
+      const library::FullSizeCheckRecord& c = it->second.back();
+      char b[160];
+      std::snprintf(b, sizeof b, "%lld spheres: phi_peak %.1f deg (%+.2f)", static_cast<long long>(c.particles),
+                    c.phi_peak_deg, c.delta_phi_peak_deg);
+      cell = b;
+    }
+    out << " " << cell << " |";
+  }
+  out << '\n';
   // The latest cross-check of each engine (soilunit crosscheck).
   out << "| verified in another engine |";
   for (const auto& u : units) {
@@ -455,10 +471,10 @@ json export_json(const std::vector<library::SoilUnitRecord>& units) {
 }
 
 std::string export_units(const std::vector<library::SoilUnitRecord>& units, const std::string& format,
-                         const CrosscheckIndex& crosschecks) {
+                         const CrosscheckIndex& crosschecks, const FullSizeIndex& full_size) {
   if (format == "csv") return csv(units);
   if (format == "json") return export_json(units).dump(2) + "\n";
-  if (format == "markdown") return markdown(units, crosschecks);
+  if (format == "markdown") return markdown(units, crosschecks, full_size);
   if (format == "lsdyna") return lsdyna(units);
   if (format == "lammps") return lammps(units);
   return liggghts(units);

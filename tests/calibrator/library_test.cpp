@@ -68,13 +68,22 @@ TEST_F(LibraryTest, AVersionOneFileGainsTheCrosscheckTableAndKeepsItsRows) {
   // Back to schema 1 as a file written before cross-checks (and campaign locks) existed.
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE crosschecks; DROP TABLE campaign_locks; PRAGMA user_version = 1;", nullptr,
-                         nullptr, nullptr),
+  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE crosschecks; DROP TABLE campaign_locks; DROP TABLE full_size_checks; "
+                             "PRAGMA user_version = 1;",
+                         nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);
   library::Library lib(path_);
   EXPECT_EQ(lib.schema_version(), library::current_schema_version());
-  EXPECT_EQ(lib.schema_version(), 3);
+  EXPECT_EQ(lib.schema_version(), 4);
+  EXPECT_TRUE(lib.full_size_checks(id).empty()) << "migration 4 made the table";
+  library::FullSizeCheckRecord f;
+  f.soil_unit_id = id, f.particles = 14000, f.phi_peak_deg = 22.4, f.delta_phi_peak_deg = 0.4, f.wall_s = 300;
+  f.result = {{"seeds", {3}}};
+  lib.store_full_size_check(f);
+  ASSERT_EQ(lib.full_size_checks(id).size(), 1u);
+  EXPECT_EQ(lib.full_size_checks(id)[0].particles, 14000);
+  EXPECT_EQ(lib.full_size_checks(id)[0].result, f.result);
   ASSERT_TRUE(lib.soil_unit(id).has_value());
   EXPECT_TRUE(lib.crosschecks(id).empty());
   library::CrosscheckRecord c;

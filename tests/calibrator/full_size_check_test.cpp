@@ -1,0 +1,112 @@
+// The full-size check: the report's REV particle count in closed form and
+// against the report's own specimens, and a row's check stored with it and
+// shown by show and the Markdown export.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <tuple>
+
+#include "campaign.hpp"
+#include "core/types.hpp"
+#include "full_size_check.hpp"
+#include "library.hpp"
+#include "target.hpp"
+
+namespace soilunit {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+lab::SpecimenSpec specimen(std::vector<std::pair<double, double>> radius_and_fraction) {
+  lab::SpecimenSpec s;
+  for (const auto& [r, f] : radius_and_fraction) {
+    lab::GrainClass g;
+    g.radius_m = r, g.volume_fraction = f;
+    s.grains.push_back(g);
+  }
+  return s;
+}
+
+TEST(FullSizeCheck, TheReportsRevHoldsItsCylindersSolids) {
+  // Mono R 2.5 mm at e 0.88: (pi 0.05^2 0.2 / 1.88) / (4/3 pi 0.0025^3).
+  const double mono = (kPi * 0.05 * 0.05 * 0.2 / 1.88) / (4.0 / 3.0 * kPi * std::pow(0.0025, 3));
+  EXPECT_EQ(calibrator::report_rev_particles(specimen({{0.0025, 1.0}}), 0.88), std::uint64_t(std::llround(mono)));
+  // The report's own specimens (Table 3.4.4.1): 13,350 mono spheres at e 0.88 and 26,110 binary
+  // (R 2.5/1.5 mm, 80/20 by volume) at e 0.60. Counting the solids of the cylinder gives 4.4% fewer
+  // mono spheres and 0.9% fewer binary ones (the report's specimens were packed a little denser
+  // than their row's e, or slightly larger); 5% bounds both.
+  EXPECT_NEAR(double(calibrator::report_rev_particles(specimen({{0.0025, 1.0}}), 0.88)), 13350, 0.05 * 13350);
+  EXPECT_NEAR(double(calibrator::report_rev_particles(specimen({{0.0025, 0.8}, {0.0015, 0.2}}), 0.60)), 26110,
+              0.05 * 26110);
+}
+
+/// `soilunit ARGS` from the test: exit code and output.
+std::pair<int, std::string> soilunit_cli(const std::string& args, const fs::path& log) {
+  const int status = std::system(("\"" + std::string(SOILUNIT_BINARY) + "\" " + args + " > \"" + log.string() + "\" 2>&1").c_str());
+  std::stringstream text;
+  text << std::ifstream(log).rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+TEST(FullSizeCheck, IsStoredWithTheRowAndShown) {
+  const fs::path dir = fs::temp_directory_path() / ("soilunit_fullsize_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const json t = json::parse(R"({
+    "name": "small", "psd": "mono",
+    "lab": {
+      "specimen": {"particles": 150, "grains": [{"name": "a", "radius_m": 0.0025}]},
+      "packing": {"pressure_Pa": 20000, "pair_defaults": {"mu_sliding": 0.3}},
+      "triaxial": {"confining_Pa": [60000], "max_axial_strain": 0.02, "record_every_strain": 0.002,
+                   "pair_defaults": {"mu_sliding": 0.5}}
+    },
+    "free": [{"name": "test.mu_sliding", "bounds": [0.1, 1.0]}],
+    "goals": {"phi_peak_deg": {"value": 30, "tolerance": 10}},
+    "budget": {"strength_evaluations": 1},
+    "seeds": {"calibration": [1], "verification": [2]},
+    "full_size_check": {"particles": 300}
+  })");
+  std::ofstream(dir / "small.json") << t.dump();
+  const std::string db = " --db \"" + (dir / "lib.db").string() + "\"";
+  auto [code, out] = soilunit_cli("calibrate \"" + (dir / "small.json").string() + "\"" + db, dir / "log");
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("full-size check of soil unit 1"), std::string::npos) << out;
+  {
+    library::Library lib((dir / "lib.db").string());
+    const std::vector<library::FullSizeCheckRecord> checks = lib.full_size_checks(1);
+    ASSERT_EQ(checks.size(), 1u);
+    const library::FullSizeCheckRecord& c = checks[0];
+    EXPECT_EQ(c.particles, 300);
+    const json row = lib.soil_unit(1)->row;
+    // The difference is the full-size value less the row's, each as stored.
+    EXPECT_DOUBLE_EQ(c.delta_phi_peak_deg, c.phi_peak_deg - row["phi_peak_deg"].get<double>());
+    EXPECT_DOUBLE_EQ(c.result["calibration_size"]["e0"].get<double>(), row["void_ratio"].get<double>());
+    EXPECT_EQ(c.result["seeds"], json::array({2})) << "the row's first verification seed";
+    EXPECT_TRUE(c.result["full_size"]["q_peak_Pa"]["60000"].is_number());
+  }
+  // Not part of the campaign's identity, and not repeated: the same command only reports it.
+  std::tie(code, out) = soilunit_cli("calibrate \"" + (dir / "small.json").string() + "\"" + db, dir / "log");
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("has its full-size check: 300 spheres (seed 2)"), std::string::npos) << out;
+  std::tie(code, out) = soilunit_cli("show 1" + db, dir / "log");
+  EXPECT_NE(out.find("full-size check 1 ("), std::string::npos) << out;
+  std::tie(code, out) = soilunit_cli("export --format markdown" + db, dir / "log");
+  EXPECT_NE(out.find("| full-size REV check | 300 spheres: phi_peak"), std::string::npos) << out;
+  // The command on its own, with two seeds: a second record.
+  std::tie(code, out) = soilunit_cli("fullsize 1 --particles 200 --seeds 3,4" + db, dir / "log");
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("200 spheres (seeds 3, 4)"), std::string::npos) << out;
+  std::tie(code, out) = soilunit_cli("fullsize 9" + db, dir / "log");
+  EXPECT_EQ(code, 2) << out;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace soilunit
