@@ -51,7 +51,9 @@ StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen&
                                 {"phi_secant_deg", t.properties.phi_secant_deg},
                                 {"e0", t.void_ratio0},
                                 {"D_rel0_pct", 100 * t.relative_density0},
-                                {"max_inertial_number", t.properties.max_inertial_number}};
+                                {"max_inertial_number", t.properties.max_inertial_number},
+                                {"consolidation_wall_s", t.consolidation.wall_s},
+                                {"shear_wall_s", t.run.wall_s}};
     // Per-confinement properties, also as top-level numbers ("E50_Pa@70000")
     // so their goals are averaged over seeds and scored like the angles.
     // An unmeasured one (NaN: no half-peak crossing) is stored as null.

@@ -72,6 +72,7 @@ library::FullSizeCheckRecord full_size_check(library::Library& library, std::int
                 {"psi_max_deg", s.results["psi_max_deg"]},
                 {"tests", s.results["tests"]},
                 {"packing_steps", packed.compression.steps},
+                {"packing_wall_s", packed.wall_s},
                 {"test_steps", s.steps},
                 {"wall_s", seconds_since(ts)}};
     log << "  seed " << seed << ": e0 " << brief(packed.void_ratio, "%.3f") << ", phi_peak "

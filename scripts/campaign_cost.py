@@ -5,11 +5,15 @@
 
 Markdown table: state, spheres, evaluations (density / strength / verify),
 wall time of the campaign (soil unit stored minus campaign created), its split
-into packing (density evaluations and the verification packings), triaxial
-tests (consolidation + shearing of the strength and verification evaluations;
-the first test on each calibration seed also packs its specimen) and overhead
-(the rest: optimizer, database, summaries; the two clocks differ by up to 1 s), and the final D_rel and phi_peak
-against their goals. Reads the library only (Python's sqlite3).
+into packing (density evaluations and the verification packings, and the
+specimen each calibration seed packs for its first triaxial test),
+consolidation and shearing (the triaxial tests of the strength and
+verification evaluations, from their per-test clocks; evaluations stored
+before those clocks were recorded count whole under shearing) and overhead
+(the rest: optimizer, database, summaries; the two clocks differ by up to
+1 s); then the row's full-size check (its wall time and delta phi_peak), and
+the final D_rel and phi_peak against their goals. Reads the library only
+(Python's sqlite3).
 """
 import datetime
 import json
@@ -26,26 +30,44 @@ def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     db = sqlite3.connect("file:%s?mode=ro" % sys.argv[1], uri=True)
+    has_full_size = db.execute(
+        "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'full_size_checks'").fetchone()[0] > 0
     rows = db.execute(
-        "SELECT c.id, c.name, c.created_at, s.created_at, s.row_json FROM campaigns c "
+        "SELECT c.id, c.name, c.created_at, s.created_at, s.row_json, s.id FROM campaigns c "
         "JOIN soil_units s ON s.campaign_id = c.id WHERE c.status = 'done' ORDER BY c.id").fetchall()
     print("| state | spheres | evaluations (density / strength / verify) | wall [min] | packing [min] "
-          "| triaxial [min] | overhead [s] | D_rel [%] (goal) | phi_peak [deg] (goal) |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for cid, name, started, stored, row_json in rows:
+          "| consolidation [min] | shearing [min] | overhead [s] | full-size check [min] (dphi_peak) "
+          "| D_rel [%] (goal) | phi_peak [deg] (goal) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for cid, name, started, stored, row_json, unit_id in rows:
         row = json.loads(row_json)
         count = {"density": 0, "strength": 0, "verify": 0}
-        packing = triaxial = 0.0
-        for stage, params, wall in db.execute(
-                "SELECT stage, params_json, wall_s FROM evaluations WHERE campaign_id = ?", (cid,)):
+        packing = consolidation = shearing = 0.0
+        for stage, params, results, wall in db.execute(
+                "SELECT stage, params_json, results_json, wall_s FROM evaluations WHERE campaign_id = ?", (cid,)):
+            if stage == "warm-start":  # the surrogate's suggestion, not a lab test
+                continue
             count[stage] = count.get(stage, 0) + 1
-            is_test = "test" in json.loads(params)
-            if is_test:
-                triaxial += wall
-            else:
+            if "test" not in json.loads(params):
                 packing += wall
+                continue
+            tests = json.loads(results).get("tests", {})
+            c = sum(t.get("consolidation_wall_s", 0.0) for t in tests.values())
+            sh = sum(t.get("shear_wall_s", 0.0) for t in tests.values())
+            if c + sh <= 0:
+                shearing += wall
+                continue
+            consolidation += c
+            shearing += sh
+            packing += max(0.0, wall - c - sh)  # the specimen packed for this seed's first test
         total = seconds(started, stored)
         goals = row.get("goals", {})
+        full = "-"
+        if has_full_size:
+            check = db.execute("SELECT wall_s, delta_phi_peak_deg, particles FROM full_size_checks "
+                               "WHERE soil_unit_id = ? ORDER BY id DESC LIMIT 1", (unit_id,)).fetchone()
+            if check:
+                full = "%.1f (%+.2f deg, %d spheres)" % (check[0] / 60, check[1], check[2])
 
         def goal(key, digits):
             g = goals.get(key)
@@ -56,9 +78,10 @@ def main():
             return "%.*f%s (%g ± %g)%s" % (digits, g["measured"], spread, g["value"], g["tolerance"],
                                            "" if g["met"] else " **missed**")
 
-        print("| %s | %s | %d / %d / %d | %.1f | %.1f | %.1f | %.0f | %s | %s |" % (
+        print("| %s | %s | %d / %d / %d | %.1f | %.1f | %.1f | %.1f | %.0f | %s | %s | %s |" % (
             name, row.get("n_spheres", "-"), count["density"], count["strength"], count["verify"], total / 60,
-            packing / 60, triaxial / 60, max(0.0, total - packing - triaxial), goal("D_rel_pct", 1),
+            packing / 60, consolidation / 60, shearing / 60,
+            max(0.0, total - packing - consolidation - shearing), full, goal("D_rel_pct", 1),
             goal("phi_peak_deg", 2)))
 
 
