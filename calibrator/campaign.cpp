@@ -124,9 +124,11 @@ class Campaign {
          << brief(r["predicted"]["D_rel_pct"]["sd"].get<double>(), "%.1f") << "%\n";
     for (FreeParameter& p : t_.free) {
       if (!r["parameters"].contains(p.name)) continue;
-      const double start = r["parameters"][p.name].get<double>();
-      double lo = std::max(p.lower, r["confidence_box"][p.name][0].get<double>());
-      double hi = std::min(p.upper, r["confidence_box"][p.name][1].get<double>());
+      // The group's samples may reach past this target's bounds: the start
+      // and the box stay inside what the target declared.
+      const double start = std::clamp(r["parameters"][p.name].get<double>(), p.lower, p.upper);
+      double lo = std::clamp(r["confidence_box"][p.name][0].get<double>(), p.lower, start);
+      double hi = std::clamp(r["confidence_box"][p.name][1].get<double>(), start, p.upper);
       // At least a twentieth of the given range around the start: room for
       // the simplex's first steps where the surrogate is sharp.
       const double min_half_width = 0.025 * (p.upper - p.lower);
@@ -134,7 +136,7 @@ class Campaign {
       hi = std::min(p.upper, std::max(hi, start + min_half_width));
       log_ << "    " << p.name << ": start " << brief(start, "%.4g") << " in [" << brief(lo, "%.4g") << ", "
            << brief(hi, "%.4g") << "] (given [" << brief(p.lower, "%g") << ", " << brief(p.upper, "%g") << "])\n";
-      p.lower = lo, p.upper = hi, p.start = std::clamp(start, lo, hi);
+      p.lower = lo, p.upper = hi, p.start = start;
     }
   }
 

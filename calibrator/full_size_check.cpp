@@ -7,6 +7,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "core/memory_budget.hpp"
 #include "core/stopwatch.hpp"
 #include "core/text_format.hpp"
 #include "core/types.hpp"
@@ -48,9 +49,15 @@ library::FullSizeCheckRecord full_size_check(library::Library& library, std::int
   SoilUnitLab made = soil_unit_lab(library, soil_unit_id);
   const json& row = made.unit.row;
   const double row_e = number_or_nan(row, "void_ratio");
-  if (!std::isfinite(row_e)) throw std::invalid_argument("soil unit " + std::to_string(soil_unit_id) + " has no void ratio");
+  for (const char* key : {"void_ratio", "phi_peak_deg"})
+    if (!std::isfinite(number_or_nan(row, key)))
+      throw std::invalid_argument("soil unit " + std::to_string(soil_unit_id) + " has no " + key +
+                                  ": nothing to compare the full-size REV with");
   lab::LabConfig config = made.config;
   config.specimen.particles = options.particles ? options.particles : report_rev_particles(config.specimen, row_e);
+  // Refused before anything is allocated, as a lab config's count is.
+  if (const std::string why = particles_beyond_memory(config.specimen.particles); !why.empty())
+    throw std::invalid_argument("the full-size check of soil unit " + std::to_string(soil_unit_id) + ": " + why);
   const std::vector<std::uint64_t> seeds =
       options.seeds.empty() ? std::vector<std::uint64_t>{made.target.verification_seeds.front()} : options.seeds;
   log << "full-size check of soil unit " << soil_unit_id << " (" << row.value("density_state", "?") << ", "

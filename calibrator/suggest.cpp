@@ -46,6 +46,10 @@ Point values_of(const library::EvaluationRecord& e) {
 std::vector<Group> groups_of(library::Library& library, const SuggestRequest& request) {
   std::map<std::string, Group> by_key;
   for (const library::CampaignRecord& c : library.campaigns()) {
+    // Finished campaigns only: a suggestion then stays the same until another
+    // campaign finishes (a killed `suggest --verify` or warm start, rerun,
+    // meets the same suggestion and resumes its own campaign).
+    if (c.status != "done") continue;
     Target t;
     try {
       t = parse_target(c.target.dump(), "campaign " + std::to_string(c.id) + "'s target");
@@ -144,17 +148,25 @@ std::string group_label(const Group& g) {
 /// The suggestion from one group, or the reason it has none.
 std::variant<Suggestion, std::string> suggest_in(const Group& g, const SuggestRequest& r) {
   // The inputs that vary over the group's samples; the rest are fixed.
-  // Only names every sample has ("@species" parameters are a target's own).
+  // The sampled box: packing parameters over every sample (a triaxial test's
+  // specimen was packed with them), test parameters over the triaxial tests
+  // only (a packing's test values are the lab config's, never run).
   std::map<std::string, std::pair<double, double>> box;
   std::map<std::string, std::size_t> seen;
-  for (const auto* set : {&g.density, &g.strength})
-    for (const Sample& s : *set)
-      for (const auto& [name, v] : s.point) {
-        auto [it, fresh] = box.try_emplace(name, v, v);
-        it->second.first = std::min(it->second.first, v), it->second.second = std::max(it->second.second, v);
-        ++seen[name];
-      }
-  std::erase_if(box, [&](const auto& b) { return seen[b.first] != g.density.size() + g.strength.size(); });
+  auto widen = [&](const Sample& s, bool test_too) {
+    for (const auto& [name, v] : s.point) {
+      if (!test_too && name.rfind("packing.", 0) != 0) continue;
+      auto [it, fresh] = box.try_emplace(name, v, v);
+      it->second.first = std::min(it->second.first, v), it->second.second = std::max(it->second.second, v);
+      ++seen[name];
+    }
+  };
+  for (const Sample& s : g.density) widen(s, false);
+  for (const Sample& s : g.strength) widen(s, true);
+  std::erase_if(box, [&](const auto& b) {
+    const bool packing = b.first.rfind("packing.", 0) == 0;
+    return seen[b.first] != g.strength.size() + (packing ? g.density.size() : 0);
+  });
   std::vector<std::string> density_inputs, strength_inputs, searched;
   Suggestion out;
   for (const auto& [name, b] : box) {
@@ -169,6 +181,18 @@ std::variant<Suggestion, std::string> suggest_in(const Group& g, const SuggestRe
     if (pinned) out.fixed[name] = r.pinned.at(name);
     else searched.push_back(name);
   }
+  // A held value the group never sampled would be extrapolated, or, for an
+  // input the group never varied, ignored: no suggestion.
+  for (const auto& [name, v] : r.pinned) {
+    const auto it = box.find(name);
+    if (it == box.end()) continue;
+    const auto [lo, hi] = it->second;
+    const double slack = 1e-9 * std::max(1.0, std::abs(hi));
+    if (v < lo - slack || v > hi + slack)
+      return "holds " + name + " at " + brief(v, "%g") + ", which its campaigns sampled only " +
+             (hi - lo > slack ? "within " + brief(lo, "%g") + "-" + brief(hi, "%g") : "at " + brief(lo, "%g"));
+  }
+  if (searched.empty()) return "varied none of the parameters the request leaves free";
   if (g.density.size() < samples_needed(density_inputs.size()))
     return "has " + std::to_string(g.density.size()) + " packings, needs " +
            std::to_string(samples_needed(density_inputs.size()));
@@ -363,6 +387,8 @@ json target_from_suggestion(const Suggestion& s, const SuggestRequest& request,
   if (!verification_seeds.empty()) t["seeds"]["verification"] = verification_seeds;
   t.erase("crosscheck");
   t.erase("start");
+  t.erase("measured_curves");  // the goals are the request's
+  t.erase("full_size_check");
   return t;
 }
 

@@ -311,12 +311,17 @@ std::map<std::string, double> full_parameter_point(const Target& target, const s
   std::map<std::string, double> point;
   for (Stage stage : {Stage::kPacking, Stage::kTest})
     for (const std::string& key : parameter_keys(lab.law)) {
+      const std::string name = (stage == Stage::kPacking ? "packing." : "test.") + key;
       FreeParameter p;
       p.stage = stage, p.key = key;
-      point[(stage == Stage::kPacking ? "packing." : "test.") + key] = current_value(lab, p);
+      point[name] = current_value(lab, p);
+      // The other species' self pairs by their "@species" names, whether or
+      // not this target frees them: every campaign of a lab gives the same names.
+      for (std::size_t s = 1; s < lab.specimen.grains.size(); ++s) {
+        p.species = s;
+        point[name + "@" + lab.specimen.grains[s].material.name] = current_value(lab, p);
+      }
     }
-  for (const FreeParameter& p : target.free)
-    if (p.species) point[p.name] = current_value(lab, p);
   return point;
 }
 

@@ -96,8 +96,8 @@ lab::LabConfig apply_parameters(const Target& target, const std::map<std::string
 /// Every parameter a campaign of this target could free, at `values` (the
 /// free ones given there, the rest as the lab config fixes them): each
 /// tunable key of both stages on the first species' self pair
-/// ("packing.mu_sliding", "test.mu_jamming", ...), and the target's own
-/// "@species" parameters. Campaigns that free different keys of the same lab
+/// ("packing.mu_sliding", "test.mu_jamming", ...) and on every other
+/// species' self pair ("test.mu_sliding@secondary"). Campaigns that free different keys of the same lab
 /// are compared on this common point (the library's surrogate, suggest.hpp).
 std::map<std::string, double> full_parameter_point(const Target& target, const std::map<std::string, double>& values);
 

@@ -175,7 +175,18 @@ void calibrate(const std::string& target_path, const std::string& db, int thread
   }
   // The full-size check the target asks for: once per row.
   if (target.full_size_check) {
-    const std::vector<library::FullSizeCheckRecord> done = lib.full_size_checks(r.soil_unit_id);
+    // A check with the settings the target asks for (particles, seeds), if one is stored.
+    const calibrator::SoilUnitLab made = calibrator::soil_unit_lab(lib, r.soil_unit_id);
+    const std::vector<std::uint64_t> seeds =
+        target.full_size_seeds.empty() ? std::vector<std::uint64_t>{target.verification_seeds.front()} : target.full_size_seeds;
+    const std::uint64_t particles =
+        target.full_size_particles
+            ? target.full_size_particles
+            : calibrator::report_rev_particles(made.config.specimen, made.unit.row.value("void_ratio", 0.0));
+    std::vector<library::FullSizeCheckRecord> done;
+    for (const library::FullSizeCheckRecord& c : lib.full_size_checks(r.soil_unit_id))
+      if (std::uint64_t(c.particles) == particles && c.result.value("seeds", json::array()) == json(seeds))
+        done.push_back(c);
     if (!done.empty()) {
       std::cout << "\nsoil unit " << r.soil_unit_id << " has its full-size check: " << calibrator::full_size_summary(done.back())
                 << '\n';

@@ -17,7 +17,7 @@ double mobilised_angle_deg(double s1, double s3) { return s1 + s3 > 0 ? degrees(
 void half_peak_stiffness(const std::vector<TriaxialPoint>& c, TestProperties& t) {
   const TriaxialPoint& start = c.front();
   const double half_Pa = 0.5 * (t.q_peak_Pa - start.q_Pa);
-  t.e50_Pa = t.poisson_ratio = std::nan("");
+  t.e50_Pa = t.poisson_ratio = t.strain_at_half_peak = std::nan("");
   if (!(half_Pa > 0)) return;
   std::size_t k = 1;
   while (k < c.size() && c[k].q_Pa - start.q_Pa < half_Pa) ++k;
@@ -50,6 +50,7 @@ TestProperties test_properties(const TriaxialRun& run, double confining_Pa, doub
   TestProperties t;
   t.confining_Pa = confining_Pa;
   const std::vector<TriaxialPoint>& c = run.curve;
+  t.e50_Pa = t.poisson_ratio = t.strain_at_half_peak = std::nan("");  // unmeasured until measured
   if (c.empty()) return t;
   const auto peak = std::max_element(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.q_Pa < b.q_Pa; });
   t.q_peak_Pa = peak->q_Pa;

@@ -32,8 +32,8 @@ struct TestProperties {
   /// Secant Young's modulus at half the peak: E50 = (q_peak - q0) / 2 over the
   /// axial strain at which q - q0 first reaches it (q0, eps0: the consolidated
   /// state), the stiffness a modeller reads off a drained triaxial curve.
-  double e50_Pa = 0;
-  double strain_at_half_peak = 0;
+  double e50_Pa = 0;               ///< NaN where the curve never reaches half its peak
+  double strain_at_half_peak = 0;  ///< NaN likewise
   /// Small-strain Poisson ratio, nu = -d eps_r / d eps_a = (1 - d eps_v / d eps_a) / 2
   /// (eps_v = eps_a + 2 eps_r, compression positive), the slope a least-squares fit
   /// over the curve from the consolidated state to the half-peak strain (the

@@ -128,9 +128,11 @@ class SuggestLibrary : public ::testing::Test {
         const double mu_t = 0.1 + 0.9 * j / (grid - 1);
         store(lib, id, "strength",
               {{"seed", 1}, {"packing", {{"packing.mu_sliding", mu_p}}}, {"test", {{"test.mu_sliding", mu_t}}}},
-              {{"phi_peak_deg", phi_of(mu_p, mu_t)}});
+              {{"phi_peak_deg", phi_of(mu_p, mu_t) + phi_shift_}});
       }
     }
+    // The surrogate reads finished campaigns only.
+    lib.set_campaign_status(id, "done");
     return id;
   }
 
@@ -150,6 +152,7 @@ class SuggestLibrary : public ::testing::Test {
   }
 
   fs::path path_;
+  double phi_shift_ = 0;  ///< added to the known phi response (a library that says otherwise)
 };
 
 TEST_F(SuggestLibrary, FindsTheParametersOfAStateBetweenTheSamples) {
@@ -229,6 +232,46 @@ TEST_F(SuggestLibrary, PinnedParametersAreHeldNotSearched) {
   EXPECT_NEAR(s.d_rel_pct.mean, 50, 0.3);
 }
 
+TEST_F(SuggestLibrary, LeavesUnfinishedCampaignsOut) {
+  library::Library lib(path_.string());
+  const std::int64_t id = sampled_campaign(lib, mono_target());
+  lib.set_campaign_status(id, "running");  // killed, or still running
+  calibrator::SuggestRequest r;
+  r.phi_peak_deg = 33, r.d_rel_pct = 45;
+  EXPECT_THROW(calibrator::suggest(lib, r), calibrator::CannotSuggest);
+}
+
+TEST_F(SuggestLibrary, RefusesAHeldValueItNeverSampled) {
+  library::Library lib(path_.string());
+  sampled_campaign(lib, mono_target());  // test.mu_rolling always 0.1; packing.mu_sliding 0.1-0.9
+  calibrator::SuggestRequest r;
+  r.phi_peak_deg = 33, r.d_rel_pct = 45;
+  r.pinned = {{"test.mu_rolling", 0.3}};
+  try {
+    calibrator::suggest(lib, r);
+    FAIL() << "a rolling resistance the library never ran";
+  } catch (const calibrator::CannotSuggest& e) {
+    EXPECT_NE(std::string(e.what()).find("holds test.mu_rolling at 0.3, which its campaigns sampled only at 0.1"),
+              std::string::npos) << e.what();
+  }
+  r.pinned = {{"packing.mu_sliding", 0.95}};
+  EXPECT_THROW(calibrator::suggest(lib, r), calibrator::CannotSuggest) << "beyond the sampled 0.1-0.9";
+}
+
+TEST_F(SuggestLibrary, APackingsTestValuesAreNotSamples) {
+  library::Library lib(path_.string());
+  // The lab config's test friction is 0.5 but the triaxial tests sampled 0.1-1.0;
+  // with start values inside, a packing's 0.5 would not widen the box, so move the lab's outside.
+  json t = mono_target();
+  t["lab"]["triaxial"]["pair_defaults"]["mu_sliding"] = 0.05;
+  t["free"][1]["bounds"] = {0.05, 1.0};
+  sampled_campaign(lib, t);
+  calibrator::SuggestRequest r;
+  r.phi_peak_deg = 33, r.d_rel_pct = 45;
+  const calibrator::Suggestion s = calibrator::suggest(lib, r);
+  EXPECT_DOUBLE_EQ(s.sampled_box.at("test.mu_sliding").first, 0.1) << "the packings' 0.05 was never tested";
+}
+
 TEST_F(SuggestLibrary, RanksRowsByDistanceInToleranceUnits) {
   library::Library lib(path_.string());
   store_row(lib, "a", 35, 50);  // (2/1, 5/3): 2.60
@@ -261,8 +304,10 @@ TEST_F(SuggestLibrary, TheSuggestionBecomesATargetThatStartsThere) {
 }
 
 /// `soilunit ARGS`: the exit code and what it printed (stdout and stderr).
-std::pair<int, std::string> soilunit_cli(const std::string& args, const fs::path& log) {
-  const int status = std::system(("\"" + std::string(SOILUNIT_BINARY) + "\" " + args + " > \"" + log.string() + "\" 2>&1").c_str());
+std::pair<int, std::string> soilunit_cli(const std::string& args, const fs::path& log, const std::string& env = "") {
+  const int status = std::system(("OMP_NUM_THREADS=1 " + env + " \"" + std::string(SOILUNIT_BINARY) + "\" " + args + " > \"" +
+                                  log.string() + "\" 2>&1")
+                                     .c_str());
   std::ifstream in(log);
   std::stringstream text;
   text << in.rdbuf();
@@ -298,7 +343,7 @@ TEST_F(SuggestLibrary, TheCommandLineAnswersRefusesAndRanks) {
   fs::remove(log);
 }
 
-TEST_F(SuggestLibrary, AWarmStartedCampaignStartsFromTheSuggestionAndResumesFromIt) {
+TEST_F(SuggestLibrary, AWarmStartedCampaignStartsFromTheSuggestion) {
   library::Library lib(path_.string());
   // A small, fast specimen: the samples are synthetic, only the warm-started campaign runs.
   json base = mono_target(150);
@@ -335,12 +380,67 @@ TEST_F(SuggestLibrary, AWarmStartedCampaignStartsFromTheSuggestionAndResumesFrom
   // The campaign's points are rounded to 12 digits (its cache keys).
   for (const auto& [name, v] : started) EXPECT_NEAR(v, expected.parameters.at(name), 1e-9) << name;
 
-  // Run again: the stored suggestion, not one refitted to a library that
-  // now holds this campaign's own runs, so every evaluation is served.
+  // Run again: a finished campaign only reports its unit (the resumption of
+  // a killed one: AKilledWarmStartResumesFromItsStoredSuggestion).
   std::ostringstream again;
   const calibrator::CampaignResult second = calibrator::run_campaign(target, lib, again);
   EXPECT_EQ(second.computed, 0u) << again.str();
   EXPECT_EQ(second.soil_unit_id, first.soil_unit_id);
+}
+
+TEST_F(SuggestLibrary, AKilledWarmStartResumesFromItsStoredSuggestion) {
+  json base = mono_target(150);
+  base["lab"]["triaxial"]["max_axial_strain"] = 0.02;
+  base["lab"]["triaxial"]["record_every_strain"] = 0.002;
+  json warm = base;
+  warm["name"] = "warm";
+  warm["start"] = "library";
+  warm["goals"] = {{"D_rel_pct", {{"value", 45}, {"tolerance", 3}}}, {"phi_peak_deg", {{"value", 33}, {"tolerance", 1}}}};
+  warm["budget"] = {{"density_evaluations", 1}, {"strength_evaluations", 1}};
+  warm["seeds"] = {{"calibration", {1}}, {"verification", {2}}};
+  const fs::path target_file = path_.string() + ".warm.json";
+  std::ofstream(target_file) << warm.dump();
+  calibrator::SuggestRequest r;
+  r.phi_peak_deg = 33, r.d_rel_pct = 45, r.psd = "mono";
+  {
+    library::Library lib(path_.string());
+    sampled_campaign(lib, base);
+    r.group_key = calibrator::compatibility_key(calibrator::parse_target(warm.dump(), "warm.json"));
+  }
+  library::Library before(path_.string());
+  const calibrator::Suggestion expected = calibrator::suggest(before, r);
+  const fs::path log = path_.string() + ".log";
+  const std::string command = "calibrate \"" + target_file.string() + "\" --db \"" + path_.string() + "\"";
+  // Killed once its first packing is stored (the warm start's record is stored before it).
+  auto [code, out] = soilunit_cli(command, log, "SOILUNIT_FAULT_AT=evaluation-stored:1");
+  ASSERT_NE(code, 0) << out;
+  {
+    // Meanwhile another campaign finishes whose triaxial tests read 3 deg higher: a
+    // surrogate fitted now would move the test friction by about 0.2.
+    library::Library lib(path_.string());
+    phi_shift_ = 3;
+    json other = base;
+    other["name"] = "other";
+    sampled_campaign(lib, other);
+  }
+  std::tie(code, out) = soilunit_cli(command, log);
+  ASSERT_EQ(code, 0) << out;
+  library::Library lib(path_.string());
+  std::int64_t warm_id = 0;
+  for (const library::CampaignRecord& c : lib.campaigns())
+    if (c.name == "warm") warm_id = c.id;
+  std::size_t warm_records = 0, packings = 0;
+  double test_start = -1;
+  for (const library::EvaluationRecord& e : lib.evaluations(warm_id)) {
+    warm_records += e.stage == "warm-start";
+    packings += e.stage == "density";
+    if (e.stage == "strength" && test_start < 0) test_start = e.params["test"]["test.mu_sliding"].get<double>();
+  }
+  EXPECT_EQ(warm_records, 1u);
+  EXPECT_EQ(packings, 1u) << "the packing stored before the kill was served, not redone";
+  EXPECT_NEAR(test_start, expected.parameters.at("test.mu_sliding"), 1e-9) << out;
+  fs::remove(target_file);
+  fs::remove(log);
 }
 
 TEST_F(SuggestLibrary, AWarmStartWithoutSamplesStartsCold) {

@@ -280,10 +280,10 @@ TEST(MacroProperties, DilationAngleFromVolumetricSlope) {
 /// (e the axial strain from the consolidated state), with the volumetric
 /// strain of a linear elastic solid, eps_v = (1 - 2 nu) eps_a, to 3% and
 /// dilating after.
-lab::TriaxialRun hyperbolic_run(double a, double b, double nu, double q0_Pa, double eps0) {
+lab::TriaxialRun hyperbolic_run(double a, double b, double nu, double q0_Pa, double eps0, double spacing) {
   lab::TriaxialRun run;
-  for (int k = 0; k <= 2000; ++k) {
-    const double e = 1e-4 * k;
+  for (int k = 0; k * spacing <= 0.2 + 1e-12; ++k) {
+    const double e = spacing * k;
     lab::TriaxialPoint p;
     p.axial_strain = eps0 + e;
     p.volumetric_strain = e < 0.03 ? (1 - 2 * nu) * e : (1 - 2 * nu) * 0.03 - 0.3 * (e - 0.03);
@@ -298,15 +298,21 @@ TEST(MacroProperties, SecantModulusAtHalfPeakOfAHyperbola) {
   // Initial modulus 1/a = 50 MPa, asymptote 1/b = 400 kPa; over 20% strain
   // q_peak - q0 = 0.2 / (a + 0.2 b); at half of it, e50 = a h / (1 - b h).
   const double a = 1.0 / 50e6, b = 1.0 / 400e3, q0 = 2e3;
-  const lab::TestProperties t = lab::test_properties(hyperbolic_run(a, b, 0.25, q0, 0.001), 100e3);
   const double h = 0.5 * 0.2 / (a + 0.2 * b);
-  const double e50 = a * h / (1 - b * h);
-  // The crossing is interpolated linearly between points 1e-4 apart; the
-  // hyperbola's curvature there (q'' e^2 / 8 over q ~ 1e-4 relative) bounds the error.
-  test::expect_rel(e50, t.strain_at_half_peak, 1e-3, "strain at half the peak");
-  test::expect_rel(h / e50, t.e50_Pa, 1e-3, "E50");
-  // Volumetric strain linear in the axial strain up to 3% (beyond e50 ~ 0.4%): exact.
-  test::expect_abs(0.25, t.poisson_ratio, 1e-9, "small-strain Poisson ratio");
+  const double e50 = a * h / (1 - b * h);  // 0.74%
+  // The crossing is interpolated linearly between recorded points. At 1e-4
+  // apart the chord's error on this concave curve is 6e-6 of e50; at the
+  // lab's default spacing, 1e-3 (record_every_strain), it is 0.21% (the
+  // chord lies below the curve, so the crossing comes late and E50 low).
+  const lab::TestProperties fine = lab::test_properties(hyperbolic_run(a, b, 0.25, q0, 0.001, 1e-4), 100e3);
+  test::expect_rel(e50, fine.strain_at_half_peak, 1e-5, "strain at half the peak");
+  test::expect_rel(h / e50, fine.e50_Pa, 1e-5, "E50");
+  const lab::TestProperties coarse = lab::test_properties(hyperbolic_run(a, b, 0.25, q0, 0.001, 1e-3), 100e3);
+  test::expect_rel(h / e50, coarse.e50_Pa, 3e-3, "E50 at the default spacing");
+  EXPECT_LT(coarse.e50_Pa, h / e50) << "the chord errs low";
+  // Volumetric strain linear in the axial strain up to 3% (beyond e50): the fit is exact.
+  test::expect_abs(0.25, fine.poisson_ratio, 1e-9, "small-strain Poisson ratio");
+  test::expect_abs(0.25, coarse.poisson_ratio, 1e-9, "small-strain Poisson ratio at the default spacing");
 }
 
 TEST(MacroProperties, StiffnessIsNotANumberWithoutALoadingBranch) {
@@ -321,6 +327,8 @@ TEST(MacroProperties, StiffnessIsNotANumberWithoutALoadingBranch) {
   const lab::TestProperties t = lab::test_properties(run, 100e3);
   EXPECT_TRUE(std::isnan(t.e50_Pa));
   EXPECT_TRUE(std::isnan(t.poisson_ratio));
+  EXPECT_TRUE(std::isnan(t.strain_at_half_peak));
+  EXPECT_TRUE(std::isnan(lab::test_properties(lab::TriaxialRun{}, 100e3).e50_Pa)) << "no curve at all";
 }
 
 constexpr const char* kMinimalConfig = R"({
