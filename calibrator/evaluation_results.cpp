@@ -52,8 +52,9 @@ StrengthOutcome strength_results(const lab::LabConfig& lab, const lab::Specimen&
                                 {"e0", t.void_ratio0},
                                 {"D_rel0_pct", 100 * t.relative_density0},
                                 {"max_inertial_number", t.properties.max_inertial_number},
-                                {"consolidation_wall_s", t.consolidation.wall_s},
-                                {"shear_wall_s", t.run.wall_s}};
+                                // Steps, not seconds: results are deterministic (a rerun stores the same).
+                                {"consolidation_steps", t.consolidation.steps},
+                                {"shear_steps", t.run.steps}};
     // Per-confinement properties, also as top-level numbers ("E50_Pa@70000")
     // so their goals are averaged over seeds and scored like the angles.
     // An unmeasured one (NaN: no half-peak crossing) is stored as null.

@@ -7,6 +7,7 @@
 //   soilunit import-reference [--db FILE] [--file TABLE.json]
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -15,6 +16,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -222,8 +225,13 @@ void print_by_confinement(const json& row) {
                                    {"psi_max_deg", "psi_max", 1, " deg", "%.2f"},
                                    {"phi_cv_deg", "phi_cv", 1, " deg", "%.2f"}};
   const json spread = row.value("uncertainty_std", json::object());
-  for (const auto& [confinement, values] : row["by_confinement"].items()) {
-    std::cout << "  at " << brief(std::stod(confinement) / 1e3, "%g") << " kPa:";
+  // Lowest confinement first (the keys sort as text: "140000" before "70000").
+  std::vector<std::pair<double, std::string>> order;
+  for (const auto& [confinement, values] : row["by_confinement"].items()) order.push_back({std::stod(confinement), confinement});
+  std::sort(order.begin(), order.end());
+  for (const auto& [pressure_Pa, confinement] : order) {
+    const json& values = row["by_confinement"][confinement];
+    std::cout << "  at " << brief(pressure_Pa / 1e3, "%g") << " kPa:";
     for (const Column& c : columns) {
       const json& v = values.contains(c.key) ? values[c.key] : json(nullptr);
       std::cout << (&c == columns ? " " : ", ") << c.label << " ";

@@ -5,11 +5,11 @@
 
 Markdown table: state, spheres, evaluations (density / strength / verify),
 wall time of the campaign (soil unit stored minus campaign created), its split
-into packing (density evaluations and the verification packings, and the
-specimen each calibration seed packs for its first triaxial test),
-consolidation and shearing (the triaxial tests of the strength and
-verification evaluations, from their per-test clocks; evaluations stored
-before those clocks were recorded count whole under shearing) and overhead
+into packing (density evaluations and the verification packings),
+consolidation and shearing (each triaxial evaluation's wall time split in
+proportion to its consolidation and shear steps; the first evaluation on each
+calibration seed also packs its specimen, which counts with them; evaluations
+stored before the steps were recorded count whole under shearing) and overhead
 (the rest: optimizer, database, summaries; the two clocks differ by up to
 1 s); then the row's full-size check (its wall time and delta phi_peak), and
 the final D_rel and phi_peak against their goals. Reads the library only
@@ -52,14 +52,13 @@ def main():
                 packing += wall
                 continue
             tests = json.loads(results).get("tests", {})
-            c = sum(t.get("consolidation_wall_s", 0.0) for t in tests.values())
-            sh = sum(t.get("shear_wall_s", 0.0) for t in tests.values())
+            c = sum(t.get("consolidation_steps", 0) for t in tests.values())
+            sh = sum(t.get("shear_steps", 0) for t in tests.values())
             if c + sh <= 0:
                 shearing += wall
                 continue
-            consolidation += c
-            shearing += sh
-            packing += max(0.0, wall - c - sh)  # the specimen packed for this seed's first test
+            consolidation += wall * c / (c + sh)
+            shearing += wall * sh / (c + sh)
         total = seconds(started, stored)
         goals = row.get("goals", {})
         full = "-"
