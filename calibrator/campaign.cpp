@@ -1,4 +1,5 @@
 #include "campaign.hpp"
+#include "nlopt_objective.hpp"
 #include "core/version.hpp"
 
 #include <omp.h>
@@ -247,7 +248,7 @@ class Campaign {
     std::size_t k_eval = 0;
     double best = std::numeric_limits<double>::infinity();
     Values best_values = start_values(stage);
-    std::function<double(const std::vector<double>&)> f = [&](const std::vector<double>& u) {
+    Objective f = [&](const std::vector<double>& u) {
       Values values;
       for (std::size_t k = 0; k < n; ++k) {
         // Rounded to 12 digits so a resumed optimizer hits the same cache key.
@@ -282,11 +283,7 @@ class Campaign {
       if (seconds_since(start_) > t_.wall_s) throw nlopt::forced_stop();
       return obj;
     };
-    opt.set_min_objective(
-        [](const std::vector<double>& u, std::vector<double>&, void* data) {
-          return (*static_cast<std::function<double(const std::vector<double>&)>*>(data))(u);
-        },
-        &f);
+    set_min_objective(opt, f);
     double value = 0;
     try {
       opt.optimize(x, value);

@@ -1,4 +1,5 @@
 #include "gaussian_process.hpp"
+#include "nlopt_objective.hpp"
 
 #include <cmath>
 #include <functional>
@@ -72,7 +73,7 @@ GaussianProcess GaussianProcess::fit(const Eigen::MatrixXd& x, const Eigen::Vect
   lower[m - 2] = std::log(0.05), upper[m - 2] = std::log(20.0);
   lower[m - 1] = std::log(1e-3), upper[m - 1] = std::log(2.0);
 
-  std::function<double(const std::vector<double>&)> objective = [&](const std::vector<double>& theta) {
+  Objective objective = [&](const std::vector<double>& theta) {
     const double v = negative_log_likelihood(x, ys, unpack(theta, d));
     return std::isfinite(v) ? v : 1e300;
   };
@@ -88,11 +89,7 @@ GaussianProcess GaussianProcess::fit(const Eigen::MatrixXd& x, const Eigen::Vect
     opt.set_upper_bounds(upper);
     opt.set_maxeval(400);
     opt.set_xtol_rel(1e-4);
-    opt.set_min_objective(
-        [](const std::vector<double>& t, std::vector<double>&, void* data) {
-          return (*static_cast<std::function<double(const std::vector<double>&)>*>(data))(t);
-        },
-        &objective);
+    set_min_objective(opt, objective);
     double value = 0;
     try {
       opt.optimize(theta, value);

@@ -1,4 +1,5 @@
 #include "suggest.hpp"
+#include "nlopt_objective.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -246,7 +247,7 @@ std::variant<Suggestion, std::string> suggest_in(const Group& g, const SuggestRe
     std::stable_sort(starts.begin(), starts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     starts.erase(std::unique(starts.begin(), starts.end(), [](const auto& a, const auto& b) { return a.second == b.second; }),
                  starts.end());
-    std::function<double(const std::vector<double>&)> f = miss_at;
+    Objective f = miss_at;
     for (std::size_t k = 0; k < std::min<std::size_t>(6, starts.size()); ++k) {
       std::vector<double> u = starts[k].second;
       nlopt::opt opt(m == 1 ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, unsigned(m));
@@ -254,11 +255,7 @@ std::variant<Suggestion, std::string> suggest_in(const Group& g, const SuggestRe
       opt.set_upper_bounds(std::vector<double>(m, 1.0));
       opt.set_maxeval(300);
       opt.set_xtol_abs(1e-5);
-      opt.set_min_objective(
-          [](const std::vector<double>& x, std::vector<double>&, void* data) {
-            return (*static_cast<std::function<double(const std::vector<double>&)>*>(data))(x);
-          },
-          &f);
+      set_min_objective(opt, f);
       double value = starts[k].first;
       try {
         opt.optimize(u, value);

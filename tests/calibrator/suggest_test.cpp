@@ -343,20 +343,32 @@ TEST_F(SuggestLibrary, TheCommandLineAnswersRefusesAndRanks) {
   fs::remove(log);
 }
 
-TEST_F(SuggestLibrary, AWarmStartedCampaignStartsFromTheSuggestion) {
-  library::Library lib(path_.string());
-  // A small, fast specimen: the samples are synthetic, only the warm-started campaign runs.
-  json base = mono_target(150);
-  base["lab"]["triaxial"]["max_axial_strain"] = 0.02;
-  base["lab"]["triaxial"]["record_every_strain"] = 0.002;
-  sampled_campaign(lib, base);
+/// mono_target on a small, fast specimen: the samples are synthetic, only
+/// the warm-started campaigns run.
+json fast_target() {
+  json t = mono_target(150);
+  t["lab"]["triaxial"]["max_axial_strain"] = 0.02;
+  t["lab"]["triaxial"]["record_every_strain"] = 0.002;
+  return t;
+}
+
+/// `base` asking D_rel 45 +- 3 and phi_peak 33 +- 1 from the library, one
+/// evaluation per stage: NLopt's first point, which is the start.
+json warm_target(const json& base) {
   json warm = base;
   warm["name"] = "warm";
   warm["start"] = "library";
   warm["goals"] = {{"D_rel_pct", {{"value", 45}, {"tolerance", 3}}}, {"phi_peak_deg", {{"value", 33}, {"tolerance", 1}}}};
-  // One evaluation per stage: NLopt's first point, which is the start.
   warm["budget"] = {{"density_evaluations", 1}, {"strength_evaluations", 1}};
   warm["seeds"] = {{"calibration", {1}}, {"verification", {2}}};
+  return warm;
+}
+
+TEST_F(SuggestLibrary, AWarmStartedCampaignStartsFromTheSuggestion) {
+  library::Library lib(path_.string());
+  const json base = fast_target();
+  sampled_campaign(lib, base);
+  const json warm = warm_target(base);
   const calibrator::Target target = calibrator::parse_target(warm.dump(), "warm.json");
   calibrator::SuggestRequest r;
   r.phi_peak_deg = 33, r.d_rel_pct = 45, r.psd = "mono", r.group_key = calibrator::compatibility_key(target);
@@ -389,15 +401,8 @@ TEST_F(SuggestLibrary, AWarmStartedCampaignStartsFromTheSuggestion) {
 }
 
 TEST_F(SuggestLibrary, AKilledWarmStartResumesFromItsStoredSuggestion) {
-  json base = mono_target(150);
-  base["lab"]["triaxial"]["max_axial_strain"] = 0.02;
-  base["lab"]["triaxial"]["record_every_strain"] = 0.002;
-  json warm = base;
-  warm["name"] = "warm";
-  warm["start"] = "library";
-  warm["goals"] = {{"D_rel_pct", {{"value", 45}, {"tolerance", 3}}}, {"phi_peak_deg", {{"value", 33}, {"tolerance", 1}}}};
-  warm["budget"] = {{"density_evaluations", 1}, {"strength_evaluations", 1}};
-  warm["seeds"] = {{"calibration", {1}}, {"verification", {2}}};
+  const json base = fast_target();
+  const json warm = warm_target(base);
   const fs::path target_file = path_.string() + ".warm.json";
   std::ofstream(target_file) << warm.dump();
   calibrator::SuggestRequest r;
@@ -420,7 +425,7 @@ TEST_F(SuggestLibrary, AKilledWarmStartResumesFromItsStoredSuggestion) {
     library::Library lib(path_.string());
     phi_shift_ = 3;
     json other = base;
-    other["name"] = "other";
+    other["name"] = "other";  // the same lab, so the same group
     sampled_campaign(lib, other);
   }
   std::tie(code, out) = soilunit_cli(command, log);
@@ -445,10 +450,8 @@ TEST_F(SuggestLibrary, AKilledWarmStartResumesFromItsStoredSuggestion) {
 
 TEST_F(SuggestLibrary, AWarmStartWithoutSamplesStartsCold) {
   library::Library lib(path_.string());
-  json t = mono_target(150);
+  json t = fast_target();
   t["start"] = "library";
-  t["lab"]["triaxial"]["max_axial_strain"] = 0.02;
-  t["lab"]["triaxial"]["record_every_strain"] = 0.002;
   t["budget"] = {{"density_evaluations", 1}, {"strength_evaluations", 1}};
   std::ostringstream log;
   const calibrator::Target target = calibrator::parse_target(t.dump(), "cold.json");

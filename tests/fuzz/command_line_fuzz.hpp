@@ -1,8 +1,8 @@
 // Command lines assembled at random from soilunit's reading commands, their
 // options and hostile values, run against a small library (the report's
 // table). Each must exit 0 or a documented refusal (2 bad input, 4 an
-// output that cannot be written, 5 a library that is not one), with a
-// message on a refusal; exit 1, any other
+// output that cannot be written, 5 a library that is not one, 8 a library
+// that cannot answer), with a message on a refusal; exit 1, any other
 // code or a signal is a finding. Deterministic for a seed.
 #pragma once
 
@@ -36,16 +36,21 @@ inline std::string quoted(const std::string& s) {
 inline CommandTally fuzz_command_lines(const std::filesystem::path& dir, std::size_t runs, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
-  const std::vector<std::string> commands = {"query", "show", "export", "import-reference", "bogus", ""};
-  const std::vector<std::string> options = {"--db",      "--state",   "--psd",      "--source",   "--phi-min",
-                                            "--phi-max", "--drel-min", "--drel-max", "--verified", "--json",
-                                            "--format",  "--out",     "--deck",     "--seed",     "--file",
-                                            "--help",    "--unknown", "-x",         "--"};
+  // suggest and fullsize read the library first: on the report's rows (no
+  // campaign) they refuse before any simulation.
+  const std::vector<std::string> commands = {"query", "show",    "export",   "import-reference",
+                                             "suggest", "fullsize", "bogus", ""};
+  const std::vector<std::string> options = {"--db",       "--state",   "--psd",      "--source",   "--phi-min",
+                                            "--phi-max",  "--drel-min", "--drel-max", "--verified", "--json",
+                                            "--format",   "--out",     "--deck",     "--seed",     "--file",
+                                            "--near",     "--phi-peak", "--drel",     "--phi-tolerance",
+                                            "--particles", "--seeds",  "--help",     "--unknown",  "-x",  "--"};
   const std::vector<std::string> values = {
       "lib.db",  "missing.db", "notes.txt", ".",       "",        "nan",    "inf",      "-inf",    "1e999",
       "-1",      "0",          "1",         "3",       "99999999999999999999", "abc", "loose", "mono",
       "binary",  "report",     "soilunit",  "lammps",  "csv",     "json",   "markdown", "lsdyna",  "liggghts",
-      "triaxial", "specimen",  "out.txt",   "/dev/null", "a b",   "'",      "\\",       "--db",    std::string(300, 'z')};
+      "triaxial", "specimen",  "out.txt",   "/dev/null", "a b",   "'",      "\\",       "--db",    std::string(300, 'z'),
+      "33,45",   "33",        "1,nan"};
   CommandTally t;
   for (std::size_t k = 0; k < runs; ++k) {
     std::string line = commands[pick(commands.size())];
@@ -69,7 +74,8 @@ inline CommandTally fuzz_command_lines(const std::filesystem::path& dir, std::si
       finding = "killed by a signal";
     } else if (WEXITSTATUS(status) == 0) {
       ++t.succeeded;
-    } else if (WEXITSTATUS(status) == 2 || WEXITSTATUS(status) == 4 || WEXITSTATUS(status) == 5) {
+    } else if (WEXITSTATUS(status) == 2 || WEXITSTATUS(status) == 4 || WEXITSTATUS(status) == 5 ||
+               WEXITSTATUS(status) == 8) {  // 8: the library cannot answer (suggest)
       ++t.refused;
       if (e.str().empty()) finding = "refused without a message";
     } else {

@@ -30,7 +30,10 @@ TEST(InputFuzz, EveryMutantIsAcceptedOrRefusedByName) {
 }
 
 TEST(CommandLineFuzz, EveryCommandLineExitsWithADocumentedCode) {
-  const fuzz::CommandTally t = fuzz::fuzz_command_lines_on_a_small_library(150, 1);
+  // 250 lines: enough that more than ten get past the parser to a command's
+  // real work (the vocabulary now holds suggest and fullsize, which always
+  // refuse on the report's rows).
+  const fuzz::CommandTally t = fuzz::fuzz_command_lines_on_a_small_library(250, 1);
   for (const std::string& f : t.findings) ADD_FAILURE() << f;
   EXPECT_GT(t.succeeded, 10u);
   EXPECT_GT(t.refused, 50u);
