@@ -16,12 +16,14 @@
 #include "core/types.hpp"
 #include "full_size_check.hpp"
 #include "library.hpp"
+#include "soilunit_cli.hpp"
 #include "target.hpp"
 
 namespace soilunit {
 namespace {
 
 namespace fs = std::filesystem;
+using test::soilunit_cli;
 using nlohmann::json;
 
 lab::SpecimenSpec specimen(std::vector<std::pair<double, double>> radius_and_fraction) {
@@ -47,13 +49,6 @@ TEST(FullSizeCheck, TheReportsRevHoldsItsCylindersSolids) {
               0.05 * 26110);
 }
 
-/// `soilunit ARGS` from the test: exit code and output.
-std::pair<int, std::string> soilunit_cli(const std::string& args, const fs::path& log) {
-  const int status = std::system(("\"" + std::string(SOILUNIT_BINARY) + "\" " + args + " > \"" + log.string() + "\" 2>&1").c_str());
-  std::stringstream text;
-  text << std::ifstream(log).rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
-}
 
 TEST(FullSizeCheck, IsStoredWithTheRowAndShown) {
   const fs::path dir = fs::temp_directory_path() / ("soilunit_fullsize_" + std::to_string(::getpid()));

@@ -17,12 +17,14 @@
 #include "gaussian_process.hpp"
 #include "library.hpp"
 #include "suggest.hpp"
+#include "soilunit_cli.hpp"
 #include "target.hpp"
 
 namespace soilunit {
 namespace {
 
 namespace fs = std::filesystem;
+using test::soilunit_cli;
 using nlohmann::json;
 
 double smooth(double a, double b) { return std::sin(3 * a) + b * b; }
@@ -303,16 +305,6 @@ TEST_F(SuggestLibrary, TheSuggestionBecomesATargetThatStartsThere) {
   EXPECT_EQ(calibrator::compatibility_key(target), s.group_key) << "the same lab: its evaluations join the group";
 }
 
-/// `soilunit ARGS`: the exit code and what it printed (stdout and stderr).
-std::pair<int, std::string> soilunit_cli(const std::string& args, const fs::path& log, const std::string& env = "") {
-  const int status = std::system(("OMP_NUM_THREADS=1 " + env + " \"" + std::string(SOILUNIT_BINARY) + "\" " + args + " > \"" +
-                                  log.string() + "\" 2>&1")
-                                     .c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
-}
 
 TEST_F(SuggestLibrary, TheCommandLineAnswersRefusesAndRanks) {
   {
