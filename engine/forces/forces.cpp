@@ -186,6 +186,8 @@ void pair_forces(const CompiledModel& model, int max_lanes, SimState& s, double 
   ParticleArrays& p = s.particles;
   const std::ptrdiff_t n = std::ptrdiff_t(p.size());
   if (pc.j_sums.size() != std::size_t(n) * 8) pc.j_sums.assign(std::size_t(n) * 8, 0.0);
+  if (s.record_pair_forces) s.servo_sums.resize(std::size_t(n) * kServoColumns);
+  double* servo_sums = s.record_pair_forces ? s.servo_sums.data() : nullptr;
   const int lanes = OwnerRange::kBatchable ? std::min(max_lanes, processor_kernel_lanes()) : 1;
   double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
   double *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
@@ -200,7 +202,8 @@ void pair_forces(const CompiledModel& model, int max_lanes, SimState& s, double 
     // (the implicit barrier of single publishes the plan)
     const ForcePlan& plan = pc.plan;
     const ForceSink out{fx, fy, fz, tx, ty, tz, js, pc.load.data(), plan.j_side.data(), plan.j_summed_below.data(),
-                        pc.owner_offsets.data(), static_cast<std::uint32_t>(pc.size()), s.record_pair_forces};
+                        pc.owner_offsets.data(), static_cast<std::uint32_t>(pc.size()), s.record_pair_forces,
+                        servo_sums};
     const std::ptrdiff_t i_begin = plan.first_owner[t], i_end = plan.first_owner[t + 1];
     const auto loop_start = std::chrono::steady_clock::now();
     OwnerRange::run(v, cols, out, i_begin, i_end, lanes);
@@ -244,6 +247,7 @@ void pair_forces(const CompiledModel& model, int max_lanes, SimState& s, double 
     // to the core that owns none of a floor's particles).
     wall_contacts_of<OwnerRange::kWall>(model, s, dt, i_begin, i_end);
   }
+  s.servo_sums_current = s.record_pair_forces;
 }
 
 using PairForceFn = void (*)(const CompiledModel&, int max_lanes, SimState&, double);

@@ -35,7 +35,7 @@ SOILUNIT_LANES_INLINE ConstantLanes constant_lanes(const PairView& v, const Inde
 /// history and contact state, and leaves their results in b.
 template <bool Rolling, bool Affine>
 SOILUNIT_LANES_INLINE void touching_lanes(const PairView& v, const PairColumns& pc, Batch& b, std::uint32_t t,
-                                          std::uint32_t lanes) {
+                                          std::uint32_t lanes, bool servo) {
   const std::uint32_t* k = b.k + t;
   const Index* i = b.i + t;
   const Index* j = b.j + t;
@@ -86,6 +86,11 @@ SOILUNIT_LANES_INLINE void touching_lanes(const PairView& v, const PairColumns& 
   store(b.tix + t, tix), store(b.tiy + t, tiy), store(b.tiz + t, tiz);
   store(b.tjx + t, tjx), store(b.tjy + t, tjy), store(b.tjz + t, tjz);
   store(b.k_n + t, normal.k_n), store(b.c_n + t, normal.c_n);
+  if (servo) {
+    V term[kServoColumns];
+    servo_terms(dx, dy, dz, r2, fx, fy, fz, normal.k_n, normal.c_n, term);
+    for (int c = 0; c < kServoColumns; ++c) store(b.servo[c] + t, term[c]);
+  }
 
   // History and state, lane by lane; a pair of two fixed particles is apart
   // (the scalar kernel's apart_kernel: history cleared if it touched).
@@ -140,6 +145,9 @@ SOILUNIT_LANES_TARGET void owner_range(const PairView& v, const PairColumns& pc,
   Batch b;
   Index owner = Index(i_begin);  // the first particle not yet finished
   double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;  // owner's i side, ascending pairs
+  const bool servo = out.servo_sums != nullptr;
+  double servo_sums[kServoColumns] = {};  // owner's servo terms, ascending pairs
+  constexpr double kNoServoTerms[kServoColumns] = {};
   const std::uint32_t k_end = out.owner_offsets[i_end];
   for (std::uint32_t k_block = out.owner_offsets[i_begin]; k_block < k_end; k_block += kBatchPairs) {
     const std::uint32_t k_stop = std::min(k_end, k_block + kBatchPairs);
@@ -154,21 +162,32 @@ SOILUNIT_LANES_TARGET void owner_range(const PairView& v, const PairColumns& pc,
       b.r2[pad] = b.r2[count - 1];
     }
     for (std::uint32_t t = 0; t < count; t += kLanes)
-      touching_lanes<Rolling, Affine>(v, pc, b, t, std::min<std::uint32_t>(kLanes, count - t));
+      touching_lanes<Rolling, Affine>(v, pc, b, t, std::min<std::uint32_t>(kLanes, count - t), servo);
     // 3. Sums in ascending pair order, as the scalar loop adds them.
     for (std::uint32_t t = 0; t < count; ++t) {
       if (!b.live[t]) continue;
       if (b.i[t] != owner) {  // owner and the particles up to b.i[t] without a live pair are done
         finish_particle(out, owner, sfx, sfy, sfz, stx, sty, stz);
-        for (Index q = owner + 1; q < b.i[t]; ++q) finish_particle(out, q, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        finish_servo_sums(out, owner, servo_sums);
+        for (Index q = owner + 1; q < b.i[t]; ++q) {
+          finish_particle(out, q, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+          finish_servo_sums(out, q, kNoServoTerms);
+        }
         owner = b.i[t];
         sfx = sfy = sfz = stx = sty = stz = 0;
+        for (double& c : servo_sums) c = 0;
       }
+      if (servo)
+        for (int c = 0; c < kServoColumns; ++c) servo_sums[c] += b.servo[c][t];
       sfx -= b.fx[t], sfy -= b.fy[t], sfz -= b.fz[t];
       stx += b.tix[t], sty += b.tiy[t], stz += b.tiz[t];
       put_j_side(out, b.k[t], b.j[t], b.fx[t], b.fy[t], b.fz[t], b.tjx[t], b.tjy[t], b.tjz[t], b.k_n[t], b.c_n[t]);
     }
   }
   finish_particle(out, owner, sfx, sfy, sfz, stx, sty, stz);
-  for (std::ptrdiff_t q = std::ptrdiff_t(owner) + 1; q < i_end; ++q) finish_particle(out, q, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+  finish_servo_sums(out, owner, servo_sums);
+  for (std::ptrdiff_t q = std::ptrdiff_t(owner) + 1; q < i_end; ++q) {
+    finish_particle(out, q, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    finish_servo_sums(out, q, kNoServoTerms);
+  }
 }

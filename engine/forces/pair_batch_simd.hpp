@@ -55,6 +55,7 @@ struct alignas(64) BatchOf {
   double fx[kCapacity], fy[kCapacity], fz[kCapacity];
   double tix[kCapacity], tiy[kCapacity], tiz[kCapacity], tjx[kCapacity], tjy[kCapacity], tjz[kCapacity];
   double k_n[kCapacity], c_n[kCapacity];  ///< for a recorded load (ForceSink)
+  double servo[kServoColumns][kCapacity];  ///< servo terms, where ForceSink::servo_sums records them
   std::uint8_t live[kCapacity];  ///< 0: both particles fixed, no contact force
 };
 

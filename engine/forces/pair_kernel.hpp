@@ -15,6 +15,7 @@
 #include "core/packed_particles.hpp"
 #include "core/types.hpp"
 #include "model/contact_lists.hpp"
+#include "model/servo_terms.hpp"
 
 namespace soilunit::forces_detail {
 
@@ -205,7 +206,26 @@ struct ForceSink {
   const std::uint32_t* __restrict owner_offsets;
   std::uint32_t total_pairs;
   bool store_all;  ///< SimState::record_pair_forces
+  /// Per particle kServoColumns sums (SimState::servo_sums), or null: not recorded.
+  double* __restrict servo_sums;
 };
+
+/// Adds one pair's servo terms to an owner's running sums, in pair order.
+/// A capillary bridge that does not overlap carries force but no spring.
+inline void add_servo_terms(double (&sums)[kServoColumns], std::uint8_t state, double dx, double dy, double dz,
+                            double r2, const PairResult& r) {
+  double term[kServoColumns];
+  servo_terms(dx, dy, dz, r2, r.fx, r.fy, r.fz, r.k_n, r.c_n, term);
+  const int columns = state == kTouching ? kServoColumns : kServoStiffnessColumn;
+  for (int c = 0; c < columns; ++c) sums[c] += term[c];
+}
+
+/// Stores particle q's servo sums, where they are recorded.
+inline void finish_servo_sums(const ForceSink& out, std::ptrdiff_t q, const double (&sums)[kServoColumns]) {
+  if (!out.servo_sums) return;
+  double* o = out.servo_sums + kServoColumns * std::size_t(q);
+  for (int c = 0; c < kServoColumns; ++c) o[c] = sums[c];
+}
 
 /// The j side of touching pair k: force and torque on j (and, where the
 /// load is stored, the contact's k_N and c_N).
@@ -248,6 +268,7 @@ void owner_range_scalar(const PairView& v, const PairColumns& cols, const ForceS
                         std::ptrdiff_t i_end) {
   for (std::ptrdiff_t i = i_begin; i < i_end; ++i) {
     double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;  // i side, ascending pairs
+    double servo[kServoColumns] = {};
     for (std::uint32_t k = out.owner_offsets[i]; k < out.owner_offsets[i + 1]; ++k) {
       // The partner's records are the loads that miss: ask for those of a
       // pair a few ahead (the list is in memory order; no effect on results).
@@ -263,8 +284,13 @@ void owner_range_scalar(const PairView& v, const PairColumns& cols, const ForceS
       sfx -= r.fx, sfy -= r.fy, sfz -= r.fz;
       stx += r.tix, sty += r.tiy, stz += r.tiz;
       put_j_side(out, k, cols.j[k], r.fx, r.fy, r.fz, r.tjx, r.tjy, r.tjz, r.k_n, r.c_n);
+      if (out.servo_sums) {
+        const Separation l = separation_of(v, cols, k);
+        add_servo_terms(servo, state, l.dx, l.dy, l.dz, l.r2, r);
+      }
     }
     finish_particle(out, i, sfx, sfy, sfz, stx, sty, stz);
+    finish_servo_sums(out, i, servo);
   }
 }
 

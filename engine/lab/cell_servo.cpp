@@ -4,14 +4,14 @@
 
 namespace soilunit::lab {
 
-void steer_cell(Domain& domain, CellControl& c, const StressReport& stress, double dt_s) {
+void steer_cell(Domain& domain, CellControl& c, const ServoReading& stress, double dt_s) {
   Mat3 l = Mat3::Zero();
   for (int a = 0; a < 3; ++a) {
     if (!c.stress_controlled[a]) {
       l(a, a) = c.strain_rate_1_s[a];
       continue;
     }
-    const double error_Pa = stress.stress_Pa(a, a) - c.target_stress_Pa[a];
+    const double error_Pa = stress.normal_stress_Pa[a] - c.target_stress_Pa[a];
     const double response_Pa_s = stress.axial_stiffness_Pa[a] * dt_s + stress.axial_viscosity_Pa_s[a];
     if (!(response_Pa_s > 0)) {
       // No contacts: no estimate; move at the cap toward the target.

@@ -7,7 +7,8 @@
 // in one step if the contact network deformed affinely:
 //   L_aa = gain * (sigma_aa - target_a) / (C_a dt + eta_a),  |L_aa| <= max rate,
 // with C_a the affine stiffness and eta_a the affine dashpot viscosity of
-// average_stress(). eta matters: a change of strain rate changes the dashpot
+// average_stress() (servo_reading(): the same numbers without a second sweep
+// over the pairs). eta matters: a change of strain rate changes the dashpot
 // forces at once, and at NDAMP 0.7 eta/dt is ~20 C, so a servo that ignored it
 // would overshoot twentyfold and chatter between +-max rate. Both are upper
 // bounds (networks relax non-affinely), so the loop stays stable. Compression
@@ -42,6 +43,6 @@ struct CellControl {
 
 /// Sets domain.velocity_gradient_1_s (diagonal) for the next step and
 /// advances the integral term.
-void steer_cell(Domain& domain, CellControl& control, const StressReport& stress, double dt_s);
+void steer_cell(Domain& domain, CellControl& control, const ServoReading& stress, double dt_s);
 
 }  // namespace soilunit::lab

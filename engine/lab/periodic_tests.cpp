@@ -52,8 +52,8 @@ CompressionResult compress_isotropically(Simulation& sim, const CompressionSetti
   control.gain = c.gain;
   sim.set_step_hook([&](Simulation& sm) {
     SimState& st = sm.mutable_state();
-    const StressReport r = average_stress(st, st.domain.volume_m3());
-    const bool gas = r.stress_Pa.trace() / 3 < 0.05 * c.pressure_Pa;
+    const ServoReading r = servo_reading(st, st.domain.volume_m3());
+    const bool gas = r.mean_stress_Pa() < 0.05 * c.pressure_Pa;
     control.max_strain_rate_1_s = gas ? cap * c.gas_rate_factor : cap;
     steer_cell(st.domain, control, r, sm.dt_s());
   });
@@ -126,7 +126,7 @@ TriaxialRun shear_triaxial(Simulation& sim, const TriaxialSettings& t) {
     SimState& st = sm.mutable_state();
     // Constant engineering rate: dH/dt = -rate H0, so L_zz = -rate H0 / H.
     control.strain_rate_1_s.z() = -rate * cell0(2, 2) / st.domain.cell_m(2, 2);
-    steer_cell(st.domain, control, average_stress(st, st.domain.volume_m3()), sm.dt_s());
+    steer_cell(st.domain, control, servo_reading(st, st.domain.volume_m3()), sm.dt_s());
   });
   run.curve.push_back(measure_point(sim, cell0, rate));
   const double dt = sim.dt_s();

@@ -8,6 +8,7 @@
 
 #include "contact/kernels.hpp"
 #include "contact/submodels/registry.hpp"
+#include "model/servo_terms.hpp"
 
 namespace soilunit {
 
@@ -180,18 +181,19 @@ StressReport average_stress(const SimState& s, double volume_m3) {
       const Index j = pc.j[k];
       const Vec3 l = p.position(j) - p.position(Index(i)) + shift[pc.image[k]];
       const Vec3 f = pc.load[k].force();
-      o[0] += f.x() * l.x(), o[1] += f.y() * l.y(), o[2] += f.z() * l.z();
+      // The servo's terms (model/servo_terms.hpp), as the force stage sums them.
+      double term[kServoColumns];
+      servo_terms(l.x(), l.y(), l.z(), l.x() * l.x() + l.y() * l.y() + l.z() * l.z(), f.x(), f.y(), f.z(),
+                  pc.load[k].stiffness_N_m, pc.load[k].normal_damping_Ns_m, term);
+      o[0] += term[0], o[1] += term[1], o[2] += term[2];
       o[3] += 0.5 * (f.x() * l.y() + f.y() * l.x());
       o[4] += 0.5 * (f.x() * l.z() + f.z() * l.x());
       o[5] += 0.5 * (f.y() * l.z() + f.z() * l.y());
       if (pc.touching[k] == 1) {
-        const double inv_l2 = 1.0 / l.squaredNorm();
-        const double k_over_l2 = pc.load[k].stiffness_N_m * inv_l2;  // 0 under Hertz
-        const double c_over_l2 = pc.load[k].normal_damping_Ns_m * inv_l2;
-        const double lx4 = l.x() * l.x() * l.x() * l.x(), ly4 = l.y() * l.y() * l.y() * l.y(),
-                     lz4 = l.z() * l.z() * l.z() * l.z();
-        o[6] += k_over_l2 * lx4, o[7] += k_over_l2 * ly4, o[8] += k_over_l2 * lz4;
-        o[11] += c_over_l2 * lx4, o[12] += c_over_l2 * ly4, o[13] += c_over_l2 * lz4;
+        o[6] += term[kServoStiffnessColumn], o[7] += term[kServoStiffnessColumn + 1],
+            o[8] += term[kServoStiffnessColumn + 2];
+        o[11] += term[kServoViscosityColumn], o[12] += term[kServoViscosityColumn + 1],
+            o[13] += term[kServoViscosityColumn + 2];
         o[9] += f.norm();
         o[10] += 1.0;
       }
@@ -212,6 +214,29 @@ StressReport average_stress(const SimState& s, double volume_m3) {
   r.axial_viscosity_Pa_s = Vec3(t[11], t[12], t[13]) * inv_v;
   r.mean_contact_force_N = t[10] > 0 ? t[9] / t[10] : 0.0;
   return r;
+}
+
+ServoReading servo_reading_of(const StressReport& r) {
+  return {r.stress_Pa.diagonal(), r.axial_stiffness_Pa, r.axial_viscosity_Pa_s};
+}
+
+ServoReading servo_reading(const SimState& s, double volume_m3) {
+  if (!s.record_pair_forces) throw std::logic_error("servo_reading needs SimState::record_pair_forces");
+  const ParticleArrays& p = s.particles;
+  const std::size_t n = p.size();
+  if (!s.servo_sums_current || s.servo_sums.size() != n * kServoColumns)
+    return servo_reading_of(average_stress(s, volume_m3));
+  // The sums average_stress() forms, in its order: per owner its pairs then
+  // its kinetic part, then the owners in index order.
+  double t[kServoColumns] = {};
+  const double* o = s.servo_sums.data();
+  for (std::size_t i = 0; i < n; ++i, o += kServoColumns) {
+    const double m = p.mass_kg[i];
+    t[0] += o[0] + m * p.vx[i] * p.vx[i], t[1] += o[1] + m * p.vy[i] * p.vy[i], t[2] += o[2] + m * p.vz[i] * p.vz[i];
+    for (int c = kServoStiffnessColumn; c < kServoColumns; ++c) t[c] += o[c];
+  }
+  const double inv_v = 1.0 / volume_m3;
+  return {Vec3(t[0], t[1], t[2]) * inv_v, Vec3(t[3], t[4], t[5]) * inv_v, Vec3(t[6], t[7], t[8]) * inv_v};
 }
 
 double unbalanced_force_ratio(const CompiledModel& m, const SimState& s, double mean_contact_force_N) {

@@ -1,5 +1,7 @@
-// Measurements taken between steps, as their own stage over the state (never
-// as side effects of the force loop), so they do not depend on thread order.
+// Measurements taken between steps, as their own stage over the state, so
+// they do not depend on thread order. The one exception, the servo's reading,
+// uses sums the force stage forms per owner, in the same order for any
+// thread count.
 #pragma once
 
 #include <vector>
@@ -53,6 +55,22 @@ struct StressReport {
 /// the linear law for the stiffness and viscosity estimates (0 under Hertz).
 /// Deterministic: per-owner sums in pair order, then owners in index order.
 StressReport average_stress(const SimState& state, double volume_m3);
+
+/// What a stress servo reads of the cell every step (lab/cell_servo.hpp):
+/// average_stress()'s normal stresses, axial stiffness and viscosity.
+struct ServoReading {
+  Vec3 normal_stress_Pa = Vec3::Zero();  ///< sigma_aa, compression positive
+  Vec3 axial_stiffness_Pa = Vec3::Zero();
+  Vec3 axial_viscosity_Pa_s = Vec3::Zero();
+  double mean_stress_Pa() const { return (normal_stress_Pa.x() + normal_stress_Pa.y() + normal_stress_Pa.z()) / 3; }
+};
+ServoReading servo_reading_of(const StressReport& report);
+/// The same numbers as servo_reading_of(average_stress(state, volume_m3)),
+/// to the bit, from the sums the last force stage formed of its contacts
+/// (SimState::servo_sums) and the current velocities: no sweep over the
+/// pairs. Without those sums (the last force stage did not record pair
+/// forces), that sweep. Needs state.record_pair_forces.
+ServoReading servo_reading(const SimState& state, double volume_m3);
 
 /// Unbalanced-force ratio: mean |net force| over the mobile particles divided
 /// by the mean |contact force| (the usual quasi-static criterion; 0 when no

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/bonds.hpp"
+#include "core/cache_aligned.hpp"
 #include "core/domain.hpp"
 #include "core/packed_particles.hpp"
 #include "core/particles.hpp"
@@ -36,6 +37,14 @@ struct SimState {
   /// thread they are otherwise summed without being stored). Stress
   /// measurements (measure/measure.hpp) need it.
   bool record_pair_forces = false;
+  /// Where record_pair_forces is set, the force stage also sums each
+  /// owner's servo terms over its touching pairs in ascending pair order:
+  /// kServoColumns per particle (model/servo_terms.hpp). They describe that
+  /// stage's positions and forces; servo_sums_current says the last force
+  /// stage wrote them (measure.hpp's servo_reading falls back to a sweep
+  /// otherwise).
+  CacheAlignedVector<double> servo_sums;
+  bool servo_sums_current = false;
   double face_pressure_Pa = 0.0;  ///< pressure on SimModel::pressure_faces
   IdMap ids;                      ///< for bonds and faces; refreshed after each rebuild
   PackedParticles packed;         ///< the pair kernel's inputs (packed_particles.hpp)

@@ -237,6 +237,89 @@ TEST(Determinism, SimdKernelSameBitsAsScalar) {
   }
 }
 
+/// Runs `scene` with pair forces recorded and, every 25 steps, compares the
+/// servo's reading of the force stage's sums with the same reading from a
+/// sweep over the pairs (average_stress), bit for bit. Counts the readings
+/// compared while contacts carried stress and viscosity (so the check cannot
+/// pass on an empty bed).
+struct ReadingsCompared {
+  int with_stress = 0, with_viscosity = 0;
+};
+ReadingsCompared compare_servo_readings(const BedScene& scene, int threads, int lanes, const Mat3& velocity_gradient) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  SimState state = scene.state;
+  state.domain.velocity_gradient_1_s = velocity_gradient;
+  state.record_pair_forces = true;
+  KernelOptions kernel;
+  kernel.max_lanes = lanes;
+  Simulation sim(scene.model, state, kernel);
+  ReadingsCompared compared;
+  sim.set_step_hook([&](Simulation& s) {
+    if (s.state().step % 25 != 0) return;
+    EXPECT_TRUE(s.state().servo_sums_current);
+    const double volume_m3 = s.state().domain.volume_m3();
+    const ServoReading fused = servo_reading(s.state(), volume_m3);
+    const ServoReading swept = servo_reading_of(average_stress(s.state(), volume_m3));
+    double a[9], b[9];
+    for (int c = 0; c < 3; ++c) {
+      a[c] = fused.normal_stress_Pa[c], a[3 + c] = fused.axial_stiffness_Pa[c], a[6 + c] = fused.axial_viscosity_Pa_s[c];
+      b[c] = swept.normal_stress_Pa[c], b[3 + c] = swept.axial_stiffness_Pa[c], b[6 + c] = swept.axial_viscosity_Pa_s[c];
+    }
+    EXPECT_EQ(0, std::memcmp(a, b, sizeof a)) << "step " << s.state().step << ": sigma_xx " << a[0] << " against "
+                                              << b[0] << ", eta_x " << a[6] << " against " << b[6];
+    compared.with_stress += a[2] != 0;
+    compared.with_viscosity += a[6] > 0;
+  });
+  sim.run(3000);
+  omp_set_num_threads(saved);
+  return compared;
+}
+
+// The servo of the periodic cell reads the stress every step from sums the
+// force stage forms (model/servo_terms.hpp), not from a second sweep over
+// the pairs; both must give the same bits on every kernel path: the scalar
+// loop (with capillary bridges that carry force but no spring, and Hertz,
+// where k_N is 0), the four- and eight-lane kernels, one and two threads,
+// fixed particles, a deforming cell.
+TEST(Determinism, ServoReadingFromTheForceStageSameBitsAsTheSweep) {
+  BedScene scene = small_bed(0.1);
+  ParticleArrays& p = scene.state.particles;
+  for (std::size_t i = 0; i < p.size(); i += 40) p.inv_mass_1_kg[i] = p.inv_inertia_1_kgm2[i] = 0.0;
+  Mat3 shear = Mat3::Zero();
+  shear(0, 2) = 0.5, shear(1, 1) = -0.2;
+  for (int lanes : {1, 4, 8}) {
+    if (lanes > 1 && lanes > simd_pair_kernel_lanes()) continue;
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(testing::Message() << lanes << " pairs per vector, " << threads << " threads");
+      EXPECT_GT(compare_servo_readings(scene, threads, lanes, shear).with_viscosity, 100);
+    }
+  }
+  BedScene wet = small_bed(0.1);
+  wet.model.pair_coefficients[0].capillary_gamma_N_m = 0.072;
+  wet.model.pair_coefficients[0].capillary_vol = 0.1;
+  wet.model.law.normal_law = NormalLaw::kHertzMindlin;
+  wet.model.time_step_s = 5e-6;
+  SCOPED_TRACE("capillary bridges, Hertz");
+  // Hertz records no k_N or c_N (0), so only the stresses carry numbers.
+  EXPECT_GT(compare_servo_readings(wet, 2, 8, Mat3::Zero()).with_stress, 100);
+}
+
+// Where the last force stage did not record the pair forces, the reading
+// falls back to the sweep rather than to stale sums.
+TEST(Determinism, ServoReadingWithoutTheForceStageSumsSweeps) {
+  const BedScene scene = small_bed(0.0);
+  Simulation sim(scene.model, scene.state);
+  sim.run(2000);
+  sim.mutable_state().record_pair_forces = true;  // after the last force stage
+  EXPECT_FALSE(sim.state().servo_sums_current);
+  const double volume_m3 = sim.state().domain.volume_m3();
+  const ServoReading r = servo_reading(sim.state(), volume_m3);
+  const ServoReading swept = servo_reading_of(average_stress(sim.state(), volume_m3));
+  EXPECT_EQ(r.normal_stress_Pa, swept.normal_stress_Pa);
+  EXPECT_EQ(r.axial_stiffness_Pa, swept.axial_stiffness_Pa);
+}
+
 // The check above must be able to fail: a different seed changes the bits.
 TEST(Determinism, ComparisonDetectsADifferentRun) {
   BedSceneOptions o;
