@@ -2,10 +2,12 @@
 // against the report's own specimens, and a row's check stored with it and
 // shown by show and the Markdown export.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +51,46 @@ TEST(FullSizeCheck, TheReportsRevHoldsItsCylindersSolids) {
               0.05 * 26110);
 }
 
+
+/// Counts the rows a query returns.
+int count_rows(sqlite3* db, const std::string& sql) {
+  int n = 0;
+  sqlite3_exec(
+      db, sql.c_str(), [](void* count, int, char**, char**) { return ++*static_cast<int*>(count), 0; }, &n, nullptr);
+  return n;
+}
+
+/// scripts/campaign_cost.py on the library in `dir`: one line for its one
+/// finished campaign, with the library's evaluation counts per stage and its
+/// latest full-size check.
+void expect_cost_table_matches_library(const fs::path& dir) {
+  const std::string cmd = "python3 \"" + std::string(SOILUNIT_SOURCE_DIR) + "/scripts/campaign_cost.py\" \"" +
+                          (dir / "lib.db").string() + "\" > \"" + (dir / "cost.md").string() + "\" 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::stringstream text;
+  text << std::ifstream(dir / "cost.md").rdbuf();
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(text, line);)
+    if (line.rfind("| small |", 0) == 0) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 1u) << text.str();
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2((dir / "lib.db").string().c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  const auto stage = [&](const char* name) {
+    return count_rows(db, std::string("SELECT 1 FROM evaluations WHERE stage = '") + name + "'");
+  };
+  std::ostringstream expected;
+  expected << "| 150 | " << stage("density") << " / " << stage("strength") << " / " << stage("verify") << " |";
+  const std::string counts = expected.str();
+  EXPECT_GT(stage("strength"), 0);
+  EXPECT_NE(lines[0].find(counts), std::string::npos) << lines[0] << " against " << counts;
+  sqlite3_close(db);
+  library::Library lib((dir / "lib.db").string());
+  const library::FullSizeCheckRecord latest = lib.full_size_checks(1).back();
+  char full[64];
+  std::snprintf(full, sizeof full, "(%+.2f deg, %d spheres)", latest.delta_phi_peak_deg, int(latest.particles));
+  EXPECT_NE(lines[0].find(full), std::string::npos) << lines[0] << " against " << full;
+  EXPECT_NE(lines[0].find("(30 ± 10)"), std::string::npos) << lines[0];
+}
 
 TEST(FullSizeCheck, IsStoredWithTheRowAndShown) {
   const fs::path dir = fs::temp_directory_path() / ("soilunit_fullsize_" + std::to_string(::getpid()));
@@ -100,6 +142,7 @@ TEST(FullSizeCheck, IsStoredWithTheRowAndShown) {
   EXPECT_NE(out.find("200 spheres (seeds 3, 4)"), std::string::npos) << out;
   std::tie(code, out) = soilunit_cli("fullsize 9" + db, dir / "log");
   EXPECT_EQ(code, 2) << out;
+  expect_cost_table_matches_library(dir);
   fs::remove_all(dir);
 }
 
