@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Where a library's calibration time went, one line per finished campaign.
 
-    python3 scripts/campaign_cost.py soilunit.db
+    python3 scripts/campaign_cost.py soilunit.db [--seconds]
 
 Markdown table: state, spheres, evaluations (density / strength / verify),
 wall time of the campaign (soil unit stored minus campaign created), its split
@@ -12,7 +12,8 @@ calibration seed also packs its specimen, which counts with them; evaluations
 stored before the steps were recorded count whole under shearing) and overhead
 (the rest: optimizer, database, summaries; the two clocks differ by up to
 1 s); then the row's full-size check (its wall time and delta phi_peak), and
-the final D_rel and phi_peak against their goals. Reads the library only
+the final D_rel and phi_peak against their goals. --seconds gives every time
+column in seconds (one decimal) instead of minutes. Reads the library only
 (Python's sqlite3).
 """
 import datetime
@@ -27,17 +28,19 @@ def seconds(a, b):
 
 
 def main():
-    if len(sys.argv) != 2:
+    args = [a for a in sys.argv[1:] if a != "--seconds"]
+    if len(args) != 1:
         sys.exit(__doc__)
-    db = sqlite3.connect("file:%s?mode=ro" % sys.argv[1], uri=True)
+    unit, per_unit = ("s", 1.0) if "--seconds" in sys.argv[1:] else ("min", 60.0)
+    db = sqlite3.connect("file:%s?mode=ro" % args[0], uri=True)
     has_full_size = db.execute(
         "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'full_size_checks'").fetchone()[0] > 0
     rows = db.execute(
         "SELECT c.id, c.name, c.created_at, s.created_at, s.row_json, s.id FROM campaigns c "
         "JOIN soil_units s ON s.campaign_id = c.id WHERE c.status = 'done' ORDER BY c.id").fetchall()
-    print("| state | spheres | evaluations (density / strength / verify) | wall [min] | packing [min] "
-          "| consolidation [min] | shearing [min] | overhead [s] | full-size check [min] (dphi_peak) "
-          "| D_rel [%] (goal) | phi_peak [deg] (goal) |")
+    print(("| state | spheres | evaluations (density / strength / verify) | wall [{u}] | packing [{u}] "
+           "| consolidation [{u}] | shearing [{u}] | overhead [s] | full-size check [{u}] (dphi_peak) "
+           "| D_rel [%] (goal) | phi_peak [deg] (goal) |").format(u=unit))
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for cid, name, started, stored, row_json, unit_id in rows:
         row = json.loads(row_json)
@@ -66,7 +69,7 @@ def main():
             check = db.execute("SELECT wall_s, delta_phi_peak_deg, particles FROM full_size_checks "
                                "WHERE soil_unit_id = ? ORDER BY id DESC LIMIT 1", (unit_id,)).fetchone()
             if check:
-                full = "%.1f (%+.2f deg, %d spheres)" % (check[0] / 60, check[1], check[2])
+                full = "%.1f (%+.2f deg, %d spheres)" % (check[0] / per_unit, check[1], check[2])
 
         def goal(key, digits):
             g = goals.get(key)
@@ -78,8 +81,8 @@ def main():
                                            "" if g["met"] else " **missed**")
 
         print("| %s | %s | %d / %d / %d | %.1f | %.1f | %.1f | %.1f | %.0f | %s | %s | %s |" % (
-            name, row.get("n_spheres", "-"), count["density"], count["strength"], count["verify"], total / 60,
-            packing / 60, consolidation / 60, shearing / 60,
+            name, row.get("n_spheres", "-"), count["density"], count["strength"], count["verify"], total / per_unit,
+            packing / per_unit, consolidation / per_unit, shearing / per_unit,
             max(0.0, total - packing - consolidation - shearing), full, goal("D_rel_pct", 1),
             goal("phi_peak_deg", 2)))
 

@@ -62,7 +62,8 @@ struct ServoReading {
   Vec3 normal_stress_Pa = Vec3::Zero();  ///< sigma_aa, compression positive
   Vec3 axial_stiffness_Pa = Vec3::Zero();
   Vec3 axial_viscosity_Pa_s = Vec3::Zero();
-  double mean_stress_Pa() const { return (normal_stress_Pa.x() + normal_stress_Pa.y() + normal_stress_Pa.z()) / 3; }
+  /// trace / 3, summed as Eigen's trace() of average_stress() sums it: x + (y + z).
+  double mean_stress_Pa() const { return (normal_stress_Pa.x() + (normal_stress_Pa.y() + normal_stress_Pa.z())) / 3; }
 };
 ServoReading servo_reading_of(const StressReport& report);
 /// The same numbers as servo_reading_of(average_stress(state, volume_m3)),

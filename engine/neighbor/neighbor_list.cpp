@@ -195,6 +195,7 @@ void find_wall_candidates(const CompiledModel& model, SimState& s, const std::ve
 
 void rebuild_neighbor_lists(const CompiledModel& model, SimState& s) {
   s.packed.current = false;  // positions wrap and the particles are re-sorted
+  s.servo_sums_current = false;  // so are the force stage's per-owner sums
   ParticleArrays& p = s.particles;
   const std::size_t n = p.size();
 

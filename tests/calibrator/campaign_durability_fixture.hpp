@@ -79,8 +79,9 @@ class CampaignDurability : public CampaignCli {
       library::Library killed((dir_ / db).string());
       const std::size_t units = killed.soil_units().size();
       EXPECT_LE(units, 1u) << fault;
-      if (!killed.campaigns().empty())
+      if (!killed.campaigns().empty()) {
         EXPECT_EQ(units == 1, killed.campaigns()[0].status == "done") << fault << ": a unit without its status";
+      }
     }
     ASSERT_EQ(run(db, "rerun.log"), 0) << fault << "\n" << read("rerun.log");
     expect_same_as_whole(db, "killed at " + fault);

@@ -60,12 +60,33 @@ int count_rows(sqlite3* db, const std::string& sql) {
   return n;
 }
 
+/// The first column of the first row a query returns, as a number.
+double query_number(sqlite3* db, const std::string& sql) {
+  double value = std::nan("");
+  sqlite3_exec(
+      db, sql.c_str(),
+      [](void* out, int, char** text, char**) { return *static_cast<double*>(out) = std::atof(text[0]), 0; }, &value,
+      nullptr);
+  return value;
+}
+
+/// The numbers in the cells of a Markdown table line ("| a | 1.5 | ..."), by column.
+std::vector<double> cell_numbers(const std::string& line) {
+  std::vector<double> cells;
+  std::stringstream in(line);
+  std::string cell;
+  std::getline(in, cell, '|');  // before the first bar
+  while (std::getline(in, cell, '|')) cells.push_back(std::atof(cell.c_str()));
+  return cells;
+}
+
 /// scripts/campaign_cost.py on the library in `dir`: one line for its one
-/// finished campaign, with the library's evaluation counts per stage and its
+/// finished campaign, with the library's evaluation counts per stage, its
+/// evaluations' time split into packing, consolidation and shearing, and its
 /// latest full-size check.
 void expect_cost_table_matches_library(const fs::path& dir) {
   const std::string cmd = "python3 \"" + std::string(SOILUNIT_SOURCE_DIR) + "/scripts/campaign_cost.py\" \"" +
-                          (dir / "lib.db").string() + "\" > \"" + (dir / "cost.md").string() + "\" 2>&1";
+                          (dir / "lib.db").string() + "\" --seconds > \"" + (dir / "cost.md").string() + "\" 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::stringstream text;
   text << std::ifstream(dir / "cost.md").rdbuf();
@@ -83,6 +104,16 @@ void expect_cost_table_matches_library(const fs::path& dir) {
   const std::string counts = expected.str();
   EXPECT_GT(stage("strength"), 0);
   EXPECT_NE(lines[0].find(counts), std::string::npos) << lines[0] << " against " << counts;
+  // Columns 3-7: wall, packing, consolidation, shearing, overhead [s]. The
+  // three parts split the evaluations' own wall times (each printed to
+  // 0.05 s); the campaign's wall, from other clocks, holds them.
+  const std::vector<double> cells = cell_numbers(lines[0]);
+  ASSERT_GE(cells.size(), 8u) << lines[0];
+  const double evaluations_s = query_number(db, "SELECT sum(wall_s) FROM evaluations WHERE stage != 'warm-start'");
+  EXPECT_NEAR(cells[4] + cells[5] + cells[6], evaluations_s, 0.15) << lines[0];
+  EXPECT_GT(cells[5], 0.0) << "no consolidation time: " << lines[0];
+  EXPECT_GT(cells[6], 0.0) << "no shearing time: " << lines[0];
+  EXPECT_GE(cells[3] + 1.0, evaluations_s) << lines[0];
   sqlite3_close(db);
   library::Library lib((dir / "lib.db").string());
   const library::FullSizeCheckRecord latest = lib.full_size_checks(1).back();

@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -243,7 +244,8 @@ TEST(Determinism, SimdKernelSameBitsAsScalar) {
 /// compared while contacts carried stress and viscosity (so the check cannot
 /// pass on an empty bed).
 struct ReadingsCompared {
-  int with_stress = 0, with_viscosity = 0;
+  int with_viscosity = 0;  ///< readings with contacts carrying viscosity
+  std::size_t bridges_only = 0;  ///< capillary bridges without overlap, summed over the readings
 };
 ReadingsCompared compare_servo_readings(const BedScene& scene, int threads, int lanes, const Mat3& velocity_gradient) {
   const int saved = omp_get_max_threads();
@@ -268,8 +270,9 @@ ReadingsCompared compare_servo_readings(const BedScene& scene, int threads, int 
     }
     EXPECT_EQ(0, std::memcmp(a, b, sizeof a)) << "step " << s.state().step << ": sigma_xx " << a[0] << " against "
                                               << b[0] << ", eta_x " << a[6] << " against " << b[6];
-    compared.with_stress += a[2] != 0;
     compared.with_viscosity += a[6] > 0;
+    const std::vector<std::uint8_t>& touching = s.state().pairs.touching;
+    compared.bridges_only += std::size_t(std::count(touching.begin(), touching.end(), std::uint8_t(2)));
   });
   sim.run(3000);
   omp_set_num_threads(saved);
@@ -280,8 +283,8 @@ ReadingsCompared compare_servo_readings(const BedScene& scene, int threads, int 
 // force stage forms (model/servo_terms.hpp), not from a second sweep over
 // the pairs; both must give the same bits on every kernel path: the scalar
 // loop (with capillary bridges that carry force but no spring, and Hertz,
-// where k_N is 0), the four- and eight-lane kernels, one and two threads,
-// fixed particles, a deforming cell.
+// where k_N is 0), the four- and eight-lane kernels (each this processor
+// runs), one and two threads, fixed particles, a deforming cell.
 TEST(Determinism, ServoReadingFromTheForceStageSameBitsAsTheSweep) {
   BedScene scene = small_bed(0.1);
   ParticleArrays& p = scene.state.particles;
@@ -301,23 +304,53 @@ TEST(Determinism, ServoReadingFromTheForceStageSameBitsAsTheSweep) {
   wet.model.law.normal_law = NormalLaw::kHertzMindlin;
   wet.model.time_step_s = 5e-6;
   SCOPED_TRACE("capillary bridges, Hertz");
-  // Hertz records no k_N or c_N (0), so only the stresses carry numbers.
-  EXPECT_GT(compare_servo_readings(wet, 2, 8, Mat3::Zero()).with_stress, 100);
+  // Hertz records no k_N or c_N (0), so only the stresses carry numbers;
+  // the bridges that do not overlap add force but no spring.
+  EXPECT_GT(compare_servo_readings(wet, 2, 8, Mat3::Zero()).bridges_only, 0u);
 }
 
-// Where the last force stage did not record the pair forces, the reading
-// falls back to the sweep rather than to stale sums.
-TEST(Determinism, ServoReadingWithoutTheForceStageSumsSweeps) {
+/// The nine numbers of a reading, for bit comparisons.
+std::array<double, 9> columns_of(const ServoReading& r) {
+  return {r.normal_stress_Pa.x(),   r.normal_stress_Pa.y(),   r.normal_stress_Pa.z(),
+          r.axial_stiffness_Pa.x(), r.axial_stiffness_Pa.y(), r.axial_stiffness_Pa.z(),
+          r.axial_viscosity_Pa_s.x(), r.axial_viscosity_Pa_s.y(), r.axial_viscosity_Pa_s.z()};
+}
+
+// Sums of an older force stage are never read: after steps that did not
+// record (the sums keep their size and their old values), the reading is
+// the sweep's; the first recorded stage makes the sums current again.
+TEST(Determinism, ServoReadingOfAnOlderForceStageSweeps) {
   const BedScene scene = small_bed(0.0);
-  Simulation sim(scene.model, scene.state);
-  sim.run(2000);
-  sim.mutable_state().record_pair_forces = true;  // after the last force stage
+  SimState state = scene.state;
+  state.record_pair_forces = true;
+  Simulation sim(scene.model, state);
+  sim.run(1500);
+  ASSERT_TRUE(sim.state().servo_sums_current);
+  const std::vector<double> recorded(sim.state().servo_sums.begin(), sim.state().servo_sums.end());
+  sim.mutable_state().record_pair_forces = false;
+  sim.run(500);  // the bed moves on; the sums stay those of step 1500
   EXPECT_FALSE(sim.state().servo_sums_current);
+  ASSERT_EQ(sim.state().servo_sums.size(), recorded.size());
+  sim.mutable_state().record_pair_forces = true;  // after the last force stage
   const double volume_m3 = sim.state().domain.volume_m3();
-  const ServoReading r = servo_reading(sim.state(), volume_m3);
-  const ServoReading swept = servo_reading_of(average_stress(sim.state(), volume_m3));
-  EXPECT_EQ(r.normal_stress_Pa, swept.normal_stress_Pa);
-  EXPECT_EQ(r.axial_stiffness_Pa, swept.axial_stiffness_Pa);
+  const auto swept = [&] { return columns_of(servo_reading_of(average_stress(sim.state(), volume_m3))); };
+  EXPECT_EQ(columns_of(servo_reading(sim.state(), volume_m3)), swept());
+  sim.run(1);  // a recorded stage
+  EXPECT_TRUE(sim.state().servo_sums_current);
+  EXPECT_EQ(columns_of(servo_reading(sim.state(), volume_m3)), swept());
+  EXPECT_GT(columns_of(servo_reading(sim.state(), volume_m3))[6], 0.0) << "no contact carried viscosity";
+}
+
+// A neighbor rebuild re-sorts the particles: the sums it leaves are not read.
+TEST(Determinism, ServoSumsAreNotCurrentAfterARebuild) {
+  const BedScene scene = small_bed(0.0);
+  SimState state = scene.state;
+  state.record_pair_forces = true;
+  Simulation sim(scene.model, state);
+  sim.run(200);
+  ASSERT_TRUE(sim.state().servo_sums_current);
+  sim.rebuild_neighbors();
+  EXPECT_FALSE(sim.state().servo_sums_current);
 }
 
 // The check above must be able to fail: a different seed changes the bits.
