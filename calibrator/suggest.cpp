@@ -2,6 +2,7 @@
 #include "nlopt_objective.hpp"
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -75,8 +76,17 @@ std::vector<Group> groups_of(library::Library& library, const SuggestRequest& re
     }
     g.target = std::move(t);
   }
+  // The fit must depend on what the library holds, not on the order it was
+  // stored in: campaigns finished in another order give the same bits.
+  const auto by_point = [](const Sample& a, const Sample& b) {
+    return std::tie(a.point, a.value) < std::tie(b.point, b.value);
+  };
   std::vector<Group> out;
-  for (auto& [key, g] : by_key) out.push_back(std::move(g));
+  for (auto& [key, g] : by_key) {
+    std::sort(g.density.begin(), g.density.end(), by_point);
+    std::sort(g.strength.begin(), g.strength.end(), by_point);
+    out.push_back(std::move(g));
+  }
   return out;
 }
 

@@ -119,10 +119,11 @@ class SuggestLibrary : public ::testing::Test {
 
   /// A campaign of `target` whose packings sample mu_p on a grid and whose
   /// triaxial tests sample (mu_p, mu_t) on a grid, every value from the known response.
-  std::int64_t sampled_campaign(library::Library& lib, const json& target, int grid = 5) {
+  std::int64_t sampled_campaign(library::Library& lib, const json& target, int grid = 5, bool reversed = false) {
     const calibrator::Target t = calibrator::parse_target(target.dump(), "synthetic.json");
     const std::int64_t id = calibrator::open_campaign_of(t, lib).id;
-    for (int i = 0; i < grid; ++i) {
+    for (int k = 0; k < grid; ++k) {
+      const int i = reversed ? grid - 1 - k : k;
       const double mu_p = 0.1 + 0.8 * i / (grid - 1);
       store(lib, id, "density", {{"seed", 1}, {"packing", {{"packing.mu_sliding", mu_p}}}},
             {{"D_rel_pct", d_rel_of(mu_p)}, {"void_ratio", 0.7}});
@@ -185,6 +186,28 @@ TEST_F(SuggestLibrary, FindsTheParametersOfAStateBetweenTheSamples) {
     EXPECT_LE(hi, s.sampled_box.at(name).second);
     EXPECT_LT(hi - lo, s.sampled_box.at(name).second - s.sampled_box.at(name).first) << name << ": a box that shrank";
   }
+}
+
+// The suggestion depends on what the library holds, not on the order it was
+// stored in: campaigns finished in another order, or their evaluations
+// stored in another order, give the same bits.
+TEST_F(SuggestLibrary, TheSuggestionDoesNotDependOnTheOrderOfStorage) {
+  calibrator::SuggestRequest r;
+  r.phi_peak_deg = 33, r.d_rel_pct = 45;
+  calibrator::Suggestion first;
+  {
+    library::Library lib(path_.string());
+    sampled_campaign(lib, mono_target(), 5, false);
+    first = calibrator::suggest(lib, r);
+  }
+  TearDown();
+  library::Library lib(path_.string());
+  sampled_campaign(lib, mono_target(), 5, true);
+  const calibrator::Suggestion second = calibrator::suggest(lib, r);
+  EXPECT_EQ(first.parameters, second.parameters);
+  EXPECT_EQ(first.phi_peak_deg.mean, second.phi_peak_deg.mean);
+  EXPECT_EQ(first.phi_peak_deg.sd, second.phi_peak_deg.sd);
+  EXPECT_EQ(first.d_rel_pct.mean, second.d_rel_pct.mean);
 }
 
 TEST_F(SuggestLibrary, RefusesARequestOutsideTheSampledResponsesWithTheNearestRows) {
