@@ -164,6 +164,7 @@ SOILUNIT_LANES_INLINE std::uint32_t split_block(const PairView& v, const PairCol
 }
 
 #include "contact/law.inc"
+#include "model/servo_terms.inc"
 #include "forces/pair_batch_lanes.inc"
 
 #undef SOILUNIT_LANES_INLINE
@@ -301,6 +302,7 @@ SOILUNIT_LANES_INLINE std::uint32_t split_block(const PairView& v, const PairCol
 }
 
 #include "contact/law.inc"
+#include "model/servo_terms.inc"
 #include "forces/pair_batch_lanes.inc"
 
 #undef SOILUNIT_LANES_INLINE

@@ -319,11 +319,16 @@ std::array<double, 9> columns_of(const ServoReading& r) {
 // Sums of an older force stage are never read: after steps that did not
 // record (the sums keep their size and their old values), the reading is
 // the sweep's; the first recorded stage makes the sums current again.
+/// The small bed with pair forces recorded from its first force stage.
+BedScene recording_bed() {
+  BedScene scene = small_bed(0.0);
+  scene.state.record_pair_forces = true;
+  return scene;
+}
+
 TEST(Determinism, ServoReadingOfAnOlderForceStageSweeps) {
-  const BedScene scene = small_bed(0.0);
-  SimState state = scene.state;
-  state.record_pair_forces = true;
-  Simulation sim(scene.model, state);
+  const BedScene scene = recording_bed();
+  Simulation sim(scene.model, scene.state);
   sim.run(1500);
   ASSERT_TRUE(sim.state().servo_sums_current);
   const std::vector<double> recorded(sim.state().servo_sums.begin(), sim.state().servo_sums.end());
@@ -343,10 +348,8 @@ TEST(Determinism, ServoReadingOfAnOlderForceStageSweeps) {
 
 // A neighbor rebuild re-sorts the particles: the sums it leaves are not read.
 TEST(Determinism, ServoSumsAreNotCurrentAfterARebuild) {
-  const BedScene scene = small_bed(0.0);
-  SimState state = scene.state;
-  state.record_pair_forces = true;
-  Simulation sim(scene.model, state);
+  const BedScene scene = recording_bed();
+  Simulation sim(scene.model, scene.state);
   sim.run(200);
   ASSERT_TRUE(sim.state().servo_sums_current);
   sim.rebuild_neighbors();
