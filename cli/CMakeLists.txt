@@ -13,6 +13,8 @@ add_executable(soilunit
   cmd_convert.cpp
   cmd_suggest.cpp
   cmd_fullsize.cpp
+  cmd_assemble.cpp
+  geostatic_report.cpp
 )
 set_target_properties(soilunit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(soilunit PRIVATE SOILUNIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

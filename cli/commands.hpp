@@ -36,6 +36,8 @@ void register_shear_command(CLI::App& app);
 void register_study_command(CLI::App& app);
 /// `soilunit calibrate|query|show|export|import-reference ...` (cmd_library.cpp).
 void register_library_commands(CLI::App& app);
+/// `soilunit assemble ...` (cmd_assemble.cpp).
+void register_assemble_command(CLI::App& app);
 /// `soilunit crosscheck ...` (cmd_crosscheck.cpp).
 void register_crosscheck_command(CLI::App& app);
 /// `soilunit fullsize ...` (cmd_fullsize.cpp).

@@ -45,6 +45,12 @@ soilunit_layer(decks
           decks/keyword_fields.cpp decks/lsdyna_deck.cpp decks/lsdyna_triaxial_deck.cpp decks/engine_curve.cpp decks/engine_process.cpp decks/engine_triaxial.cpp
   BELOW soilunit_lab)
 
+# Megascopic bodies: regions of soil units tiled into a container, settled
+# under gravity, and their geostatic stresses (report Sec. 4.3).
+soilunit_layer(assembly
+  SOURCES assembly/container.cpp assembly/region_fill.cpp assembly/body.cpp assembly/geostatic.cpp
+  BELOW soilunit_lab)
+
 # GCC 12 warns "may be used uninitialized" inside its own AVX-512 intrinsics
 # (the undefined pass-through operand of the unmasked forms; GCC PR 105593,
 # fixed in GCC 12.3). The AVX-512 pair kernel lives in forces.cpp.
@@ -54,7 +60,7 @@ endif()
 
 # The whole engine, for what sits above it (calibrator, command line, tests).
 add_library(soilunit_engine INTERFACE)
-target_link_libraries(soilunit_engine INTERFACE soilunit_lab soilunit_scenes soilunit_decks)
+target_link_libraries(soilunit_engine INTERFACE soilunit_lab soilunit_scenes soilunit_decks soilunit_assembly)
 
 # Everything the engine links, transitively, must be free of NLopt and SQLite.
 function(soilunit_collect_links target out)

@@ -37,6 +37,11 @@ struct DepositionSettings {
   double kinetic_energy_tolerance = 1e-6;
   std::uint64_t check_every_steps = 500;
   std::uint64_t max_steps = 5'000'000;
+  /// Start the checks once the grains have moved (the kinetic-energy ratio
+  /// has exceeded ten times its tolerance) instead of after the fall time of
+  /// the highest sphere: a body that starts packed (assembly/body.hpp) has
+  /// nothing to fall, and at rest before gravity loads it would pass both.
+  bool wait_for_motion = false;
 };
 
 struct DepositionResult {
@@ -60,12 +65,27 @@ double grain_froude_squared(const SimModel& model, const SimState& state);
 
 /// Height of a settled specimen above the floor: the top of its highest sphere [m].
 double specimen_height_m(const SimState& state);
+/// A vessel's cross-section for the surface height: the rectangle
+/// [-half_x_m, half_x_m] x [-half_y_m, half_y_m], or the circle of radius
+/// half_x_m inside it (round); `walled`: side walls bound it (else periodic).
+struct Footprint {
+  double half_x_m = 0;
+  double half_y_m = 0;
+  bool round = true;
+  bool walled = true;
+};
 /// Mean height of the free surface [m]: the top of the highest sphere in each
-/// cell of a square grid (two mean diameters wide) over the container's
-/// cross-section, averaged over the cells whose centre lies inside R - d.
-/// A levelled lab surface; the highest sphere alone overstates the height by
-/// about a diameter.
+/// cell of a grid (cells about two mean diameters wide) over the footprint,
+/// averaged over the cells whose centre keeps a mean diameter d from the side
+/// walls (R - d in a cylinder). A levelled surface; the highest sphere alone
+/// overstates the height by about a diameter.
+double surface_height_m(const SimState& state, const Footprint& footprint);
+/// The same in a cylinder of radius_m about the z axis.
 double surface_height_m(const SimState& state, double radius_m);
+
+/// Volume of a sphere (centre height z_m, radius r_m) between the planes
+/// z = a_m and z = b_m [m^3].
+double sphere_volume_in_slab_m3(double z_m, double r_m, double a_m, double b_m);
 
 /// Void ratios of a specimen in a cylinder of radius_m.
 struct CylinderVoidRatio {

@@ -1,0 +1,320 @@
+#include "assembly_scene.hpp"
+
+#include <algorithm>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/memory_budget.hpp"
+#include "crosscheck.hpp"
+#include "io/json_reader.hpp"
+#include "lab/lab_program.hpp"
+#include "suggest.hpp"
+
+namespace soilunit::calibrator {
+namespace {
+
+using config::format_number;
+using config::json;
+using config::Obj;
+
+/// A number of a row, NaN where the row has none (value() with a float NAN
+/// default would round the double to float).
+double row_number(const library::SoilUnitRecord& u, const char* key) {
+  return u.row.contains(key) && u.row[key].is_number() ? u.row[key].get<double>() : std::nan("");
+}
+
+std::string row_line(const library::SoilUnitRecord& u) {
+  std::ostringstream s;
+  s << "id " << u.id << " (" << u.row.value("density_state", std::string("?")) << ", "
+    << u.row.value("psd", std::string("?")) << ", phi_peak " << format_number(row_number(u, "phi_peak_deg"))
+    << " deg, D_rel " << format_number(row_number(u, "relative_density_pct")) << "%)";
+  return s.str();
+}
+
+SceneUnit library_unit_values(const library::SoilUnitRecord& u, const json& request) {
+  SceneUnit out;
+  out.soil_unit_id = u.id;
+  out.request = request;
+  out.phi_peak_deg = row_number(u, "phi_peak_deg");
+  out.void_ratio = row_number(u, "void_ratio");
+  out.d_rel_pct = row_number(u, "relative_density_pct");
+  return out;
+}
+
+library::Library& need_library(const Obj& o, library::Library* library) {
+  if (!library)
+    o.fail(o.path(), "names a library row, but no library was given (--db FILE, or its default soilunit.db, does not exist)");
+  return *library;
+}
+
+/// The calibrated row a region's unit object names.
+std::int64_t resolve_row(const Obj& u, library::Library* lib, const std::string& library_path) {
+  if (u.has("id")) {
+    const std::int64_t id = std::int64_t(u.whole("id", 1, "a soil unit id"));
+    if (!need_library(u, lib).soil_unit(id))
+      u.fail(u.at("id"), std::to_string(id) + " is not a soil unit of " + library_path + " (see `soilunit query`)");
+    return id;
+  }
+  library::SoilUnitFilter filter;
+  filter.source = "soilunit";  // a row with a campaign: its packing recipe is known
+  if (u.has("query")) {
+    const Obj q = u.object("query", {"state", "psd"}, "a library query");
+    if (q.has("state")) filter.density_state = q.string("state");
+    if (q.has("psd")) filter.psd = q.string("psd");
+    std::vector<library::SoilUnitRecord> rows = need_library(u, lib).soil_units(filter);
+    rows.erase(std::remove_if(rows.begin(), rows.end(), [](const auto& r) { return !r.campaign_id; }), rows.end());
+    if (rows.empty()) {
+      std::string held;
+      for (const library::SoilUnitRecord& r : lib->soil_units({})) held += "\n  " + row_line(r);
+      u.fail(u.at("query"), u.get("query").dump() + " matches no calibrated row of " + library_path +
+                                (held.empty() ? " (the library is empty)" : "; it holds:" + held));
+    }
+    // The newest row of that state: the library's latest calibration of it.
+    return std::max_element(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.id < b.id; })->id;
+  }
+  const Obj near = u.object("near", {"phi_peak_deg", "D_rel_pct"}, "a requested state");
+  const double phi = near.number("phi_peak_deg", config::Range{"the friction angle [deg]", 0.0, 90.0});
+  const double d = near.number("D_rel_pct", config::Range{"the relative density [%]", -100.0, 200.0});
+  double phi_tol = 1, d_tol = 3;
+  if (u.has("tolerance")) {
+    const Obj t = u.object("tolerance", {"phi_peak_deg", "D_rel_pct"}, "the tolerance of a requested state");
+    phi_tol = t.number("phi_peak_deg", phi_tol, config::positive("the friction angle's tolerance [deg]"));
+    d_tol = t.number("D_rel_pct", d_tol, config::positive("the relative density's tolerance [%]"));
+  }
+  std::vector<RankedUnit> ranked = rank_units_near(need_library(u, lib), phi, d, phi_tol, d_tol, filter);
+  ranked.erase(std::remove_if(ranked.begin(), ranked.end(), [](const auto& r) { return !r.unit.campaign_id; }),
+               ranked.end());
+  if (ranked.empty() || ranked[0].distance > 1.0) {
+    std::string nearest;
+    for (std::size_t k = 0; k < std::min<std::size_t>(3, ranked.size()); ++k)
+      nearest += "\n  " + row_line(ranked[k].unit) + ", " + format_number(ranked[k].distance) + " tolerances away";
+    u.fail(u.at("near"), "no calibrated row of " + library_path + " lies within phi_peak " + format_number(phi) +
+                             " +- " + format_number(phi_tol) + " deg and D_rel " + format_number(d) + " +- " +
+                             format_number(d_tol) + "%" + (nearest.empty() ? " (none calibrated)" : "; nearest:" + nearest));
+  }
+  return ranked[0].unit.id;
+}
+
+/// A region's unit, resolved: its lab config and what the report says of it.
+std::pair<lab::LabConfig, SceneUnit> resolve_unit(const Obj& u, const json& request, const std::filesystem::path& scene_dir,
+                                                  library::Library* lib, const std::string& library_path) {
+  const int ways = int(u.has("id")) + int(u.has("query")) + int(u.has("near")) + int(u.has("lab_config"));
+  if (ways != 1)
+    u.fail(u.path(), "a unit is named by exactly one of \"id\", \"query\", \"near\" or \"lab_config\"; got " + request.dump());
+  if (u.has("lab_config")) {
+    const std::filesystem::path file = scene_dir / u.string("lab_config");
+    lab::LabConfig config;
+    try {
+      config = lab::load_lab_config(file);
+    } catch (const InputError& e) {
+      u.fail(u.at("lab_config"), std::string("cannot be used: ") + e.what());
+    }
+    if (u.has("mu_sliding")) {
+      const double mu = u.number("mu_sliding", config::non_negative("the sliding friction"));
+      if (config.law.dialect != Dialect::kLsDyna)
+        u.fail(u.at("mu_sliding"), "sets the report's law's sliding friction; " + file.string() + " is in another dialect");
+      for (lab::StageModel* stage : {&config.packing, &config.test})
+        for (PairCoefficients& c : stage->pair_coefficients) c.mu_sliding = mu;
+    }
+    SceneUnit info;
+    info.request = request;
+    info.phi_peak_deg = u.number("phi_peak_deg", std::nan(""), config::Range{"the friction angle [deg]", 0.0, 90.0, false, false});
+    return {config, info};
+  }
+  const std::int64_t id = resolve_row(u, lib, library_path);
+  SoilUnitLab row;
+  try {
+    row = soil_unit_lab(*lib, id);
+  } catch (const std::invalid_argument& e) {
+    u.fail(u.path(), "soil unit " + std::to_string(id) + " cannot fill a region: " + e.what());
+  }
+  return {row.config, library_unit_values(row.unit, request)};
+}
+
+assembly::Container read_container(const Obj& root, std::array<std::uint64_t, 2>& tiles) {
+  const Obj c = root.object("container", {"shape", "radius_m", "size_x_m", "size_y_m", "tiles_x", "tiles_y"}, "the container");
+  assembly::Container out;
+  const std::string shape = c.string("shape");
+  if (shape == "cylinder") {
+    out.shape = assembly::ContainerShape::kCylinder;
+    out.radius_m = c.number("radius_m", config::positive("the cylinder's radius [m]"));
+  } else if (shape == "box" || shape == "periodic_box") {
+    out.shape = shape == "box" ? assembly::ContainerShape::kBox : assembly::ContainerShape::kPeriodicBox;
+    if (shape == "periodic_box" && (c.has("tiles_x") || c.has("tiles_y"))) {
+      if (c.has("size_x_m") || c.has("size_y_m"))
+        c.fail(c.path(), "a periodic box is given by its edges (size_x_m, size_y_m) or in tiles (tiles_x, tiles_y), not both");
+      tiles[0] = c.whole("tiles_x", 1, 1, 1000, "the tiles along x");
+      tiles[1] = c.whole("tiles_y", 1, 1, 1000, "the tiles along y");
+      out.size_x_m = out.size_y_m = 1;  // placeholders until the tile is packed (pack_tiles)
+    } else {
+      out.size_x_m = c.number("size_x_m", config::positive("the box's x edge [m]"));
+      out.size_y_m = c.number("size_y_m", config::positive("the box's y edge [m]"));
+    }
+  } else {
+    c.fail(c.at("shape"), "\"" + shape + "\" is not allowed; a container is \"cylinder\", \"box\" or \"periodic_box\"");
+  }
+  return out;
+}
+
+assembly::RegionBox read_region_box(const Obj& r, const assembly::Container& c) {
+  assembly::RegionBox box;
+  const Vec3 footprint(c.half_x_m(), c.half_y_m(), 0.0);
+  if (r.has("z_m") == r.has("box_m"))
+    r.fail(r.path(), "a region is a layer (\"z_m\": [bottom, top]) or a block (\"box_m\": {\"lo\": [x, y, z], \"hi\": [...]}), one of the two");
+  if (r.has("z_m")) {
+    const json& z = r.array("z_m");
+    if (z.size() != 2) r.fail(r.at("z_m"), "expected [bottom, top] in m, got " + z.dump());
+    // A layer spans the footprint.
+    box.lo_m = Vec3(-footprint.x(), -footprint.y(), r.checked_number(z[0], r.at("z_m") + "/0", config::non_negative("the layer's bottom [m]")));
+    box.hi_m = Vec3(footprint.x(), footprint.y(), r.checked_number(z[1], r.at("z_m") + "/1", config::positive("the layer's top [m]")));
+  } else {
+    const Obj b = r.object("box_m", {"lo", "hi"}, "a block");
+    box.lo_m = b.vec3("lo", config::any_finite("each corner coordinate [m]"));
+    box.hi_m = b.vec3("hi", config::any_finite("each corner coordinate [m]"));
+    if (box.lo_m.z() < 0) b.fail(b.at("lo"), "a block starts at or above the floor (z >= 0); got " + config::format_vec3(box.lo_m));
+  }
+  if (!((box.hi_m - box.lo_m).array() > 0).all())
+    r.fail(r.path(), "the region's top corner must lie above its bottom corner on every axis (lo " +
+                         config::format_vec3(box.lo_m) + ", hi " + config::format_vec3(box.hi_m) + ")");
+  // What lies beyond the footprint holds nothing: clipped, so the tiles cover only the container.
+  box.lo_m.head<2>() = box.lo_m.head<2>().cwiseMax(-footprint.head<2>());
+  box.hi_m.head<2>() = box.hi_m.head<2>().cwiseMin(footprint.head<2>());
+  assembly::Container tall = c;
+  tall.height_m = box.hi_m.z();
+  if (!((box.hi_m - box.lo_m).array() > 0).all() || !(assembly::volume_inside_m3(box, tall) > 0))
+    r.fail(r.path(), "the region lies outside the container's footprint");
+  return box;
+}
+
+}  // namespace
+
+AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Library* lib,
+                                  const std::string& library_path) {
+  const std::string source = path.string();
+  const json doc = config::parse_strict(config::read_input_file(path, "assembly scene"), source);
+  const Obj root(source, doc, "",
+                 {"description", "container", "regions", "seed", "tile_particles", "settle", "revs", "grid"},
+                 "an assembly scene");
+  AssemblyScene scene;
+  scene.source = source;
+  scene.description = root.string("description", "");
+  scene.spec.container = read_container(root, scene.periodic_tiles);
+  scene.seed = root.whole("seed", 1, 0, "the tiles' seed");
+  scene.tile_particles = root.whole("tile_particles", 0, 0, 10'000'000, "the spheres of each tile (0: the unit's own)");
+  if (scene.tile_particles > 0 && scene.tile_particles < 10)
+    root.fail(root.at("tile_particles"), std::to_string(scene.tile_particles) + " is not allowed; a tile holds at least 10 spheres");
+
+  const json& regions = root.array("regions");
+  if (regions.empty()) root.fail(root.at("regions"), "an assembly needs at least one region");
+  std::vector<std::pair<json, std::size_t>> seen;  // each unit object the scene wrote, and its unit
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    const Obj r(source, regions[k], root.at("regions") + "/" + std::to_string(k), {"name", "z_m", "box_m", "unit"},
+                "a region");
+    assembly::RegionFill fill;
+    fill.name = r.string("name", "region_" + std::to_string(k));
+    fill.box = read_region_box(r, scene.spec.container);
+    if (scene.periodic_tiles[0] > 0 && !r.has("z_m"))
+      r.fail(r.path(), "a periodic box given in tiles holds layers only (\"z_m\"): its edges are known once the tile is packed");
+    for (std::size_t other = 0; other < scene.spec.regions.size(); ++other)
+      if (scene.spec.regions[other].box.overlaps(fill.box))
+        r.fail(r.path(), "region \"" + fill.name + "\" overlaps region \"" + scene.spec.regions[other].name +
+                             "\" (/regions/" + std::to_string(other) + "); regions may touch but not share volume");
+    const Obj u = r.object("unit", {"id", "query", "near", "tolerance", "lab_config", "mu_sliding", "phi_peak_deg"},
+                           "a region's soil unit");
+    const auto same = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == r.get("unit"); });
+    if (same != seen.end()) {
+      fill.unit = same->second;
+    } else {
+      auto [config, info] = resolve_unit(u, r.get("unit"), path.parent_path(), lib, library_path);
+      if (config.packing_method != lab::PackingMethod::kIsotropicPeriodic)
+        u.fail(u.path(), "the unit is packed by gravity deposition in a cylinder; a region is tiled from a periodic "
+                         "specimen (packing by isotropic compression)");
+      // Two ways of naming one library row are one unit: one tile, one pattern.
+      const auto same_row = std::find_if(scene.units.begin(), scene.units.end(), [&](const SceneUnit& known) {
+        return info.soil_unit_id && known.soil_unit_id == info.soil_unit_id;
+      });
+      if (same_row != scene.units.end()) {
+        fill.unit = std::size_t(same_row - scene.units.begin());
+      } else {
+        fill.unit = scene.spec.units.size();
+        const std::string label = info.soil_unit_id ? "soil unit " + std::to_string(*info.soil_unit_id) : config.source;
+        scene.spec.units.push_back({label, std::move(config), {}});
+        scene.units.push_back(info);
+      }
+      seen.emplace_back(r.get("unit"), fill.unit);
+    }
+    scene.spec.regions.push_back(fill);
+  }
+  // The container is filled to the top of its highest region.
+  scene.spec.container.height_m = 0;
+  for (const assembly::RegionFill& r : scene.spec.regions)
+    scene.spec.container.height_m = std::max(scene.spec.container.height_m, r.box.hi_m.z());
+
+  if (root.has("settle")) {
+    const Obj s = root.object("settle", {"gravity_m_s2", "unbalanced_force_tolerance", "kinetic_energy_tolerance",
+                                         "check_every_steps", "max_steps", "local_damping", "wall_mu_sliding"},
+                              "the settling stage");
+    assembly::SettleSettings& t = scene.spec.settle;
+    t.gravity_m_s2 = s.number("gravity_m_s2", t.gravity_m_s2, config::positive("gravity [m/s^2]"));
+    t.unbalanced_force_tolerance = s.number("unbalanced_force_tolerance", t.unbalanced_force_tolerance,
+                                            config::Range{"the unbalanced-force ratio", 0.0, 1.0, false, true});
+    t.kinetic_energy_tolerance = s.number("kinetic_energy_tolerance", t.kinetic_energy_tolerance,
+                                          config::positive("the kinetic-energy ratio"));
+    t.check_every_steps = s.whole("check_every_steps", t.check_every_steps, 1, 100'000'000, "the steps between checks");
+    t.max_steps = s.whole("max_steps", t.max_steps, 1, 10'000'000'000ULL, "the step limit");
+    t.local_damping = s.number("local_damping", t.local_damping, config::Range{"the local damping", 0.0, 1.0, true, false});
+    if (s.has("wall_mu_sliding"))
+      t.wall_mu_sliding = s.number("wall_mu_sliding", config::non_negative("the walls' sliding friction"));
+  }
+  if (root.has("revs")) {
+    const Obj r = root.object("revs", {"radius_m", "height_m"}, "the REVs on the axis");
+    scene.rev_radius_m = r.number("radius_m", scene.rev_radius_m, config::positive("the REV's radius [m]"));
+    scene.rev_height_m = r.number("height_m", scene.rev_height_m, config::positive("the REV's height [m]"));
+  }
+  const assembly::Container& c = scene.spec.container;
+  if (c.shape != assembly::ContainerShape::kPeriodicBox && scene.rev_radius_m > std::min(c.half_x_m(), c.half_y_m()))
+    root.fail(root.at("revs") + "/radius_m", format_number(scene.rev_radius_m) +
+                                                 " m is not allowed; the REVs on the axis must fit inside the container (" +
+                                                 format_number(std::min(c.half_x_m(), c.half_y_m())) + " m)");
+  if (root.has("grid")) {
+    const Obj g = root.object("grid", {"cells"}, "the grid of REVs");
+    const json& cells = g.array("cells");
+    if (cells.size() != 3) g.fail(g.at("cells"), "expected [nx, ny, nz], got " + cells.dump());
+    for (int k = 0; k < 3; ++k)
+      scene.grid[k] = int(g.checked_whole(cells[k], g.at("cells") + "/" + std::to_string(k), 1, "a cell count", 1000));
+  }
+  return scene;
+}
+
+void pack_tiles(AssemblyScene& scene, std::ostream& log) {
+  for (std::size_t k = 0; k < scene.spec.units.size(); ++k) {
+    assembly::AssemblyUnit& u = scene.spec.units[k];
+    lab::LabConfig config = u.config;
+    config.specimen.seed = scene.seed;
+    if (scene.tile_particles > 0) config.specimen.particles = scene.tile_particles;
+    const lab::PackResult r = lab::pack_specimen(config);
+    u.tile = r.specimen;
+    log << "tile of " << u.label << ": " << config.specimen.particles << " spheres packed to e " << format_number(r.void_ratio)
+        << " (D_rel " << format_number(100 * r.relative_density) << "%) in " << format_number(r.wall_s) << " s\n";
+  }
+  if (scene.periodic_tiles[0] > 0) {
+    const Mat3& cell = scene.spec.units[scene.spec.regions[0].unit].tile.state.domain.cell_m;
+    assembly::Container& c = scene.spec.container;
+    c.size_x_m = double(scene.periodic_tiles[0]) * cell(0, 0);
+    c.size_y_m = double(scene.periodic_tiles[1]) * cell(1, 1);
+    for (std::size_t r = 0; r < scene.spec.regions.size(); ++r) {
+      assembly::RegionBox& box = scene.spec.regions[r].box;
+      box.lo_m.head<2>() = Vec3(-c.size_x_m / 2, -c.size_y_m / 2, 0).head<2>();
+      box.hi_m.head<2>() = Vec3(c.size_x_m / 2, c.size_y_m / 2, 0).head<2>();
+    }
+    log << "periodic box: " << scene.periodic_tiles[0] << " x " << scene.periodic_tiles[1] << " tiles, "
+        << format_number(c.size_x_m) << " m x " << format_number(c.size_y_m) << " m\n";
+  }
+  const double expected = assembly::expected_spheres(scene.spec);
+  if (const std::string why = particles_beyond_memory(std::uint64_t(expected)); !why.empty())
+    throw InputError(scene.source, "/regions", "the regions would hold about " + std::to_string(std::uint64_t(expected)) +
+                                                   " spheres: " + why);
+}
+
+}  // namespace soilunit::calibrator

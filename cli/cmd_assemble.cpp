@@ -1,0 +1,139 @@
+// soilunit assemble SCENE.json [--db FILE] [--out DIR] [--threads N]
+//
+// A megascopic body from the library (issue 25): each region of the scene
+// tiled from its soil unit's packed specimen, the whole body settled under
+// gravity in its container, saved (body.json, reusable like a specimen) and
+// measured (geostatic_report.hpp). Nothing is written unless the run
+// finishes: the output folder is staged (io/staged_dir.hpp).
+#include <omp.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "assembly/body.hpp"
+#include "assembly_scene.hpp"
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "core/stopwatch.hpp"
+#include "core/text_format.hpp"
+#include "core/version.hpp"
+#include "geostatic_report.hpp"
+#include "io/output.hpp"
+#include "lab/specimen.hpp"
+
+namespace soilunit {
+namespace {
+
+using nlohmann::json;
+
+struct AssembleArgs {
+  std::string scene;
+  std::string db = "soilunit.db";
+  std::string out_dir = "out/assembly";
+  int threads = 0;
+};
+
+void run_assemble(const AssembleArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  if (a.threads > 0) omp_set_num_threads(a.threads);
+  std::optional<library::Library> lib;
+  if (std::filesystem::is_regular_file(a.db)) lib.emplace(a.db);
+  calibrator::AssemblyScene scene = calibrator::load_assembly_scene(a.scene, lib ? &*lib : nullptr, a.db);
+  std::cout << "assemble " << a.scene << ": " << scene.spec.regions.size() << " regions of "
+            << scene.spec.units.size() << " soil units in a " << assembly::container_shape_name(scene.spec.container.shape)
+            << '\n';
+  calibrator::pack_tiles(scene, std::cout);
+  assembly::Body body;
+  try {
+    body = assembly::build_body(scene.spec);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(a.scene, "/regions", e.what());
+  }
+  std::cout << "body: " << body.state.particles.size() << " spheres (" << body.spheres_dropped
+            << " dropped at region and seam boundaries)\n";
+  StagedOutputDir out(a.out_dir, is_geostatic_output);
+  const lab::DepositionResult settled = assembly::settle_body(body, scene.spec.settle);
+  std::cout << "settled: " << (settled.converged ? "in equilibrium" : "NOT in equilibrium") << " after "
+            << settled.steps << " steps of " << brief(body.time_step_s, "%.3g") << " s (unbalanced-force ratio "
+            << brief(settled.unbalanced_force_ratio, "%.2g") << ", kinetic-energy ratio "
+            << brief(settled.kinetic_energy_ratio, "%.2g") << ") in " << brief(settled.wall_s, "%.1f") << " s\n";
+  json geostatic = write_geostatic_report(body.state, body.region_of_species, scene, out);
+
+  json regions = json::array();
+  for (std::size_t r = 0; r < scene.spec.regions.size(); ++r) {
+    const assembly::RegionFill& f = scene.spec.regions[r];
+    regions.push_back({{"name", f.name},
+                       {"lo_m", {f.box.lo_m.x(), f.box.lo_m.y(), f.box.lo_m.z()}},
+                       {"hi_m", {f.box.hi_m.x(), f.box.hi_m.y(), f.box.hi_m.z()}},
+                       {"unit", scene.units[f.unit].request}});
+  }
+  const assembly::Container& c = scene.spec.container;
+  const json record = {{"scene", a.scene},
+                       {"soilunit_version", soilunit::version()},
+                       {"git_commit", soilunit::git_commit()},
+                       {"container", {{"shape", assembly::container_shape_name(c.shape)},
+                                      {"radius_m", c.radius_m},
+                                      {"size_x_m", c.size_x_m},
+                                      {"size_y_m", c.size_y_m},
+                                      {"height_m", c.height_m}}},
+                       {"regions", regions},
+                       {"region_of_species", body.region_of_species},
+                       {"seed", scene.seed}};
+  lab::Specimen saved;
+  saved.species = body.model.species;
+  saved.state = body.state;
+  saved.provenance = record;
+  lab::save_specimen(out.file("body.json"), saved);
+  json summary = record;
+  summary["threads"] = omp_get_max_threads();
+  summary["spheres_tiled"] = body.spheres_tiled;
+  summary["spheres_dropped"] = body.spheres_dropped;
+  summary["settle"] = {{"converged", settled.converged},
+                       {"steps", settled.steps},
+                       {"time_step_s", body.time_step_s},
+                       {"unbalanced_force_ratio", settled.unbalanced_force_ratio},
+                       {"kinetic_energy_ratio", settled.kinetic_energy_ratio},
+                       {"wall_s", settled.wall_s}};
+  summary["geostatic"] = geostatic;
+  summary["wall_s"] = seconds_since(start);
+  {
+    AtomicFile file(out.file("summary.json"));
+    file.stream() << summary.dump(2) << '\n';
+    file.commit();
+  }
+  out.commit();
+  std::cout << "  H_s " << brief(geostatic["surface_height_m"].get<double>(), "%.4f") << " m, porosity "
+            << brief(geostatic["porosity"].get<double>(), "%.4f") << ", unit weight "
+            << brief(geostatic["unit_weight_N_m3"].get<double>() / 1e3, "%.3f") << " kN/m3\n";
+  for (const json& r : geostatic["revs"])
+    std::cout << "  " << r["name"].get<std::string>() << ": depth " << brief(r["depth_m"].get<double>(), "%.3f")
+              << " m, sigma_v " << brief(r["sigma_zz_Pa"].get<double>() / 1e3, "%.3f") << " kPa (overburden "
+              << brief(r["overburden_Pa"].get<double>() / 1e3, "%.3f") << "), K0 " << brief(r["K0"].get<double>(), "%.3f")
+              << '\n';
+  std::cout << "  " << brief(seconds_since(start), "%.1f") << " s; wrote " << a.out_dir
+            << ": summary.json, body.json, revs.csv, grid.csv, regions.csv, body.vtk\n";
+  if (!settled.converged)
+    throw SimulationError("the body did not reach equilibrium within settle.max_steps = " +
+                          std::to_string(scene.spec.settle.max_steps) + " (the report above is of its last state)");
+}
+
+}  // namespace
+
+void register_assemble_command(CLI::App& app) {
+  auto a = std::make_shared<AssembleArgs>();
+  CLI::App* c = app.add_subcommand("assemble", "Build a megascopic body from soil units (regions tiled from the "
+                                               "library), settle it under gravity and report its geostatic stresses");
+  c->add_option("scene", a->scene, "assembly scene (JSON; see configs/README.md)")->required();
+  c->add_option("--db", a->db, "library database (needed where a region names a library row)")->capture_default_str();
+  c->add_option("--out", a->out_dir, "output folder")->capture_default_str();
+  c->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  c->callback([a]() { run_assemble(*a); });
+}
+
+}  // namespace soilunit

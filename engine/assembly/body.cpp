@@ -1,0 +1,160 @@
+#include "assembly/body.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "assembly/region_fill.hpp"
+#include "step/simulation.hpp"
+
+namespace soilunit::assembly {
+namespace {
+
+bool same_law(const ContactLawOptions& a, const ContactLawOptions& b) {
+  return a.normal_law == b.normal_law && a.friction_combination == b.friction_combination &&
+         a.clamp_normal_force == b.clamp_normal_force && a.dialect == b.dialect &&
+         a.sub_models.normal == b.sub_models.normal && a.sub_models.damping == b.sub_models.damping &&
+         a.sub_models.tangential == b.sub_models.tangential && a.sub_models.rolling == b.sub_models.rolling &&
+         a.sub_models.limit_damping == b.sub_models.limit_damping;
+}
+
+/// Where a model species comes from: its unit and its grain class there.
+struct SpeciesOrigin {
+  std::size_t unit;
+  std::size_t grain_class;
+};
+
+}  // namespace
+
+double expected_spheres(const AssemblySpec& spec) {
+  double n = 0;
+  for (const RegionFill& r : spec.regions)
+    n += expected_tiled_spheres(spec.units.at(r.unit).tile.state, r.box, spec.container);
+  return n;
+}
+
+Body build_body(const AssemblySpec& spec) {
+  if (spec.regions.empty()) throw std::invalid_argument("an assembly needs at least one region");
+  const lab::LabConfig& first = spec.units.at(spec.regions[0].unit).config;
+  for (const AssemblyUnit& u : spec.units) {
+    if (!same_law(u.config.law, first.law))
+      throw std::invalid_argument(u.label + " uses another contact law than " + spec.units[0].label +
+                                  " (dialect, normal law and friction rule must agree across one body)");
+    if (u.config.law.dialect != Dialect::kLsDyna && spec.units.size() > 1)
+      throw std::invalid_argument(u.label + " is in another engine's dialect, which has no mixing rule for unlike "
+                                  "pairs: a body in a dialect is made of one soil unit");
+  }
+  Body body;
+  std::vector<SpeciesOrigin> origin;
+  std::vector<Species> species;
+  std::vector<std::uint16_t> offset(spec.regions.size());
+  for (std::size_t r = 0; r < spec.regions.size(); ++r) {
+    const AssemblyUnit& u = spec.units.at(spec.regions[r].unit);
+    offset[r] = std::uint16_t(species.size());
+    const std::vector<Species> own = u.config.species();
+    for (std::size_t k = 0; k < own.size(); ++k) {
+      Species s = own[k];
+      s.name = spec.regions[r].name + "/" + s.name;
+      species.push_back(s);
+      origin.push_back({spec.regions[r].unit, k});
+      body.region_of_species.push_back(std::uint16_t(r));
+      body.unit_of_species.push_back(spec.regions[r].unit);
+    }
+  }
+  if (species.size() + 1 > 64) throw std::invalid_argument("an assembly holds at most 63 species (regions x grain classes)");
+  body.wall_species = std::uint16_t(species.size());
+  Species wall = species[0];
+  wall.name = "container";
+  species.push_back(wall);
+  origin.push_back(origin[0]);
+  body.region_of_species.push_back(std::uint16_t(spec.regions.size()));
+  body.unit_of_species.push_back(origin[0].unit);
+
+  // Pair coefficients, n x n.
+  const std::size_t n = species.size();
+  const bool dialect = first.law.dialect != Dialect::kLsDyna;
+  auto own_pair = [&](const SpeciesOrigin& o, std::size_t a, std::size_t b) -> std::size_t {
+    return a * spec.units[o.unit].config.species().size() + b;
+  };
+  SimModel& m = body.model;
+  m.source = "assembly";
+  m.species = species;
+  m.law = first.law;
+  if (dialect) m.dialect_pairs.resize(n * n);
+  else m.pair_coefficients.resize(n * n);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      const bool wall_pair = a == body.wall_species || b == body.wall_species;
+      const SpeciesOrigin& oa = origin[a];
+      const SpeciesOrigin& ob = origin[b];
+      const lab::StageModel& sa = spec.units[oa.unit].config.test;
+      const lab::StageModel& sb = spec.units[ob.unit].config.test;
+      if (wall_pair) {
+        const SpeciesOrigin& grain = a == body.wall_species ? ob : oa;
+        const lab::StageModel& sg = spec.units[grain.unit].config.test;
+        const std::size_t self = own_pair(grain, grain.grain_class, grain.grain_class);
+        if (dialect) {
+          m.dialect_pairs[a * n + b] = sg.dialect_pairs.at(self);
+        } else {
+          PairCoefficients c = sg.pair_coefficients.at(self);
+          if (spec.settle.wall_mu_sliding) c.mu_sliding = *spec.settle.wall_mu_sliding, c.mu_jamming = 0;
+          m.pair_coefficients[a * n + b] = c;
+        }
+      } else if (oa.unit == ob.unit) {
+        const std::size_t k = own_pair(oa, oa.grain_class, ob.grain_class);
+        if (dialect) m.dialect_pairs[a * n + b] = sa.dialect_pairs.at(k);
+        else m.pair_coefficients[a * n + b] = sa.pair_coefficients.at(k);
+      } else {
+        m.pair_coefficients[a * n + b] =
+            mix_pair_coefficients(sa.pair_coefficients.at(own_pair(oa, oa.grain_class, oa.grain_class)),
+                                  sb.pair_coefficients.at(own_pair(ob, ob.grain_class, ob.grain_class)));
+      }
+    }
+  m.time_step_factor = first.time_step_factor;
+  for (const AssemblyUnit& u : spec.units) m.time_step_factor = std::min(m.time_step_factor, u.config.time_step_factor);
+  m.gravity_m_s2 = Vec3(0, 0, -spec.settle.gravity_m_s2);
+  m.walls = container_walls(spec.container, body.wall_species);
+  m.local_damping = spec.settle.local_damping;
+
+  // The spheres, region by region, then the seams cleared.
+  std::vector<PlacedSphere> placed;
+  double largest_radius = 0;
+  for (std::size_t r = 0; r < spec.regions.size(); ++r) {
+    const std::size_t before = placed.size();
+    tile_region(spec.units[spec.regions[r].unit].tile.state, tiling_origin_m(spec.container), spec.regions[r].box,
+                spec.container, offset[r], std::uint16_t(r), placed);
+    if (placed.size() == before)
+      throw std::invalid_argument("region \"" + spec.regions[r].name + "\" holds no sphere of its unit's tile");
+  }
+  body.spheres_tiled = placed.size();
+  double allowed = 0;
+  for (const AssemblyUnit& u : spec.units) allowed = std::max(allowed, largest_overlap_m(u.tile.state));
+  // A hair above the tiles' own deepest contact: a seam contact that is one
+  // of them differs from it only by rounding.
+  body.spheres_dropped = drop_seam_overlaps(placed, spec.container, allowed * (1 + 1e-9) + 1e-15);
+  for (const PlacedSphere& s : placed) largest_radius = std::max(largest_radius, s.radius_m);
+  body.state.domain = container_domain(spec.container, 4 * largest_radius);
+  ParticleArrays& p = body.state.particles;
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    const Species& s = species[placed[i].species];
+    p.add(ParticleId(i), placed[i].species, placed[i].centre_m, placed[i].radius_m, s.density_kg_m3,
+          s.bulk_modulus_Pa(), false);
+  }
+  return body;
+}
+
+lab::DepositionResult settle_body(Body& body, const SettleSettings& settings) {
+  Simulation sim(body.model, std::move(body.state));
+  lab::DepositionSettings d;
+  d.gravity_m_s2 = settings.gravity_m_s2;
+  d.unbalanced_force_tolerance = settings.unbalanced_force_tolerance;
+  d.kinetic_energy_tolerance = settings.kinetic_energy_tolerance;
+  d.check_every_steps = settings.check_every_steps;
+  d.max_steps = settings.max_steps;
+  d.wait_for_motion = true;
+  const lab::DepositionResult r = lab::deposit_under_gravity(sim, d);
+  body.time_step_s = sim.dt_s();
+  body.state = std::move(sim).take_state();
+  return r;
+}
+
+}  // namespace soilunit::assembly

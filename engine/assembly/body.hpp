@@ -1,0 +1,86 @@
+// A megascopic body (report Sec. 4.3): regions of soil units tiled into a
+// container, composed into one model, and settled under gravity.
+//
+// Species: every region has its own copy of its unit's species (one per
+// grain class), so a sphere's species names its region through any
+// re-sorting of the particle arrays; the container's walls are one more
+// species, last. Pair coefficients, with each unit's test-stage values:
+//  - two species of one unit (in one region or two): that unit's own pair;
+//  - species of two units: mix_pair_coefficients of their self pairs (the
+//    documented rule; the report's law only: another engine's dialect has
+//    no mixing rule here, and its units must all be one unit);
+//  - the wall against a species: that species' self pair (the wall is made
+//    of the grain's own material, as the lab's vessels are), with the
+//    sliding friction set where the scene gives the wall's own.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "assembly/container.hpp"
+#include "lab/deposition.hpp"
+#include "lab/lab_config.hpp"
+#include "lab/specimen.hpp"
+
+namespace soilunit::assembly {
+
+/// One region and what fills it.
+struct RegionFill {
+  std::string name;
+  RegionBox box;
+  std::size_t unit = 0;  ///< index into AssemblySpec::units
+};
+
+/// A soil unit as the assembly uses it: its lab config (species, law, test
+/// stage) and its packed periodic specimen (the tile).
+struct AssemblyUnit {
+  std::string label;  ///< for messages and the report ("soil unit 4", a file name)
+  lab::LabConfig config;
+  lab::Specimen tile;
+};
+
+struct SettleSettings {
+  double gravity_m_s2 = 9.81;  ///< along -z
+  double unbalanced_force_tolerance = 0.005;
+  double kinetic_energy_tolerance = 1e-6;  ///< squared grain Froude number (lab/deposition.hpp)
+  std::uint64_t check_every_steps = 500;
+  std::uint64_t max_steps = 2'000'000;
+  double local_damping = 0.0;  ///< Cundall non-viscous damping while settling, [0, 1)
+  std::optional<double> wall_mu_sliding;  ///< the walls' sliding friction (default: each grain's own)
+};
+
+struct AssemblySpec {
+  Container container;
+  std::vector<AssemblyUnit> units;
+  std::vector<RegionFill> regions;
+  SettleSettings settle;
+};
+
+struct Body {
+  SimModel model;
+  SimState state;
+  std::vector<std::uint16_t> region_of_species;  ///< the wall species maps to regions.size()
+  std::vector<std::size_t> unit_of_species;
+  std::uint16_t wall_species = 0;
+  std::size_t spheres_tiled = 0;    ///< before seam overlaps were dropped
+  std::size_t spheres_dropped = 0;  ///< at region and seam boundaries
+  double time_step_s = 0;           ///< of the settling run (set by settle_body)
+};
+
+/// The particles the spec will tile, estimated before anything is allocated.
+double expected_spheres(const AssemblySpec& spec);
+
+/// Tiles every region and composes the settling model (gravity, walls,
+/// coefficients, the time step of the units' smallest factor).
+/// std::invalid_argument naming the region or unit on laws that cannot be
+/// mixed, a unit whose tile is not periodic, or a region with no sphere.
+Body build_body(const AssemblySpec& spec);
+
+/// Settles the body under gravity until the stop rule of lab/deposition.hpp
+/// holds (checks begin once the grains have started to move: a packed body
+/// at rest has no kinetic energy before gravity has loaded it).
+lab::DepositionResult settle_body(Body& body, const SettleSettings& settings);
+
+}  // namespace soilunit::assembly

@@ -1,0 +1,186 @@
+// `soilunit assemble` end to end through the binary: a layer from a lab
+// config, layers from a library's rows (by id, by query, by nearest state),
+// the files of the report, and bad scenes refused with nothing written.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "../calibrator/campaign_cli_fixture.hpp"
+
+namespace soilunit {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class AssembleCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("soilunit_assemble_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  int run(const std::string& arguments) {
+    const std::string command = std::string("OMP_NUM_THREADS=1 \"") + SOILUNIT_BINARY + "\" " + arguments + " > \"" +
+                                (dir_ / "log.txt").string() + "\" 2>&1";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string log() const {
+    std::ifstream in(dir_ / "log.txt");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  json summary(const std::string& out) const { return json::parse(std::ifstream(dir_ / out / "summary.json")); }
+  fs::path dir_;
+};
+
+// Soft grains (the report's Table 3.4.1.2 material), packed at 2 kPa.
+constexpr const char* kUnit = R"({
+  "specimen": {"particles": 200, "seed": 3, "grains": [{"name": "a", "radius_m": 0.0025}]},
+  "packing": {"pressure_Pa": 2000, "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3}},
+  "triaxial": {"confining_Pa": [50000], "max_axial_strain": 0.01,
+               "pair_defaults": {"ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.5}}
+})";
+
+TEST_F(AssembleCli, ALayerFromALabConfigSettlesAndCarriesItsWeight) {
+  write("unit.json", kUnit);
+  const std::string scene = write("scene.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "regions": [{"name": "sand", "z_m": [0, 0.04], "unit": {"lab_config": "unit.json", "phi_peak_deg": 30}}],
+    "revs": {"radius_m": 0.01, "height_m": 0.01},
+    "grid": {"cells": [1, 1, 4]}
+  })");
+  ASSERT_EQ(run("assemble \"" + scene + "\" --out \"" + (dir_ / "out").string() + "\""), 0) << log();
+  const json s = summary("out");
+  EXPECT_TRUE(s["settle"]["converged"].get<bool>());
+  const json& g = s["geostatic"];
+  const std::size_t n = g["particles"].get<std::size_t>();
+  EXPECT_GT(n, 1000u);
+  EXPECT_EQ(s["spheres_dropped"].get<int>(), 0);  // whole tiles in a periodic box: no seam
+  // The periodic layer's vertical stress is its overburden: the two middle
+  // cells of the grid (a quarter of the depth each, ~2 diameters) read
+  // within 10% (the unit test's slab of 1/3 depth reads within 2%; a thinner
+  // cell smears more of its ends).
+  for (int k = 1; k <= 2; ++k) {
+    const json& cell = g["grid"][k];
+    const double sigma = cell["sigma_zz_Pa"].get<double>(), over = cell["overburden_Pa"].get<double>();
+    EXPECT_NEAR(sigma, over, 0.10 * over) << cell.dump();
+    EXPECT_GT(cell["K0"].get<double>(), 0.0);
+    EXPECT_NEAR(cell["jaky_K0"].get<double>(), 1 - std::sin(30 * M_PI / 180), 1e-12);
+  }
+  // Porosity of the region against the whole body's (which counts the rough surface as void).
+  const double region_porosity = g["regions"][0]["porosity"].get<double>();
+  EXPECT_GT(region_porosity, 0.3);
+  EXPECT_LT(region_porosity, g["porosity"].get<double>());
+  // The body is saved like a specimen, with its regions.
+  const json body = json::parse(std::ifstream(dir_ / "out" / "body.json"));
+  EXPECT_EQ(body["provenance"]["region_of_species"], json::array({0, 1}));
+  std::ifstream vtk(dir_ / "out" / "body.vtk");
+  std::string line;
+  bool points = false;
+  while (std::getline(vtk, line)) points = points || line == "POINTS " + std::to_string(n) + " double";
+  EXPECT_TRUE(points);
+  for (const char* f : {"revs.csv", "grid.csv", "regions.csv"}) EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
+}
+
+TEST_F(AssembleCli, RegionsFromTheLibraryByIdQueryAndNearestStateAndARequestNoRowMeets) {
+  write("tiny.json", with_fractions(tiny_target()));
+  const std::string db = (dir_ / "lib.db").string();
+  ASSERT_EQ(run("calibrate \"" + (dir_ / "tiny.json").string() + "\" --db \"" + db + "\""), 0) << log();
+  // The row the campaign stored, as `query --json` prints it.
+  ASSERT_EQ(run("query --db \"" + db + "\" --json"), 0) << log();
+  std::string text = log();
+  const json rows = json::parse(text.substr(text.find('[')));
+  ASSERT_EQ(rows.size(), 1u);
+  const double phi = rows[0]["phi_peak_deg"].get<double>(), d = rows[0]["relative_density_pct"].get<double>();
+  const double e = rows[0]["void_ratio"].get<double>();
+  const std::string near = R"({"near": {"phi_peak_deg": )" + std::to_string(phi + 0.5) + R"(, "D_rel_pct": )" +
+                           std::to_string(d - 1) + "}}";
+  const std::string scene = write("scene.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "regions": [{"name": "lower", "z_m": [0, 0.012], "unit": {"id": 1}},
+                {"name": "middle", "z_m": [0.012, 0.024], "unit": {"query": {"state": "loose"}}},
+                {"name": "upper", "z_m": [0.024, 0.036], "unit": )" + near + R"(}],
+    "settle": {"max_steps": 400000},
+    "revs": {"radius_m": 0.005, "height_m": 0.01}
+  })");
+  ASSERT_EQ(run("assemble \"" + scene + "\" --db \"" + db + "\" --out \"" + (dir_ / "out").string() + "\""), 0)
+      << log();
+  const json s = summary("out");
+  // Three ways of naming one row: one unit, one tile pattern, no seam between the layers.
+  EXPECT_EQ(s["spheres_dropped"].get<int>(), 0);
+  for (const json& r : s["geostatic"]["regions"]) {
+    EXPECT_EQ(r["soil_unit_id"].get<int>(), 1) << r.dump();
+    EXPECT_NEAR(r["library_porosity"].get<double>(), e / (1 + e), 1e-12);
+    EXPECT_NEAR(r["phi_peak_deg"].get<double>(), phi, 1e-12);
+  }
+
+  // A state no row lies near: refused with the nearest row, nothing written.
+  const std::string far = write("far.json", R"({
+    "container": {"shape": "cylinder", "radius_m": 0.02},
+    "regions": [{"z_m": [0, 0.02], "unit": {"near": {"phi_peak_deg": 60, "D_rel_pct": 90}}}]
+  })");
+  EXPECT_EQ(run("assemble \"" + far + "\" --db \"" + db + "\" --out \"" + (dir_ / "far_out").string() + "\""), 2);
+  for (const char* piece : {"far.json", "/regions/0/unit/near", "nearest", "id 1"})
+    EXPECT_NE(log().find(piece), std::string::npos) << piece << " missing from: " << log();
+  EXPECT_FALSE(fs::exists(dir_ / "far_out"));
+}
+
+TEST_F(AssembleCli, BadScenesAreRefusedNamingTheKeyAndNothingIsWritten) {
+  write("unit.json", kUnit);
+  struct Case {
+    const char* scene;
+    std::vector<std::string> pieces;
+  };
+  const std::vector<Case> cases = {
+      {R"({"container": {"shape": "cylinder", "radius_m": 0.02},
+           "regions": [{"name": "a", "z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}},
+                       {"name": "b", "z_m": [0.01, 0.03], "unit": {"lab_config": "unit.json"}}]})",
+       {"/regions/1", "overlaps region \"a\""}},
+      {R"({"container": {"shape": "cylinder", "radius_m": 0.02},
+           "regions": [{"z_m": [0, 0.02], "unit": {"id": 4}}]})",
+       {"/regions/0/unit", "no library was given"}},
+      {R"({"container": {"shape": "cone", "radius_m": 0.02}, "regions": []})",
+       {"/container/shape", "\"cone\"", "\"cylinder\", \"box\" or \"periodic_box\""}},
+      {R"({"container": {"shape": "cylinder", "radius_m": 0.02},
+           "regions": [{"z_m": [0, 0.02], "unit": {"lab_config": "unit.json", "id": 2}}]})",
+       {"/regions/0/unit", "exactly one of"}},
+      {R"({"container": {"shape": "cylinder", "radius_m": 0.02},
+           "regions": [{"z_m": [0.02, 0.01], "unit": {"lab_config": "unit.json"}}]})",
+       {"/regions/0", "above its bottom corner"}},
+      {R"({"container": {"shape": "box", "size_x_m": 0.04, "size_y_m": 0.04},
+           "regions": [{"box_m": {"lo": [0.1, 0.1, 0], "hi": [0.2, 0.2, 0.01]}, "unit": {"lab_config": "unit.json"}}]})",
+       {"/regions/0", "outside the container"}},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string scene = write("bad" + std::to_string(k) + ".json", cases[k].scene);
+    const fs::path out = dir_ / ("out" + std::to_string(k));
+    EXPECT_EQ(run("assemble \"" + scene + "\" --db \"" + (dir_ / "none.db").string() + "\" --out \"" + out.string() + "\""), 2)
+        << log();
+    for (const std::string& piece : cases[k].pieces)
+      EXPECT_NE(log().find(piece), std::string::npos) << "case " << k << ": \"" << piece << "\" missing from: " << log();
+    EXPECT_NE(log().find("bad" + std::to_string(k) + ".json"), std::string::npos) << log();
+    EXPECT_FALSE(fs::exists(out)) << "case " << k;
+  }
+}
+
+}  // namespace
+}  // namespace soilunit

@@ -1,0 +1,192 @@
+// Megascopic assemblies (engine/assembly): tiling regions from a unit's
+// packed periodic specimen, the composed model's coefficients, settling, and
+// the geostatic measurement against the exact identity of a body at rest.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "assembly/body.hpp"
+#include "assembly/geostatic.hpp"
+#include "assembly/region_fill.hpp"
+#include "lab/lab_program.hpp"
+#include "measure/measure.hpp"
+#include "../test_helpers.hpp"
+
+namespace soilunit::assembly {
+namespace {
+
+using test::note;
+using test::num;
+
+// A small unit: 300 spheres of the report's Table 3.4.1.2 material, packed
+// isotropically at 10 kPa (the quickstart target's recipe).
+lab::LabConfig small_unit(double mu_test) {
+  const std::string text = R"({
+    "specimen": {"particles": 300, "seed": 3, "grains": [
+      {"name": "primary", "radius_m": 0.0025, "density_kg_m3": 2650, "youngs_modulus_Pa": 1.724e8, "poisson_ratio": 0.17}]},
+    "packing": {"pressure_Pa": 10000,
+      "pair_defaults": {"NormK": 1.0, "ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": 0.3}},
+    "triaxial": {"confining_Pa": [100000], "max_axial_strain": 0.10,
+      "pair_defaults": {"NormK": 1.0, "ShearK": 0.9, "NDAMP": 0.7, "TDAMP": 0.4, "mu_sliding": )" +
+                           std::to_string(mu_test) + R"(}}
+  })";
+  return lab::parse_lab_config(text, "small_unit.json");
+}
+
+const lab::Specimen& small_tile() {
+  static const lab::Specimen tile = [] {
+    test::use_one_thread();
+    return lab::pack_specimen(small_unit(0.5)).specimen;
+  }();
+  return tile;
+}
+
+double cell_width_m(const lab::Specimen& s, int axis) { return s.state.domain.cell_m(axis, axis); }
+
+TEST(AssemblyTiling, APeriodicBoxAWholeNumberOfTilesWideHoldsEveryCopyAndDropsNone) {
+  const lab::Specimen& tile = small_tile();
+  const double wx = cell_width_m(tile, 0), wy = cell_width_m(tile, 1), wz = cell_width_m(tile, 2);
+  ASSERT_GT(largest_overlap_m(tile.state), 0.0);  // a packed specimen's contacts overlap
+  Container c;
+  c.shape = ContainerShape::kPeriodicBox;
+  c.size_x_m = 2 * wx, c.size_y_m = 2 * wy, c.height_m = 2 * wz + 0.01;
+  RegionBox box{Vec3(-wx, -wy, 0.005), Vec3(wx, wy, 0.005 + 2 * wz)};
+  std::vector<PlacedSphere> placed;
+  tile_region(tile.state, box.lo_m, box, c, 0, 0, placed);
+  // Eight copies of the cell exactly: each sphere once per copy (the box is
+  // half-open, so no sphere is counted on two faces).
+  EXPECT_EQ(placed.size(), 8 * tile.state.particles.size());
+  // The seams of a box two tiles wide are the specimen's own periodic joins.
+  EXPECT_EQ(drop_seam_overlaps(placed, c, largest_overlap_m(tile.state) * (1 + 1e-9) + 1e-15), 0u);
+  // Without the allowance the packing's own contacts across the seam would go.
+  std::vector<PlacedSphere> strict = placed;
+  EXPECT_GT(drop_seam_overlaps(strict, c, 0.0), 0u);
+}
+
+TEST(AssemblyTiling, RegionsInACylinderKeepTheirSpheresInsideAndApartAcrossTheirBoundary) {
+  const lab::Specimen& tile = small_tile();
+  Container c;
+  c.shape = ContainerShape::kCylinder;
+  c.radius_m = 0.06, c.height_m = 0.05;
+  std::vector<PlacedSphere> placed;
+  // The boundary at 0.0213 m cuts the tiles anywhere: its pairs are random.
+  // Each region's tiles laid from its own corner: their patterns do not meet.
+  tile_region(tile.state, Vec3(-0.06, -0.06, 0), {Vec3(-0.06, -0.06, 0), Vec3(0.06, 0.06, 0.0213)}, c, 0, 0, placed);
+  tile_region(tile.state, Vec3(-0.06, -0.06, 0.0213), {Vec3(-0.06, -0.06, 0.0213), Vec3(0.06, 0.06, 0.05)}, c, 1, 1,
+              placed);
+  const std::size_t dropped = drop_seam_overlaps(placed, c, 0.0);
+  note("cylinder two regions: " + std::to_string(placed.size()) + " kept, " + std::to_string(dropped) + " dropped");
+  EXPECT_GT(dropped, 0u);
+  for (const PlacedSphere& s : placed) {
+    EXPECT_TRUE(sphere_inside(c, s.centre_m, s.radius_m));
+    EXPECT_EQ(s.species, s.region);
+  }
+  std::size_t crossing_overlaps = 0;
+  for (std::size_t i = 0; i < placed.size(); ++i)
+    for (std::size_t j = i + 1; j < placed.size(); ++j)
+      if (placed[i].region != placed[j].region &&
+          (placed[i].centre_m - placed[j].centre_m).norm() < placed[i].radius_m + placed[j].radius_m)
+        ++crossing_overlaps;
+  EXPECT_EQ(crossing_overlaps, 0u);
+}
+
+TEST(AssemblyTiling, RegionsOfOneUnitTiledFromOneOriginJoinWithoutASeam) {
+  const lab::Specimen& tile = small_tile();
+  Container c;
+  c.shape = ContainerShape::kCylinder;
+  c.radius_m = 0.06, c.height_m = 0.05;
+  std::vector<PlacedSphere> placed;
+  const Vec3 origin = tiling_origin_m(c);
+  tile_region(tile.state, origin, {Vec3(-0.06, -0.06, 0), Vec3(0.06, 0.06, 0.0213)}, c, 0, 0, placed);
+  tile_region(tile.state, origin, {Vec3(-0.06, -0.06, 0.0213), Vec3(0.06, 0.06, 0.05)}, c, 1, 1, placed);
+  // One pattern across the boundary: its pairs there are the tile's own contacts.
+  EXPECT_EQ(drop_seam_overlaps(placed, c, largest_overlap_m(tile.state) * (1 + 1e-9) + 1e-15), 0u);
+}
+
+TEST(AssemblyBody, UnlikeUnitsMixByTheDocumentedRuleAndTheWallIsEachGrainsOwnMaterial) {
+  AssemblySpec spec;
+  spec.container.shape = ContainerShape::kPeriodicBox;
+  spec.container.size_x_m = spec.container.size_y_m = 0.03, spec.container.height_m = 0.04;
+  spec.units.push_back({"soft", small_unit(0.25), small_tile()});
+  spec.units.push_back({"rough", small_unit(0.64), small_tile()});
+  spec.regions.push_back({"lower", {Vec3(-0.015, -0.015, 0), Vec3(0.015, 0.015, 0.02)}, 0});
+  spec.regions.push_back({"upper", {Vec3(-0.015, -0.015, 0.02), Vec3(0.015, 0.015, 0.04)}, 1});
+  spec.settle.wall_mu_sliding = 0.1;
+  const Body body = build_body(spec);
+  ASSERT_EQ(body.model.species.size(), 3u);
+  const auto& pc = body.model.pair_coefficients;
+  EXPECT_DOUBLE_EQ(pc[0 * 3 + 0].mu_sliding, 0.25);
+  EXPECT_DOUBLE_EQ(pc[1 * 3 + 1].mu_sliding, 0.64);
+  EXPECT_DOUBLE_EQ(pc[0 * 3 + 1].mu_sliding, std::sqrt(0.25 * 0.64));  // geometric mean: 0.4
+  EXPECT_DOUBLE_EQ(pc[1 * 3 + 0].mu_sliding, pc[0 * 3 + 1].mu_sliding);
+  EXPECT_DOUBLE_EQ(pc[0 * 3 + 2].mu_sliding, 0.1);  // the wall's own friction, as the scene gave it
+  EXPECT_DOUBLE_EQ(pc[2 * 3 + 1].ndamp, 0.7);      // otherwise the grain's self pair
+  EXPECT_EQ(body.region_of_species, (std::vector<std::uint16_t>{0, 1, 2}));
+  EXPECT_GT(body.state.particles.size(), 0u);
+}
+
+TEST(AssemblyBody, ADialectBodyIsMadeOfOneUnit) {
+  AssemblySpec spec;
+  lab::LabConfig lammps = small_unit(0.5);
+  lammps.law.dialect = Dialect::kLammps;
+  spec.units.push_back({"a", lammps, small_tile()});
+  spec.units.push_back({"b", lammps, small_tile()});
+  spec.regions.push_back({"lower", {Vec3(-1, -1, 0), Vec3(1, 1, 0.01)}, 0});
+  spec.regions.push_back({"upper", {Vec3(-1, -1, 0.01), Vec3(1, 1, 0.02)}, 1});
+  EXPECT_THROW(build_body(spec), std::invalid_argument);
+}
+
+// A periodic layer settled under gravity: no side wall carries any weight,
+// so the whole body's moments obey sum M_zz = g sum m z exactly at rest, and
+// a slab's vertical stress is the weight above it per unit area.
+TEST(Geostatic, ASettledPeriodicLayerCarriesItsOwnWeight) {
+  test::use_one_thread();
+  const lab::Specimen& tile = small_tile();
+  AssemblySpec spec;
+  spec.container.shape = ContainerShape::kPeriodicBox;
+  spec.container.size_x_m = 2 * cell_width_m(tile, 0), spec.container.size_y_m = 2 * cell_width_m(tile, 1);
+  spec.container.height_m = 3 * cell_width_m(tile, 2);
+  spec.units.push_back({"unit", small_unit(0.5), tile});
+  spec.regions.push_back({"layer",
+                          {Vec3(-spec.container.size_x_m / 2, -spec.container.size_y_m / 2, 0),
+                           Vec3(spec.container.size_x_m / 2, spec.container.size_y_m / 2, spec.container.height_m)},
+                          0});
+  spec.settle.unbalanced_force_tolerance = 1e-3;
+  Body body = build_body(spec);
+  const lab::DepositionResult r = settle_body(body, spec.settle);
+  ASSERT_TRUE(r.converged) << "steps " << r.steps << " UFR " << r.unbalanced_force_ratio << " KE "
+                           << r.kinetic_energy_ratio;
+  const SimState& s = body.state;
+  const std::vector<Mat3> moments = particle_stress_moments_Nm(s);
+  double sum_mzz = 0, sum_gmz = 0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    sum_mzz += moments[i](2, 2), sum_gmz += spec.settle.gravity_m_s2 * s.particles.mass_kg[i] * s.particles.z[i];
+  note("identity: sum M_zz " + num(sum_mzz) + " N m against g sum m z " + num(sum_gmz) + " after " +
+       std::to_string(r.steps) + " steps, UFR " + num(r.unbalanced_force_ratio));
+  // The identity's residual is sum_i z_i times particle i's unbalanced force
+  // (and the kinetic terms): at an unbalanced-force ratio of 1e-3 of the mean
+  // contact force, a few mean weights deep, under 0.5% (measured 1e-4; leaving
+  // out the floor's moments, the wall term, misses by r / mean z, about 17%).
+  test::expect_rel(sum_gmz, sum_mzz, 0.005, "sum of M_zz against g sum m z");
+
+  // A slab in the middle third: its vertical stress against the weight above
+  // its mid-plane. Centre-based assignment smears the slab's ends over a
+  // grain: a slab 1/3 of the depth (about 4 diameters) reads within 2%
+  // (measured 0.2%).
+  const BulkVolumes bulk = bulk_volumes(s, spec.container);
+  Rev slab;
+  slab.cylinder = false;
+  slab.box = {Vec3(-spec.container.size_x_m / 2, -spec.container.size_y_m / 2, bulk.surface_height_m / 3),
+              Vec3(spec.container.size_x_m / 2, spec.container.size_y_m / 2, 2 * bulk.surface_height_m / 3)};
+  const RevStress rs = rev_stresses({slab}, s, moments, spec.container)[0];
+  const Overburden overburden(s, spec.settle.gravity_m_s2, spec.container.footprint_area_m2());
+  note("slab sigma_v " + num(rs.sigma_v_Pa()) + " Pa against overburden " + num(overburden.above_Pa(slab.centre_z_m())) +
+       " Pa; K0 " + num(rs.k0()) + "; porosity " + num(bulk.porosity));
+  test::expect_rel(overburden.above_Pa(slab.centre_z_m()), rs.sigma_v_Pa(), 0.02, "slab sigma_v against overburden");
+  EXPECT_GT(rs.k0(), 0.0);
+  EXPECT_LT(rs.k0(), 1.5);
+}
+
+}  // namespace
+}  // namespace soilunit::assembly
