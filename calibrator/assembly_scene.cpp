@@ -42,9 +42,9 @@ SceneUnit library_unit_values(const library::SoilUnitRecord& u, const json& requ
   return out;
 }
 
-library::Library& need_library(const Obj& o, library::Library* library) {
+library::Library& need_library(const Obj& o, library::Library* library, const std::string& library_path) {
   if (!library)
-    o.fail(o.path(), "names a library row, but no library was given (--db FILE, or its default soilunit.db, does not exist)");
+    o.fail(o.path(), "names a library row, but no library was given: " + library_path + " (--db) does not exist");
   return *library;
 }
 
@@ -52,7 +52,7 @@ library::Library& need_library(const Obj& o, library::Library* library) {
 std::int64_t resolve_row(const Obj& u, library::Library* lib, const std::string& library_path) {
   if (u.has("id")) {
     const std::int64_t id = std::int64_t(u.whole("id", 1, "a soil unit id"));
-    if (!need_library(u, lib).soil_unit(id))
+    if (!need_library(u, lib, library_path).soil_unit(id))
       u.fail(u.at("id"), std::to_string(id) + " is not a soil unit of " + library_path + " (see `soilunit query`)");
     return id;
   }
@@ -62,7 +62,7 @@ std::int64_t resolve_row(const Obj& u, library::Library* lib, const std::string&
     const Obj q = u.object("query", {"state", "psd"}, "a library query");
     if (q.has("state")) filter.density_state = q.string("state");
     if (q.has("psd")) filter.psd = q.string("psd");
-    std::vector<library::SoilUnitRecord> rows = need_library(u, lib).soil_units(filter);
+    std::vector<library::SoilUnitRecord> rows = need_library(u, lib, library_path).soil_units(filter);
     rows.erase(std::remove_if(rows.begin(), rows.end(), [](const auto& r) { return !r.campaign_id; }), rows.end());
     if (rows.empty()) {
       std::string held;
@@ -82,7 +82,7 @@ std::int64_t resolve_row(const Obj& u, library::Library* lib, const std::string&
     phi_tol = t.number("phi_peak_deg", phi_tol, config::positive("the friction angle's tolerance [deg]"));
     d_tol = t.number("D_rel_pct", d_tol, config::positive("the relative density's tolerance [%]"));
   }
-  std::vector<RankedUnit> ranked = rank_units_near(need_library(u, lib), phi, d, phi_tol, d_tol, filter);
+  std::vector<RankedUnit> ranked = rank_units_near(need_library(u, lib, library_path), phi, d, phi_tol, d_tol, filter);
   ranked.erase(std::remove_if(ranked.begin(), ranked.end(), [](const auto& r) { return !r.unit.campaign_id; }),
                ranked.end());
   if (ranked.empty() || ranked[0].distance > 1.0) {
@@ -102,6 +102,10 @@ std::pair<lab::LabConfig, SceneUnit> resolve_unit(const Obj& u, const json& requ
   const int ways = int(u.has("id")) + int(u.has("query")) + int(u.has("near")) + int(u.has("lab_config"));
   if (ways != 1)
     u.fail(u.path(), "a unit is named by exactly one of \"id\", \"query\", \"near\" or \"lab_config\"; got " + request.dump());
+  for (const char* key : {"mu_sliding", "phi_peak_deg"})
+    if (u.has(key) && !u.has("lab_config"))
+      u.fail(u.at(key), std::string("is allowed only with \"lab_config\" (a library row has its own parameters and friction angle)"));
+  if (u.has("tolerance") && !u.has("near")) u.fail(u.at("tolerance"), "is allowed only with \"near\"");
   if (u.has("lab_config")) {
     const std::filesystem::path file = scene_dir / u.string("lab_config");
     lab::LabConfig config;
@@ -136,6 +140,13 @@ assembly::Container read_container(const Obj& root, std::array<std::uint64_t, 2>
   const Obj c = root.object("container", {"shape", "radius_m", "size_x_m", "size_y_m", "tiles_x", "tiles_y"}, "the container");
   assembly::Container out;
   const std::string shape = c.string("shape");
+  const std::vector<std::string> own = shape == "cylinder" ? std::vector<std::string>{"radius_m"}
+                                       : shape == "box"    ? std::vector<std::string>{"size_x_m", "size_y_m"}
+                                                           : std::vector<std::string>{"size_x_m", "size_y_m", "tiles_x", "tiles_y"};
+  for (const char* key : {"radius_m", "size_x_m", "size_y_m", "tiles_x", "tiles_y"})
+    if (c.has(key) && std::find(own.begin(), own.end(), key) == own.end() &&
+        (shape == "cylinder" || shape == "box" || shape == "periodic_box"))
+      c.fail(c.at(key), "is not a key of a " + shape + " (its keys: " + config::join(own) + ")");
   if (shape == "cylinder") {
     out.shape = assembly::ContainerShape::kCylinder;
     out.radius_m = c.number("radius_m", config::positive("the cylinder's radius [m]"));
@@ -189,6 +200,16 @@ assembly::RegionBox read_region_box(const Obj& r, const assembly::Container& c) 
 
 }  // namespace
 
+void check_revs_fit(const AssemblyScene& scene) {
+  const assembly::Container& c = scene.spec.container;
+  const double room = std::min(c.half_x_m(), c.half_y_m());
+  if (scene.rev_radius_m > room)
+    throw InputError(scene.source, "/revs/radius_m",
+                     format_number(scene.rev_radius_m) + " m is not allowed; the REVs on the axis must fit inside the " +
+                         std::string(assembly::container_shape_name(c.shape)) + " (half its width: " + format_number(room) +
+                         " m; the report's 0.05 m needs a container at least 0.1 m across)");
+}
+
 AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Library* lib,
                                   const std::string& library_path) {
   const std::string source = path.string();
@@ -198,6 +219,7 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
                  "an assembly scene");
   AssemblyScene scene;
   scene.source = source;
+  scene.spec.source = source;
   scene.description = root.string("description", "");
   scene.spec.container = read_container(root, scene.periodic_tiles);
   scene.seed = root.whole("seed", 1, 0, "the tiles' seed");
@@ -213,6 +235,11 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
                 "a region");
     assembly::RegionFill fill;
     fill.name = r.string("name", "region_" + std::to_string(k));
+    if (fill.name.empty() || fill.name.find_first_of(",\"\n\r/") != std::string::npos)
+      r.fail(r.at("name"), "\"" + fill.name + "\" is not allowed; a region's name is not empty and holds no comma, "
+                           "quote, slash or line break (it names CSV rows and species)");
+    for (const assembly::RegionFill& other : scene.spec.regions)
+      if (other.name == fill.name) r.fail(r.at("name"), "\"" + fill.name + "\" names two regions; each region's name is its own");
     fill.box = read_region_box(r, scene.spec.container);
     if (scene.periodic_tiles[0] > 0 && !r.has("z_m"))
       r.fail(r.path(), "a periodic box given in tiles holds layers only (\"z_m\"): its edges are known once the tile is packed");
@@ -245,6 +272,7 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
       seen.emplace_back(r.get("unit"), fill.unit);
     }
     scene.spec.regions.push_back(fill);
+    scene.region_requests.push_back(r.get("unit"));
   }
   // The container is filled to the top of its highest region.
   scene.spec.container.height_m = 0;
@@ -260,7 +288,7 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
     t.unbalanced_force_tolerance = s.number("unbalanced_force_tolerance", t.unbalanced_force_tolerance,
                                             config::Range{"the unbalanced-force ratio", 0.0, 1.0, false, true});
     t.kinetic_energy_tolerance = s.number("kinetic_energy_tolerance", t.kinetic_energy_tolerance,
-                                          config::positive("the kinetic-energy ratio"));
+                                          config::Range{"the kinetic-energy ratio", 0.0, 1e-2, false, true});
     t.check_every_steps = s.whole("check_every_steps", t.check_every_steps, 1, 100'000'000, "the steps between checks");
     t.max_steps = s.whole("max_steps", t.max_steps, 1, 10'000'000'000ULL, "the step limit");
     t.local_damping = s.number("local_damping", t.local_damping, config::Range{"the local damping", 0.0, 1.0, true, false});
@@ -272,17 +300,15 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
     scene.rev_radius_m = r.number("radius_m", scene.rev_radius_m, config::positive("the REV's radius [m]"));
     scene.rev_height_m = r.number("height_m", scene.rev_height_m, config::positive("the REV's height [m]"));
   }
-  const assembly::Container& c = scene.spec.container;
-  if (c.shape != assembly::ContainerShape::kPeriodicBox && scene.rev_radius_m > std::min(c.half_x_m(), c.half_y_m()))
-    root.fail(root.at("revs") + "/radius_m", format_number(scene.rev_radius_m) +
-                                                 " m is not allowed; the REVs on the axis must fit inside the container (" +
-                                                 format_number(std::min(c.half_x_m(), c.half_y_m())) + " m)");
+  if (scene.periodic_tiles[0] == 0) check_revs_fit(scene);
   if (root.has("grid")) {
     const Obj g = root.object("grid", {"cells"}, "the grid of REVs");
     const json& cells = g.array("cells");
     if (cells.size() != 3) g.fail(g.at("cells"), "expected [nx, ny, nz], got " + cells.dump());
     for (int k = 0; k < 3; ++k)
       scene.grid[k] = int(g.checked_whole(cells[k], g.at("cells") + "/" + std::to_string(k), 1, "a cell count", 1000));
+    if (std::uint64_t(scene.grid[0]) * scene.grid[1] * scene.grid[2] > 100'000)
+      g.fail(g.at("cells"), cells.dump() + " is not allowed; the grid holds at most 100,000 cells");
   }
   return scene;
 }
@@ -300,21 +326,33 @@ void pack_tiles(AssemblyScene& scene, std::ostream& log) {
   }
   if (scene.periodic_tiles[0] > 0) {
     const Mat3& cell = scene.spec.units[scene.spec.regions[0].unit].tile.state.domain.cell_m;
-    assembly::Container& c = scene.spec.container;
-    c.size_x_m = double(scene.periodic_tiles[0]) * cell(0, 0);
-    c.size_y_m = double(scene.periodic_tiles[1]) * cell(1, 1);
-    for (std::size_t r = 0; r < scene.spec.regions.size(); ++r) {
-      assembly::RegionBox& box = scene.spec.regions[r].box;
-      box.lo_m.head<2>() = Vec3(-c.size_x_m / 2, -c.size_y_m / 2, 0).head<2>();
-      box.hi_m.head<2>() = Vec3(c.size_x_m / 2, c.size_y_m / 2, 0).head<2>();
-    }
+    set_periodic_box(scene, double(scene.periodic_tiles[0]) * cell(0, 0), double(scene.periodic_tiles[1]) * cell(1, 1));
+    check_revs_fit(scene);
     log << "periodic box: " << scene.periodic_tiles[0] << " x " << scene.periodic_tiles[1] << " tiles, "
-        << format_number(c.size_x_m) << " m x " << format_number(c.size_y_m) << " m\n";
+        << format_number(scene.spec.container.size_x_m) << " m x " << format_number(scene.spec.container.size_y_m)
+        << " m\n";
   }
   const double expected = assembly::expected_spheres(scene.spec);
   if (const std::string why = particles_beyond_memory(std::uint64_t(expected)); !why.empty())
     throw InputError(scene.source, "/regions", "the regions would hold about " + std::to_string(std::uint64_t(expected)) +
                                                    " spheres: " + why);
+}
+
+void set_periodic_box(AssemblyScene& scene, double size_x_m, double size_y_m) {
+  assembly::Container& c = scene.spec.container;
+  c.size_x_m = size_x_m, c.size_y_m = size_y_m;
+  for (assembly::RegionFill& r : scene.spec.regions) {
+    r.box.lo_m.head<2>() = Vec3(-size_x_m / 2, -size_y_m / 2, 0).head<2>();
+    r.box.hi_m.head<2>() = Vec3(size_x_m / 2, size_y_m / 2, 0).head<2>();
+  }
+}
+
+std::vector<std::uint16_t> region_of_species(const AssemblyScene& scene) {
+  std::vector<std::uint16_t> out;
+  for (std::size_t r = 0; r < scene.spec.regions.size(); ++r)
+    out.insert(out.end(), scene.spec.units[scene.spec.regions[r].unit].config.specimen.grains.size(), std::uint16_t(r));
+  out.push_back(std::uint16_t(scene.spec.regions.size()));
+  return out;
 }
 
 }  // namespace soilunit::calibrator

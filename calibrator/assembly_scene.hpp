@@ -57,7 +57,12 @@ struct AssemblyScene {
   /// whole numbers of the first region's tile, set by pack_tiles, so that
   /// unit's layers have no seam. {0, 0}: edges given in metres.
   std::array<std::uint64_t, 2> periodic_tiles = {0, 0};
+  std::vector<nlohmann::json> region_requests;  ///< each region's unit object, as the scene wrote it
 };
+
+/// InputError at /revs/radius_m where the REVs on the axis do not fit
+/// inside the container (a periodic box given in tiles: once it is sized).
+void check_revs_fit(const AssemblyScene& scene);
 
 /// Reads and checks a scene; `library` may be null when no region names a
 /// library row (an InputError naming the key otherwise). Every failure is an
@@ -68,5 +73,13 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
 /// Packs every unit's tile with its own packing recipe (seed and size of the
 /// scene), then refuses, before tiling, a body the memory cannot hold.
 void pack_tiles(AssemblyScene& scene, std::ostream& log);
+
+/// Sets a periodic box's edges and spans its layers over them (a box given
+/// in tiles, once its tile is known, or as an engine's dump reports it).
+void set_periodic_box(AssemblyScene& scene, double size_x_m, double size_y_m);
+
+/// The region of each model species, as assembly::build_body numbers them:
+/// each region's grain classes in turn, then the walls (regions.size()).
+std::vector<std::uint16_t> region_of_species(const AssemblyScene& scene);
 
 }  // namespace soilunit::calibrator

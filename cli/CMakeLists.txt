@@ -14,6 +14,7 @@ add_executable(soilunit
   cmd_suggest.cpp
   cmd_fullsize.cpp
   cmd_assemble.cpp
+  cmd_geostatic.cpp
   geostatic_report.cpp
 )
 set_target_properties(soilunit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -3,8 +3,8 @@
 // A megascopic body from the library (issue 25): each region of the scene
 // tiled from its soil unit's packed specimen, the whole body settled under
 // gravity in its container, saved (body.json, reusable like a specimen) and
-// measured (geostatic_report.hpp). Nothing is written unless the run
-// finishes: the output folder is staged (io/staged_dir.hpp).
+// measured (geostatic_report.hpp). Nothing is written unless the body
+// reaches equilibrium: the output folder is staged (io/staged_dir.hpp).
 #include <omp.h>
 
 #include <filesystem>
@@ -17,6 +17,8 @@
 #include <CLI/CLI.hpp>
 
 #include "assembly/body.hpp"
+#include "assembly/geostatic.hpp"
+#include "assembly/lammps_body_deck.hpp"
 #include "assembly_scene.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
@@ -36,8 +38,30 @@ struct AssembleArgs {
   std::string scene;
   std::string db = "soilunit.db";
   std::string out_dir = "out/assembly";
+  std::string export_engine;  ///< "lammps": write the engine's deck instead of settling
   int threads = 0;
 };
+
+/// The body, unsettled, as LAMMPS's deck (lammps_body_deck.hpp).
+void export_lammps(const AssembleArgs& a, const calibrator::AssemblyScene& scene, const assembly::Body& body) {
+  decks::EngineDeck deck;
+  try {
+    deck = assembly::lammps_body_deck(body, scene.spec.container, scene.spec.settle);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(a.scene, scene.spec.container.shape == assembly::ContainerShape::kCylinder ? "/container/shape" : "/regions",
+                     std::string("cannot be run by LAMMPS: ") + e.what());
+  }
+  StagedOutputDir out(a.out_dir, is_geostatic_output);
+  for (const decks::DeckFile& f : deck.files) {
+    AtomicFile file(out.file(f.name));
+    file.stream() << f.text;
+    file.commit();
+  }
+  out.commit();
+  std::cout << "wrote " << a.out_dir << ": body.data (" << body.state.particles.size()
+            << " spheres), in.settle\n  run:  cd " << a.out_dir << " && mpirun -np K lmp -in in.settle\n"
+            << "  then: soilunit geostatic " << a.out_dir << "/body.dump --scene " << a.scene << " --out DIR\n";
+}
 
 void run_assemble(const AssembleArgs& a) {
   const auto start = std::chrono::steady_clock::now();
@@ -57,13 +81,19 @@ void run_assemble(const AssembleArgs& a) {
   }
   std::cout << "body: " << body.state.particles.size() << " spheres (" << body.spheres_dropped
             << " dropped at region and seam boundaries)\n";
+  if (a.export_engine == "lammps") return export_lammps(a, scene, body);
   StagedOutputDir out(a.out_dir, is_geostatic_output);
   const lab::DepositionResult settled = assembly::settle_body(body, scene.spec.settle);
   std::cout << "settled: " << (settled.converged ? "in equilibrium" : "NOT in equilibrium") << " after "
             << settled.steps << " steps of " << brief(body.time_step_s, "%.3g") << " s (unbalanced-force ratio "
             << brief(settled.unbalanced_force_ratio, "%.2g") << ", kinetic-energy ratio "
             << brief(settled.kinetic_energy_ratio, "%.2g") << ") in " << brief(settled.wall_s, "%.1f") << " s\n";
-  json geostatic = write_geostatic_report(body.state, body.region_of_species, scene, out);
+  if (!settled.converged)
+    throw SimulationError("the body did not reach equilibrium within settle.max_steps = " +
+                          std::to_string(scene.spec.settle.max_steps) + " (" + a.scene +
+                          "; raise it, or settle.local_damping); nothing was written");
+  json geostatic = write_geostatic_report(body.state, assembly::particle_stress_moments_Nm(body.state),
+                                         body.region_of_species, scene, out);
 
   json regions = json::array();
   for (std::size_t r = 0; r < scene.spec.regions.size(); ++r) {
@@ -71,7 +101,9 @@ void run_assemble(const AssembleArgs& a) {
     regions.push_back({{"name", f.name},
                        {"lo_m", {f.box.lo_m.x(), f.box.lo_m.y(), f.box.lo_m.z()}},
                        {"hi_m", {f.box.hi_m.x(), f.box.hi_m.y(), f.box.hi_m.z()}},
-                       {"unit", scene.units[f.unit].request}});
+                       {"unit", scene.region_requests[r]},
+                       {"soil_unit_id", scene.units[f.unit].soil_unit_id ? json(*scene.units[f.unit].soil_unit_id)
+                                                                         : json(nullptr)}});
   }
   const assembly::Container& c = scene.spec.container;
   const json record = {{"scene", a.scene},
@@ -118,9 +150,6 @@ void run_assemble(const AssembleArgs& a) {
               << '\n';
   std::cout << "  " << brief(seconds_since(start), "%.1f") << " s; wrote " << a.out_dir
             << ": summary.json, body.json, revs.csv, grid.csv, regions.csv, body.vtk\n";
-  if (!settled.converged)
-    throw SimulationError("the body did not reach equilibrium within settle.max_steps = " +
-                          std::to_string(scene.spec.settle.max_steps) + " (the report above is of its last state)");
 }
 
 }  // namespace
@@ -132,6 +161,9 @@ void register_assemble_command(CLI::App& app) {
   c->add_option("scene", a->scene, "assembly scene (JSON; see configs/README.md)")->required();
   c->add_option("--db", a->db, "library database (needed where a region names a library row)")->capture_default_str();
   c->add_option("--out", a->out_dir, "output folder")->capture_default_str();
+  c->add_option("--export", a->export_engine, "write the unsettled body as this engine's deck into --out instead of "
+                                              "settling it (docs/decks.md, \"Assemblies\")")
+      ->check(CLI::IsMember({"lammps"}));
   c->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   c->callback([a]() { run_assemble(*a); });
 }

@@ -38,6 +38,8 @@ void register_study_command(CLI::App& app);
 void register_library_commands(CLI::App& app);
 /// `soilunit assemble ...` (cmd_assemble.cpp).
 void register_assemble_command(CLI::App& app);
+/// `soilunit geostatic ...` (cmd_geostatic.cpp).
+void register_geostatic_command(CLI::App& app);
 /// `soilunit crosscheck ...` (cmd_crosscheck.cpp).
 void register_crosscheck_command(CLI::App& app);
 /// `soilunit fullsize ...` (cmd_fullsize.cpp).

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <sstream>
 
 #include "assembly/geostatic.hpp"
 #include "io/output.hpp"
@@ -27,6 +28,15 @@ double jaky_k0(double phi_deg) { return std::isfinite(phi_deg) ? 1.0 - std::sin(
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+/// A CSV cell: the number to 10 digits, empty where there is none (NaN).
+std::string cell(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
 /// One CSV of REV rows, and the same rows as JSON.
 json write_rev_rows(const std::string& file, const std::vector<assembly::RevStress>& rows, const SimState& s,
                     const std::vector<std::uint16_t>& region_of_species, const calibrator::AssemblyScene& scene,
@@ -45,8 +55,8 @@ json write_rev_rows(const std::string& file, const std::vector<assembly::RevStre
     const std::string region_name = region >= 0 ? scene.spec.regions[region].name : "";
     o << r.rev.name << ',' << r.rev.box.lo_m.z() << ',' << r.rev.box.hi_m.z() << ',' << depth << ',' << r.particles << ','
       << r.solid_fraction << ',' << r.stress_Pa(0, 0) << ',' << r.stress_Pa(1, 1) << ',' << r.stress_Pa(2, 2) << ','
-      << r.sigma_h_Pa() << ',' << r.k0() << ',' << overburden.above_Pa(z) << ',' << unit_weight_N_m3 * depth << ','
-      << region_name << ',' << (std::isfinite(jaky) ? std::to_string(jaky) : "") << '\n';
+      << r.sigma_h_Pa() << ',' << cell(r.k0()) << ',' << overburden.above_Pa(z) << ',' << unit_weight_N_m3 * depth << ','
+      << region_name << ',' << cell(jaky) << '\n';
     out_rows.push_back({{"name", r.rev.name},
                         {"z_lo_m", r.rev.box.lo_m.z()},
                         {"z_hi_m", r.rev.box.hi_m.z()},
@@ -55,7 +65,7 @@ json write_rev_rows(const std::string& file, const std::vector<assembly::RevStre
                         {"sigma_xx_Pa", r.stress_Pa(0, 0)},
                         {"sigma_yy_Pa", r.stress_Pa(1, 1)},
                         {"sigma_zz_Pa", r.stress_Pa(2, 2)},
-                        {"K0", r.k0()},
+                        {"K0", number_or_null(r.k0())},
                         {"overburden_Pa", overburden.above_Pa(z)},
                         {"gamma_z_Pa", unit_weight_N_m3 * depth},
                         {"region", region_name},
@@ -97,14 +107,14 @@ void write_body_vtk(const std::string& file, const SimState& s, const std::vecto
 
 bool is_geostatic_output(const std::string& name) {
   return name == "revs.csv" || name == "grid.csv" || name == "regions.csv" || name == "body.vtk" ||
-         name == "body.json" || name == "summary.json";
+         name == "body.json" || name == "summary.json" || name == "body.data" || name == "in.settle" ||
+         name == "geostatic.png";
 }
 
-json write_geostatic_report(const SimState& s, const std::vector<std::uint16_t>& region_of_species,
+json write_geostatic_report(const SimState& s, const std::vector<Mat3>& moments, const std::vector<std::uint16_t>& region_of_species,
                             const calibrator::AssemblyScene& scene, StagedOutputDir& out) {
   const assembly::Container& c = scene.spec.container;
   const double g = scene.spec.settle.gravity_m_s2;
-  const std::vector<Mat3> moments = assembly::particle_stress_moments_Nm(s);
   const assembly::BulkVolumes bulk = assembly::bulk_volumes(s, c);
   double weight = 0;
   for (double m : s.particles.mass_kg) weight += m * g;
@@ -128,9 +138,8 @@ json write_geostatic_report(const SimState& s, const std::vector<std::uint16_t>&
       const double library_porosity = unit.void_ratio / (1 + unit.void_ratio);
       o << fill.name << ',' << scene.spec.units[fill.unit].label << ','
         << (unit.soil_unit_id ? std::to_string(*unit.soil_unit_id) : "") << ',' << rp.particles << ',' << rp.porosity
-        << ',' << (std::isfinite(library_porosity) ? std::to_string(library_porosity) : "") << ','
-        << (std::isfinite(unit.phi_peak_deg) ? std::to_string(unit.phi_peak_deg) : "") << ','
-        << (std::isfinite(unit.phi_peak_deg) ? std::to_string(jaky_k0(unit.phi_peak_deg)) : "") << ',' << rp.z_lo_m
+        << ',' << cell(library_porosity) << ',' << cell(unit.phi_peak_deg) << ',' << cell(jaky_k0(unit.phi_peak_deg))
+        << ',' << rp.z_lo_m
         << ',' << rp.z_hi_m << '\n';
       regions.push_back({{"name", fill.name},
                          {"unit", scene.spec.units[fill.unit].label},

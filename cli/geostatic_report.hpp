@@ -4,8 +4,8 @@
 // body's Table 4.3.1.2 columns. Written as CSV, summary JSON and VTK; the
 // PNG of the profiles comes from scripts/plot_geostatic.py.
 //
-// It reads only the particles and the map from species to region, so a
-// body settled elsewhere (a LAMMPS dump, later) gets the same report.
+// It reads only the particles, their moments and the map from species to
+// region, so a body settled elsewhere (a LAMMPS dump) gets the same report.
 #pragma once
 
 #include <string>
@@ -23,9 +23,11 @@ namespace soilunit {
 bool is_geostatic_output(const std::string& name);
 
 /// Computes the report and writes revs.csv, grid.csv, regions.csv and
-/// body.vtk into `out`; returns the summary's "geostatic" object. The state
-/// must carry its last force stage's pair forces (record_pair_forces).
-nlohmann::json write_geostatic_report(const SimState& state, const std::vector<std::uint16_t>& region_of_species,
+/// body.vtk into `out`; returns the summary's "geostatic" object.
+/// moments_Nm: each sphere's Love–Weber moment (assembly/geostatic.hpp),
+/// compression positive.
+nlohmann::json write_geostatic_report(const SimState& state, const std::vector<Mat3>& moments_Nm,
+                                      const std::vector<std::uint16_t>& region_of_species,
                                       const calibrator::AssemblyScene& scene, StagedOutputDir& out);
 
 }  // namespace soilunit

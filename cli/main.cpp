@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   soilunit::register_suggest_command(app);
   soilunit::register_fullsize_command(app);
   soilunit::register_assemble_command(app);
+  soilunit::register_geostatic_command(app);
   // An unknown command reads as one, not as "A subcommand is required".
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;

@@ -49,7 +49,8 @@ soilunit_layer(decks
 # under gravity, and their geostatic stresses (report Sec. 4.3).
 soilunit_layer(assembly
   SOURCES assembly/container.cpp assembly/region_fill.cpp assembly/body.cpp assembly/geostatic.cpp
-  BELOW soilunit_lab)
+          assembly/lammps_body_deck.cpp
+  BELOW soilunit_lab soilunit_decks)
 
 # GCC 12 warns "may be used uninitialized" inside its own AVX-512 intrinsics
 # (the undefined pass-through operand of the unmasked forms; GCC PR 105593,

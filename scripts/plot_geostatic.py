@@ -45,7 +45,8 @@ def main():
         m = markers[name]
         left.plot([float(r["sigma_zz_Pa"]) / 1e3 for r in rows], depth, m, label="sigma_v (%s)" % name)
         left.plot([float(r["sigma_h_Pa"]) / 1e3 for r in rows], depth, m, mfc="none", label="sigma_h (%s)" % name)
-        right.plot([float(r["K0"]) for r in rows], depth, m, label="K0 (%s)" % name)
+        k0 = [(float(r["K0"]), d) for r, d in zip(rows, depth) if r["K0"]]  # empty where sigma_v <= 0
+        right.plot([k for k, _ in k0], [d for _, d in k0], m, label="K0 (%s)" % name)
         jaky = [(float(r["jaky_K0"]), d) for r, d in zip(rows, depth) if r["jaky_K0"]]
         if jaky:
             right.plot([j for j, _ in jaky], [d for _, d in jaky], "k" + m, ms=3, label="Jaky 1 - sin(phi) (%s)" % name)

@@ -43,6 +43,9 @@ Body build_body(const AssemblySpec& spec) {
       throw std::invalid_argument(u.label + " is in another engine's dialect, which has no mixing rule for unlike "
                                   "pairs: a body in a dialect is made of one soil unit");
   }
+  if (first.law.dialect != Dialect::kLsDyna && spec.settle.wall_mu_sliding)
+    throw std::invalid_argument("settle.wall_mu_sliding sets the report's law's sliding friction; this body is in "
+                                "another engine's dialect (its walls meet each grain with the grain's own pair)");
   Body body;
   std::vector<SpeciesOrigin> origin;
   std::vector<Species> species;
@@ -58,6 +61,7 @@ Body build_body(const AssemblySpec& spec) {
       origin.push_back({spec.regions[r].unit, k});
       body.region_of_species.push_back(std::uint16_t(r));
       body.unit_of_species.push_back(spec.regions[r].unit);
+      body.radius_of_species_m.push_back(u.config.specimen.grains[k].radius_m);
     }
   }
   if (species.size() + 1 > 64) throw std::invalid_argument("an assembly holds at most 63 species (regions x grain classes)");
@@ -68,6 +72,7 @@ Body build_body(const AssemblySpec& spec) {
   origin.push_back(origin[0]);
   body.region_of_species.push_back(std::uint16_t(spec.regions.size()));
   body.unit_of_species.push_back(origin[0].unit);
+  body.radius_of_species_m.push_back(body.radius_of_species_m[0]);
 
   // Pair coefficients, n x n.
   const std::size_t n = species.size();
@@ -76,7 +81,7 @@ Body build_body(const AssemblySpec& spec) {
     return a * spec.units[o.unit].config.species().size() + b;
   };
   SimModel& m = body.model;
-  m.source = "assembly";
+  m.source = spec.source.empty() ? "assembly" : spec.source;
   m.species = species;
   m.law = first.law;
   if (dialect) m.dialect_pairs.resize(n * n);

@@ -9,9 +9,12 @@
 //  - species of two units: mix_pair_coefficients of their self pairs (the
 //    documented rule; the report's law only: another engine's dialect has
 //    no mixing rule here, and its units must all be one unit);
-//  - the wall against a species: that species' self pair (the wall is made
-//    of the grain's own material, as the lab's vessels are), with the
-//    sliding friction set where the scene gives the wall's own.
+//  - the wall against a species: that species' self pair, with the sliding
+//    friction set (and no jamming) where the scene gives the walls' own.
+//    The wall species is the first region's first grain material: its bulk
+//    modulus enters each wall spring with the grain's (core/walls.hpp's
+//    image sphere), so with one material a grain meets the wall as it
+//    meets its own kind, as in the lab's vessels.
 #pragma once
 
 #include <cstdint>
@@ -52,6 +55,7 @@ struct SettleSettings {
 };
 
 struct AssemblySpec {
+  std::string source;  ///< the scene file, for messages
   Container container;
   std::vector<AssemblyUnit> units;
   std::vector<RegionFill> regions;
@@ -63,6 +67,7 @@ struct Body {
   SimState state;
   std::vector<std::uint16_t> region_of_species;  ///< the wall species maps to regions.size()
   std::vector<std::size_t> unit_of_species;
+  std::vector<double> radius_of_species_m;  ///< each grain class's radius (the wall species: its unit's first)
   std::uint16_t wall_species = 0;
   std::size_t spheres_tiled = 0;    ///< before seam overlaps were dropped
   std::size_t spheres_dropped = 0;  ///< at region and seam boundaries

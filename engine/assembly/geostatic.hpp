@@ -9,10 +9,12 @@
 // body resting on the floor z = 0 the moments obey an exact identity: with
 // every particle in equilibrium, sum_i M_i,zz = g sum_i m_i z_i (pair terms
 // cancel at their common contact point; the floor's contact points have
-// z = 0). tests/assembly checks the measurement against it.
+// z = 0) where no side wall touches it: in a box periodic in x and y.
+// tests/assembly checks the measurement against it.
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -72,8 +74,8 @@ struct RevStress {
   double sigma_v_Pa() const { return stress_Pa(2, 2); }
   /// Mean horizontal stress (sigma_xx + sigma_yy) / 2 [Pa].
   double sigma_h_Pa() const { return 0.5 * (stress_Pa(0, 0) + stress_Pa(1, 1)); }
-  /// K0 = sigma_h / sigma_v (0 where sigma_v is not compressive).
-  double k0() const { return sigma_v_Pa() > 0 ? sigma_h_Pa() / sigma_v_Pa() : 0.0; }
+  /// K0 = sigma_h / sigma_v (NaN where sigma_v is not compressive: no ratio to report).
+  double k0() const { return sigma_v_Pa() > 0 ? sigma_h_Pa() / sigma_v_Pa() : std::nan(""); }
 };
 
 /// Each REV's stress from the moments (particle_stress_moments_Nm).

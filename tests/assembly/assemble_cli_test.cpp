@@ -101,6 +101,41 @@ TEST_F(AssembleCli, ALayerFromALabConfigSettlesAndCarriesItsWeight) {
   for (const char* f : {"revs.csv", "grid.csv", "regions.csv"}) EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
 }
 
+TEST_F(AssembleCli, ABodyThatDoesNotReachEquilibriumWritesNothing) {
+  write("unit.json", kUnit);
+  const std::string scene = write("scene.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "regions": [{"name": "sand", "z_m": [0, 0.03], "unit": {"lab_config": "unit.json"}}],
+    "settle": {"max_steps": 1000},
+    "revs": {"radius_m": 0.01, "height_m": 0.01}
+  })");
+  // A folder from an earlier run stays as it was: the staged outputs are dropped.
+  fs::create_directories(dir_ / "out");
+  std::ofstream(dir_ / "out" / "summary.json") << "{\"earlier\": true}";
+  EXPECT_EQ(run("assemble \"" + scene + "\" --out \"" + (dir_ / "out").string() + "\""), 3) << log();
+  EXPECT_NE(log().find("did not reach equilibrium within settle.max_steps = 1000"), std::string::npos) << log();
+  EXPECT_EQ(summary("out"), json::parse(R"({"earlier": true})"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "body.json"));
+}
+
+TEST_F(AssembleCli, TheSameSceneGivesTheSameBodyOnOneAndTwoThreads) {
+  write("unit.json", kUnit);
+  const std::string scene = write("scene.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "regions": [{"name": "sand", "z_m": [0, 0.025], "unit": {"lab_config": "unit.json"}}],
+    "revs": {"radius_m": 0.01, "height_m": 0.01}
+  })");
+  ASSERT_EQ(run("assemble \"" + scene + "\" --threads 1 --out \"" + (dir_ / "one").string() + "\""), 0) << log();
+  ASSERT_EQ(run("assemble \"" + scene + "\" --threads 2 --out \"" + (dir_ / "two").string() + "\""), 0) << log();
+  const json a = summary("one"), b = summary("two");
+  EXPECT_EQ(a["settle"]["steps"], b["settle"]["steps"]);
+  EXPECT_EQ(a["geostatic"], b["geostatic"]);  // every number to the bit
+  std::ifstream one(dir_ / "one" / "body.json"), two(dir_ / "two" / "body.json");
+  std::stringstream x, y;
+  x << one.rdbuf(), y << two.rdbuf();
+  EXPECT_EQ(x.str(), y.str());
+}
+
 TEST_F(AssembleCli, RegionsFromTheLibraryByIdQueryAndNearestStateAndARequestNoRowMeets) {
   write("tiny.json", with_fractions(tiny_target()));
   const std::string db = (dir_ / "lib.db").string();

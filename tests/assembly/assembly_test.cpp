@@ -188,5 +188,42 @@ TEST(Geostatic, ASettledPeriodicLayerCarriesItsOwnWeight) {
   EXPECT_LT(rs.k0(), 1.5);
 }
 
+// A rigid box with frictionless side walls: a wall pushes only horizontally,
+// so it carries no weight and the identity of the periodic layer holds
+// again; with friction the walls carry part of the weight (Janssen) and the
+// body's own moments fall short of it.
+TEST(Geostatic, FrictionlessSideWallsCarryNoWeightAndFrictionalOnesDo) {
+  test::use_one_thread();
+  const lab::Specimen& tile = small_tile();
+  auto settle_in_box = [&](double wall_mu) {
+    AssemblySpec spec;
+    spec.container.shape = ContainerShape::kBox;
+    spec.container.size_x_m = spec.container.size_y_m = 0.04;
+    spec.container.height_m = 0.05;
+    spec.units.push_back({"unit", small_unit(0.5), tile});
+    spec.regions.push_back({"layer", {Vec3(-0.02, -0.02, 0), Vec3(0.02, 0.02, 0.05)}, 0});
+    spec.settle.unbalanced_force_tolerance = 1e-3;
+    spec.settle.wall_mu_sliding = wall_mu;
+    Body body = build_body(spec);
+    for (std::size_t i = 0; i < body.state.particles.size(); ++i)
+      EXPECT_TRUE(sphere_inside(spec.container, body.state.particles.position(Index(i)), body.state.particles.radius_m[i]));
+    const lab::DepositionResult r = settle_body(body, spec.settle);
+    EXPECT_TRUE(r.converged) << "wall friction " << wall_mu << ": " << r.steps << " steps";
+    const std::vector<Mat3> moments = particle_stress_moments_Nm(body.state);
+    double sum_mzz = 0, sum_gmz = 0;
+    for (std::size_t i = 0; i < body.state.particles.size(); ++i)
+      sum_mzz += moments[i](2, 2),
+          sum_gmz += spec.settle.gravity_m_s2 * body.state.particles.mass_kg[i] * body.state.particles.z[i];
+    note("box, wall friction " + num(wall_mu) + ": sum M_zz / g sum m z = " + num(sum_mzz / sum_gmz) + " after " +
+         std::to_string(r.steps) + " steps");
+    return sum_mzz / sum_gmz;
+  };
+  // As the periodic layer's identity (0.5%, measured there 1e-4).
+  EXPECT_NEAR(settle_in_box(0.0), 1.0, 0.005);
+  // Janssen: walls with friction hold up part of a column 1.25 widths tall;
+  // at least a few percent of the moment goes missing (measured below).
+  EXPECT_LT(settle_in_box(0.5), 0.98);
+}
+
 }  // namespace
 }  // namespace soilunit::assembly
