@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lab/deposition.hpp"
+
 namespace soilunit::assembly {
 
 const char* container_shape_name(ContainerShape shape) {
@@ -61,6 +63,8 @@ bool sphere_inside(const Container& c, const Vec3& p, double r) {
 }
 
 std::vector<WallSpec> container_walls(const Container& c, std::uint16_t species) {
+  // The cylinder is the lab's vessel: a floor at z = 0 and the wall about the z axis.
+  if (c.shape == ContainerShape::kCylinder) return lab::cylinder_container_walls({c.radius_m, c.height_m}, species);
   std::vector<WallSpec> walls;
   auto plane = [&](const char* name, const Vec3& point, const Vec3& normal) {
     WallSpec w;
@@ -72,16 +76,7 @@ std::vector<WallSpec> container_walls(const Container& c, std::uint16_t species)
     walls.push_back(w);
   };
   plane("floor", Vec3::Zero(), Vec3::UnitZ());
-  if (c.shape == ContainerShape::kCylinder) {
-    WallSpec w;
-    w.name = "vessel";
-    w.shape = WallShape::kCylinder;
-    w.direction = Vec3::UnitZ();
-    w.radius_m = c.radius_m;
-    w.inside = true;
-    w.species = species;
-    walls.push_back(w);
-  } else if (c.shape == ContainerShape::kBox) {
+  if (c.shape == ContainerShape::kBox) {
     plane("x_min", Vec3(-c.size_x_m / 2, 0, 0), Vec3::UnitX());
     plane("x_max", Vec3(c.size_x_m / 2, 0, 0), -Vec3::UnitX());
     plane("y_min", Vec3(0, -c.size_y_m / 2, 0), Vec3::UnitY());

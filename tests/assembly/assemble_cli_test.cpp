@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../cli_fixture.hpp"
+
 #include "../calibrator/campaign_cli_fixture.hpp"
 
 namespace soilunit {
@@ -22,34 +24,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class AssembleCli : public ::testing::Test {
+class AssembleCli : public test::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("soilunit_assemble_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
-  int run(const std::string& arguments) {
-    const std::string command = std::string("OMP_NUM_THREADS=1 \"") + SOILUNIT_BINARY + "\" " + arguments + " > \"" +
-                                (dir_ / "log.txt").string() + "\" 2>&1";
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string log() const {
-    std::ifstream in(dir_ / "log.txt");
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  AssembleCli() : CliFixture("soilunit_assemble_") {}
   json summary(const std::string& out) const { return json::parse(std::ifstream(dir_ / out / "summary.json")); }
-  fs::path dir_;
 };
 
 // Soft grains (the report's Table 3.4.1.2 material), packed at 2 kPa.
