@@ -295,6 +295,12 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
     if (s.has("wall_mu_sliding"))
       t.wall_mu_sliding = s.number("wall_mu_sliding", config::non_negative("the walls' sliding friction"));
   }
+  if (scene.spec.settle.wall_mu_sliding)
+    for (const assembly::AssemblyUnit& u : scene.spec.units)
+      if (u.config.law.dialect != Dialect::kLsDyna)
+        root.fail(root.at("settle") + "/wall_mu_sliding",
+                  "sets the report's law's sliding friction; " + u.label +
+                      " is in another engine's dialect, whose grains meet the walls with their own pair");
   if (root.has("revs")) {
     const Obj r = root.object("revs", {"radius_m", "height_m"}, "the REVs on the axis");
     scene.rev_radius_m = r.number("radius_m", scene.rev_radius_m, config::positive("the REV's radius [m]"));

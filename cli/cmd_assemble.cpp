@@ -51,7 +51,7 @@ void export_lammps(const AssembleArgs& a, const calibrator::AssemblyScene& scene
     throw InputError(a.scene, scene.spec.container.shape == assembly::ContainerShape::kCylinder ? "/container/shape" : "/regions",
                      std::string("cannot be run by LAMMPS: ") + e.what());
   }
-  StagedOutputDir out(a.out_dir, is_geostatic_output);
+  StagedOutputDir out(a.out_dir, is_lammps_body_deck_output);
   for (const decks::DeckFile& f : deck.files) {
     AtomicFile file(out.file(f.name));
     file.stream() << f.text;
@@ -72,6 +72,16 @@ void run_assemble(const AssembleArgs& a) {
   std::cout << "assemble " << a.scene << ": " << scene.spec.regions.size() << " regions of "
             << scene.spec.units.size() << " soil units in a " << assembly::container_shape_name(scene.spec.container.shape)
             << '\n';
+  if (a.export_engine == "lammps") {  // refused before the tiles are packed (minutes for a stiff unit)
+    if (scene.spec.container.shape == assembly::ContainerShape::kCylinder)
+      throw InputError(a.scene, "/container/shape",
+                       "\"cylinder\" cannot be exported to LAMMPS: its zcylinder wall gives contacts another R_eff than "
+                       "soilunit's (docs/physics.md section 8.3); a box or a periodic box can");
+    if (scene.spec.settle.local_damping > 0)
+      throw InputError(a.scene, "/settle/local_damping",
+                       brief(scene.spec.settle.local_damping) + " cannot be exported to LAMMPS, which has no Cundall "
+                       "local damping for granular pairs; 0 is allowed");
+  }
   calibrator::pack_tiles(scene, std::cout);
   assembly::Body body;
   try {
@@ -82,7 +92,7 @@ void run_assemble(const AssembleArgs& a) {
   std::cout << "body: " << body.state.particles.size() << " spheres (" << body.spheres_dropped
             << " dropped at region and seam boundaries)\n";
   if (a.export_engine == "lammps") return export_lammps(a, scene, body);
-  StagedOutputDir out(a.out_dir, is_geostatic_output);
+  StagedOutputDir out(a.out_dir, is_assembly_output);
   const lab::DepositionResult settled = assembly::settle_body(body, scene.spec.settle);
   std::cout << "settled: " << (settled.converged ? "in equilibrium" : "NOT in equilibrium") << " after "
             << settled.steps << " steps of " << brief(body.time_step_s, "%.3g") << " s (unbalanced-force ratio "

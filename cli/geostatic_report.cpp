@@ -107,8 +107,14 @@ void write_body_vtk(const std::string& file, const SimState& s, const std::vecto
 
 bool is_geostatic_output(const std::string& name) {
   return name == "revs.csv" || name == "grid.csv" || name == "regions.csv" || name == "body.vtk" ||
-         name == "body.json" || name == "summary.json" || name == "body.data" || name == "in.settle" ||
-         name == "geostatic.png";
+         name == "summary.json" || name == "geostatic.png";
+}
+
+bool is_assembly_output(const std::string& name) { return is_geostatic_output(name) || name == "body.json"; }
+
+bool is_lammps_body_deck_output(const std::string& name) {
+  return name == "body.data" || name == "in.settle" || name == "body.dump" || name == "settle.txt" ||
+         name == "log.lammps";
 }
 
 json write_geostatic_report(const SimState& s, const std::vector<Mat3>& moments, const std::vector<std::uint16_t>& region_of_species,

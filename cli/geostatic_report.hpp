@@ -19,8 +19,13 @@
 
 namespace soilunit {
 
-/// Names of the files the report writes (the output folder's own entries).
+/// Names of the files the report writes (`geostatic`'s own entries of its folder).
 bool is_geostatic_output(const std::string& name);
+/// `assemble`'s own entries: the report's and the saved body.
+bool is_assembly_output(const std::string& name);
+/// `assemble --export lammps`'s own entries: the deck, and what an earlier
+/// run of it left (a new deck makes them stale).
+bool is_lammps_body_deck_output(const std::string& name);
 
 /// Computes the report and writes revs.csv, grid.csv, regions.csv and
 /// body.vtk into `out`; returns the summary's "geostatic" object.

@@ -1,5 +1,6 @@
 #include "assembly/lammps_body_deck.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -116,7 +117,11 @@ decks::EngineDeck lammps_body_deck(const Body& body, const Container& container,
          << "fix ywalls" << id << " type" << id << " wall/gran granular " << terms << " yplane "
          << number(-container.size_y_m / 2) << " " << number(container.size_y_m / 2) << "\n";
   }
-  const std::uint64_t chunks = (settle.max_steps + settle.check_every_steps - 1) / settle.check_every_steps;
+  // Whole checks within max_steps (at least one); LAMMPS's loop counter is an int.
+  const std::uint64_t chunks = std::max<std::uint64_t>(1, settle.max_steps / settle.check_every_steps);
+  if (chunks > 2'000'000'000ULL)
+    throw std::invalid_argument("settle.max_steps / settle.check_every_steps = " + std::to_string(chunks) +
+                                " checks is beyond LAMMPS's loop counter (2e9)");
   in << "fix gravity all gravity " << number(settle.gravity_m_s2) << " vector 0 0 -1\n"
      << "fix move all nve/sphere\ntimestep " << number(compiled.dt_s) << "\n"
      << "# The stop rule (lab/deposition.hpp): unbalanced-force ratio and squared grain Froude number,\n"

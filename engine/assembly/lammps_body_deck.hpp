@@ -17,12 +17,15 @@
 
 namespace soilunit::assembly {
 
-/// The files body.data and in.settle; in.settle writes body.dump (id, type,
+/// The files body.data and in.settle; in.settle runs until the stop rule
+/// holds or max_steps, then writes settle.txt (steps, unbalanced-force
+/// ratio, squared Froude number, converged 1 or 0) and body.dump (id, type,
 /// radius, mass, position, velocity and the per-atom pair stress of LAMMPS's
-/// compute stress/atom, pressure x volume) once the stop rule holds, and
-/// settle.txt (steps, unbalanced-force ratio, squared Froude number,
-/// converged). std::invalid_argument for a cylinder, or a law LAMMPS
-/// cannot express (naming the pair).
+/// compute stress/atom, pressure x volume; `soilunit geostatic` refuses a
+/// dump whose settle.txt says 0). The unbalanced-force ratio's mean contact
+/// force is the pairs' mean normal force (pair/local gives no tangential
+/// part): a ratio at least soilunit's. std::invalid_argument for a
+/// cylinder, or a law LAMMPS cannot express (naming the pair).
 decks::EngineDeck lammps_body_deck(const Body& body, const Container& container, const SettleSettings& settle);
 
 }  // namespace soilunit::assembly

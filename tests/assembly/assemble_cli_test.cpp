@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -155,6 +156,96 @@ TEST_F(AssembleCli, RegionsFromTheLibraryByIdQueryAndNearestStateAndARequestNoRo
   for (const char* piece : {"far.json", "/regions/0/unit/near", "nearest", "id 1"})
     EXPECT_NE(log().find(piece), std::string::npos) << piece << " missing from: " << log();
   EXPECT_FALSE(fs::exists(dir_ / "far_out"));
+}
+
+TEST_F(AssembleCli, TheLammpsDeckCarriesTheBodyItsLawItsWallsAndTheStopRule) {
+  write("unit.json", kUnit);
+  const std::string scene = write("scene.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "regions": [{"name": "sand", "z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}],
+    "settle": {"max_steps": 10000, "check_every_steps": 400},
+    "revs": {"radius_m": 0.01, "height_m": 0.01}
+  })");
+  ASSERT_EQ(run("assemble \"" + scene + "\" --export lammps --out \"" + (dir_ / "deck").string() + "\""), 0) << log();
+  std::ifstream data_in(dir_ / "deck" / "body.data"), deck_in(dir_ / "deck" / "in.settle");
+  std::stringstream data, deck;
+  data << data_in.rdbuf(), deck << deck_in.rdbuf();
+  std::size_t atoms = 0;
+  std::sscanf(data.str().substr(data.str().find('\n') + 2).c_str(), "%zu atoms", &atoms);
+  EXPECT_GT(atoms, 400u);  // four 200-sphere tiles, 0.02 m of their height
+  std::size_t rows = 0;
+  for (std::string row; std::getline(data, row);) rows += std::count(row.begin(), row.end(), ' ') == 6;
+  EXPECT_EQ(rows, atoms);  // id type diameter density x y z, one row a sphere
+  for (const char* piece : {"boundary p p f", "pair_style granular", "pair_coeff 1 1 hooke ", "zplane 0 NULL",
+                            "fix gravity all gravity 9.81", "variable chunk loop 25", "run 400",
+                            "compute stress all stress/atom NULL pair", "dump_modify final sort id format float %.17g"})
+    EXPECT_NE(deck.str().find(piece), std::string::npos) << piece << " missing from:\n" << deck.str();
+  // The wall's dashpot is the pair's against an infinite mass: sqrt 2 times the pair's (one material).
+  const std::string text = deck.str();
+  auto eta_after = [&](const std::string& head) {
+    const std::size_t at = text.find(head);
+    double k = 0, eta = 0;
+    std::sscanf(text.c_str() + at + head.size(), "%lf %lf", &k, &eta);
+    return eta;
+  };
+  EXPECT_NEAR(eta_after("wall/gran granular hooke ") / eta_after("pair_coeff 1 1 hooke "), std::sqrt(2.0), 1e-12);
+
+  // Refused before anything is packed: a cylinder, and local damping.
+  const std::string cylinder = write("cylinder.json", R"({
+    "container": {"shape": "cylinder", "radius_m": 0.02},
+    "regions": [{"z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}], "revs": {"radius_m": 0.01}})");
+  EXPECT_EQ(run("assemble \"" + cylinder + "\" --export lammps --out \"" + (dir_ / "c").string() + "\""), 2);
+  EXPECT_NE(log().find("/container/shape"), std::string::npos) << log();
+  EXPECT_EQ(log().find("tile of"), std::string::npos) << log();
+  const std::string damped = write("damped.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "regions": [{"z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}], "settle": {"local_damping": 0.5},
+    "revs": {"radius_m": 0.01}})");
+  EXPECT_EQ(run("assemble \"" + damped + "\" --export lammps --out \"" + (dir_ / "d").string() + "\""), 2);
+  EXPECT_NE(log().find("/settle/local_damping"), std::string::npos) << log();
+}
+
+TEST_F(AssembleCli, GeostaticReadsADumpAndRefusesOneThatIsMalformedOrUnsettled) {
+  write("unit.json", kUnit);
+  const std::string scene = write("scene.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "regions": [{"name": "sand", "z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}],
+    "revs": {"radius_m": 0.004, "height_m": 0.005}, "grid": {"cells": [1, 1, 2]}
+  })");
+  // Two spheres stacked on the axis, the upper one's weight through their contact:
+  // LAMMPS's per-atom stress gives each half of -(dz f_z) = -(0.005 m x 0.001 N).
+  const std::string head = "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp ff\n-0.01 0.01\n-0.01 "
+                           "0.01\n-0.001 0.05\nITEM: ATOMS id type radius mass x y z vx vy vz c_stress[1] c_stress[2] "
+                           "c_stress[3] c_stress[4] c_stress[5] c_stress[6]\n";
+  write("dump/body.dump", "");
+  fs::create_directories(dir_ / "dump");
+  write("dump/body.dump", head + "1 1 0.0025 1e-4 0 0 0.0025 0 0 0 0 0 -2.5e-6 0 0 0\n"
+                                 "2 1 0.0025 1e-4 0 0 0.0075 0 0 0 0 0 -2.5e-6 0 0 0\n");
+  write("dump/settle.txt", "100 0.001 1e-7 1\n");
+  ASSERT_EQ(run("geostatic \"" + (dir_ / "dump" / "body.dump").string() + "\" --scene \"" + scene + "\" --out \"" +
+                (dir_ / "geo").string() + "\""),
+            0)
+      << log();
+  const json g = summary("geo")["geostatic"];
+  EXPECT_EQ(g["particles"].get<int>(), 2);
+  // Both spheres' moments in the lower cell (0 to 0.005 m holds the lower centre): +2.5e-6 N m
+  // of compression over the cell's volume, 0.02 x 0.02 x H_s / 2.
+  const double cell_volume = 0.02 * 0.02 * g["surface_height_m"].get<double>() / 2;
+  EXPECT_NEAR(g["grid"][0]["sigma_zz_Pa"].get<double>(), 2.5e-6 / cell_volume, 1e-9 * 2.5e-6 / cell_volume);
+
+  write("dump/settle.txt", "100000 0.2 3e-4 0\n");
+  EXPECT_EQ(run("geostatic \"" + (dir_ / "dump" / "body.dump").string() + "\" --scene \"" + scene + "\" --out \"" +
+                (dir_ / "geo2").string() + "\""),
+            2);
+  EXPECT_NE(log().find("did not reach equilibrium"), std::string::npos) << log();
+  write("dump/settle.txt", "100 0.001 1e-7 1\n");
+  write("dump/body.dump", head + "1 1 0.0025 1e-4 0 0 0.0025 0 0 0 0 0 -2.5e-6 0 0 0\n2 1 0.0025 1e-4 0 0 nan 0 0 0\n");
+  EXPECT_EQ(run("geostatic \"" + (dir_ / "dump" / "body.dump").string() + "\" --scene \"" + scene + "\" --out \"" +
+                (dir_ / "geo3").string() + "\""),
+            2);
+  for (const char* piece : {"body.dump", "line 11", "expected 16 finite numbers"})
+    EXPECT_NE(log().find(piece), std::string::npos) << piece << " missing from: " << log();
+  EXPECT_FALSE(fs::exists(dir_ / "geo3"));
 }
 
 TEST_F(AssembleCli, BadScenesAreRefusedNamingTheKeyAndNothingIsWritten) {

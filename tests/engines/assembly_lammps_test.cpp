@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -84,11 +86,13 @@ TEST_F(AssemblyLammps, ABodySettledByLammpsOnOneAndTwoRanksHasSoilunitsPorosityA
   for (int ranks : {2, 1}) {
     const std::string run = "np" + std::to_string(ranks);
     fs::copy(dir_ / "deck", dir_ / run, fs::copy_options::recursive);
+    const auto started = std::chrono::steady_clock::now();
     ASSERT_EQ(shell("cd " + run + " && mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " " +
                         lmp + " -in in.settle -log log.lammps",
                     run + ".log"),
               0)
         << read(run + ".log");
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     std::istringstream settle(read(run + "/settle.txt"));
     long long steps = 0;
     double ufr = 0, froude2 = 0;
@@ -103,9 +107,10 @@ TEST_F(AssemblyLammps, ABodySettledByLammpsOnOneAndTwoRanksHasSoilunitsPorosityA
     const double dn_region =
         theirs["regions"][0]["porosity"].get<double>() - own["regions"][0]["porosity"].get<double>();
     const double dk = slab_k0(theirs) - slab_k0(own);
-    std::printf("  [measured] %d rank(s): %lld steps (soilunit %lld); porosity %.4f against %.4f, region %.4f "
+    std::printf("  [measured] %d rank(s): %lld steps in %.1f s (soilunit %lld in %.1f s); porosity %.4f against %.4f, region %.4f "
                 "against %.4f; slab K0 %.4f against %.4f\n",
-                ranks, steps, own_summary["settle"]["steps"].get<long long>(), theirs["porosity"].get<double>(),
+                ranks, steps, wall_s, own_summary["settle"]["steps"].get<long long>(),
+                own_summary["settle"]["wall_s"].get<double>(), theirs["porosity"].get<double>(),
                 own["porosity"].get<double>(), theirs["regions"][0]["porosity"].get<double>(),
                 own["regions"][0]["porosity"].get<double>(), slab_k0(theirs), slab_k0(own));
     // Issue 25's goals: porosity within 0.005 and K0 within 0.03 (measured on
@@ -116,6 +121,13 @@ TEST_F(AssemblyLammps, ABodySettledByLammpsOnOneAndTwoRanksHasSoilunitsPorosityA
     EXPECT_LE(std::abs(dn), 0.005) << run;
     EXPECT_LE(std::abs(dn_region), 0.005) << run;
     EXPECT_LE(std::abs(dk), 0.03) << run;
+    // The stresses themselves, sign and scale: each inner cell's sigma_v
+    // against soilunit's within 5% (measured within 1%; a cell of two
+    // diameters holds a few hundred force chains).
+    for (int k = 1; k <= 8; ++k)
+      EXPECT_NEAR(theirs["grid"][k]["sigma_zz_Pa"].get<double>(), own["grid"][k]["sigma_zz_Pa"].get<double>(),
+                  0.05 * own["grid"][k]["sigma_zz_Pa"].get<double>())
+          << run << " cell " << k;
   }
 }
 
