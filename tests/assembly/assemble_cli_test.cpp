@@ -254,7 +254,7 @@ TEST_F(AssembleCli, BadScenesAreRefusedNamingTheKeyAndNothingIsWritten) {
     const char* scene;
     std::vector<std::string> pieces;
   };
-  const std::vector<Case> cases = {
+  std::vector<Case> cases = {
       {R"({"container": {"shape": "cylinder", "radius_m": 0.02},
            "regions": [{"name": "a", "z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}},
                        {"name": "b", "z_m": [0.01, 0.03], "unit": {"lab_config": "unit.json"}}]})",
@@ -274,6 +274,10 @@ TEST_F(AssembleCli, BadScenesAreRefusedNamingTheKeyAndNothingIsWritten) {
            "regions": [{"box_m": {"lo": [0.1, 0.1, 0], "hi": [0.2, 0.2, 0.01]}, "unit": {"lab_config": "unit.json"}}]})",
        {"/regions/0", "outside the container"}},
   };
+  // A body past any machine's memory: refused from the tiles' number density, before it is allocated.
+  cases.push_back({R"({"container": {"shape": "cylinder", "radius_m": 100},
+           "regions": [{"z_m": [0, 100], "unit": {"lab_config": "unit.json"}}]})",
+                   {"/regions", "would hold about", "particles need about"}});
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const std::string scene = write("bad" + std::to_string(k) + ".json", cases[k].scene);
     const fs::path out = dir_ / ("out" + std::to_string(k));
