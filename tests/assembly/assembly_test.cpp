@@ -167,7 +167,7 @@ TEST(Geostatic, ASettledPeriodicLayerCarriesItsOwnWeight) {
   // The identity's residual is sum_i z_i times particle i's unbalanced force
   // (and the kinetic terms): at an unbalanced-force ratio of 1e-3 of the mean
   // contact force, a few mean weights deep, under 0.5% (measured 1e-4; leaving
-  // out the floor's moments, the wall term, misses by r / mean z, about 17%).
+  // out the floor's moments, the wall term, misses by 5%: measured with that mutant).
   test::expect_rel(sum_gmz, sum_mzz, 0.005, "sum of M_zz against g sum m z");
 
   // A slab in the middle third: its vertical stress against the weight above
