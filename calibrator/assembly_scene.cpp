@@ -354,11 +354,7 @@ void set_periodic_box(AssemblyScene& scene, double size_x_m, double size_y_m) {
 }
 
 std::vector<std::uint16_t> region_of_species(const AssemblyScene& scene) {
-  std::vector<std::uint16_t> out;
-  for (std::size_t r = 0; r < scene.spec.regions.size(); ++r)
-    out.insert(out.end(), scene.spec.units[scene.spec.regions[r].unit].config.specimen.grains.size(), std::uint16_t(r));
-  out.push_back(std::uint16_t(scene.spec.regions.size()));
-  return out;
+  return assembly::region_of_species(scene.spec);
 }
 
 }  // namespace soilunit::calibrator

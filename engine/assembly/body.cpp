@@ -25,6 +25,14 @@ struct SpeciesOrigin {
 
 }  // namespace
 
+std::vector<std::uint16_t> region_of_species(const AssemblySpec& spec) {
+  std::vector<std::uint16_t> out;
+  for (std::size_t r = 0; r < spec.regions.size(); ++r)
+    out.insert(out.end(), spec.units.at(spec.regions[r].unit).config.specimen.grains.size(), std::uint16_t(r));
+  out.push_back(std::uint16_t(spec.regions.size()));
+  return out;
+}
+
 double expected_spheres(const AssemblySpec& spec) {
   double n = 0;
   for (const RegionFill& r : spec.regions)
@@ -59,7 +67,6 @@ Body build_body(const AssemblySpec& spec) {
       s.name = spec.regions[r].name + "/" + s.name;
       species.push_back(s);
       origin.push_back({spec.regions[r].unit, k});
-      body.region_of_species.push_back(std::uint16_t(r));
       body.unit_of_species.push_back(spec.regions[r].unit);
       body.radius_of_species_m.push_back(u.config.specimen.grains[k].radius_m);
     }
@@ -70,7 +77,7 @@ Body build_body(const AssemblySpec& spec) {
   wall.name = "container";
   species.push_back(wall);
   origin.push_back(origin[0]);
-  body.region_of_species.push_back(std::uint16_t(spec.regions.size()));
+  body.region_of_species = region_of_species(spec);
   body.unit_of_species.push_back(origin[0].unit);
   body.radius_of_species_m.push_back(body.radius_of_species_m[0]);
 

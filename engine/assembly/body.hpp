@@ -74,6 +74,10 @@ struct Body {
   double time_step_s = 0;           ///< of the settling run (set by settle_body)
 };
 
+/// The region of each model species as build_body numbers them: each
+/// region's grain classes in turn, then the walls (regions.size()).
+std::vector<std::uint16_t> region_of_species(const AssemblySpec& spec);
+
 /// The particles the spec will tile, estimated before anything is allocated.
 double expected_spheres(const AssemblySpec& spec);
 

@@ -134,7 +134,12 @@ TEST(AssemblyBody, ADialectBodyIsMadeOfOneUnit) {
   spec.units.push_back({"b", lammps, small_tile()});
   spec.regions.push_back({"lower", {Vec3(-1, -1, 0), Vec3(1, 1, 0.01)}, 0});
   spec.regions.push_back({"upper", {Vec3(-1, -1, 0.01), Vec3(1, 1, 0.02)}, 1});
-  EXPECT_THROW(build_body(spec), std::invalid_argument);
+  try {
+    build_body(spec);
+    ADD_FAILURE() << "a dialect body of two units was built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("made of one soil unit"), std::string::npos) << e.what();
+  }
 }
 
 // A periodic layer settled under gravity: no side wall carries any weight,
