@@ -81,6 +81,10 @@ void run_assemble(const AssembleArgs& a) {
       throw InputError(a.scene, "/settle/local_damping",
                        brief(scene.spec.settle.local_damping) + " cannot be exported to LAMMPS, which has no Cundall "
                        "local damping for granular pairs; 0 is allowed");
+    if (scene.spec.settle.soft_start_stiffness < 1)
+      throw InputError(a.scene, "/settle/soft_start_stiffness",
+                       brief(scene.spec.settle.soft_start_stiffness) + " is soilunit's own settling stage; the LAMMPS "
+                       "deck settles at the material's stiffness, so only 1 is allowed for export");
   }
   calibrator::pack_tiles(scene, std::cout);
   assembly::Body body;
@@ -98,6 +102,9 @@ void run_assemble(const AssembleArgs& a) {
             << settled.steps << " steps of " << brief(body.time_step_s, "%.3g") << " s (unbalanced-force ratio "
             << brief(settled.unbalanced_force_ratio, "%.2g") << ", kinetic-energy ratio "
             << brief(settled.kinetic_energy_ratio, "%.2g") << ") in " << brief(settled.wall_s, "%.1f") << " s\n";
+  if (body.soft_start_steps > 0)
+    std::cout << "  of which " << body.soft_start_steps << " steps of " << brief(body.soft_start_time_step_s, "%.3g")
+              << " s with the contacts " << brief(scene.spec.settle.soft_start_stiffness, "%.3g") << " times as stiff\n";
   if (!settled.converged)
     throw SimulationError("the body did not reach equilibrium within settle.max_steps = " +
                           std::to_string(scene.spec.settle.max_steps) + " (" + a.scene +
@@ -139,6 +146,9 @@ void run_assemble(const AssembleArgs& a) {
   summary["settle"] = {{"converged", settled.converged},
                        {"steps", settled.steps},
                        {"time_step_s", body.time_step_s},
+                       {"soft_start_stiffness", scene.spec.settle.soft_start_stiffness},
+                       {"soft_start_steps", body.soft_start_steps},
+                       {"soft_start_time_step_s", body.soft_start_time_step_s},
                        {"unbalanced_force_ratio", settled.unbalanced_force_ratio},
                        {"kinetic_energy_ratio", settled.kinetic_energy_ratio},
                        {"wall_s", settled.wall_s}};

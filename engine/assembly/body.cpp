@@ -1,6 +1,7 @@
 #include "assembly/body.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "assembly/region_fill.hpp"
@@ -155,18 +156,52 @@ Body build_body(const AssemblySpec& spec) {
 }
 
 lab::DepositionResult settle_body(Body& body, const SettleSettings& settings) {
-  Simulation sim(body.model, std::move(body.state));
+  if (!(settings.soft_start_stiffness > 0 && settings.soft_start_stiffness <= 1))
+    throw std::invalid_argument("settle.soft_start_stiffness must be in (0, 1]");
+  if (settings.soft_start_stiffness < 1 && body.model.law.dialect != Dialect::kLsDyna)
+    throw std::invalid_argument("settle.soft_start_stiffness scales the report's law's NormK; this body is in "
+                                "another engine's dialect");
   lab::DepositionSettings d;
   d.gravity_m_s2 = settings.gravity_m_s2;
   d.unbalanced_force_tolerance = settings.unbalanced_force_tolerance;
   d.kinetic_energy_tolerance = settings.kinetic_energy_tolerance;
   d.check_every_steps = settings.check_every_steps;
-  d.max_steps = settings.max_steps;
   d.wait_for_motion = true;
-  const lab::DepositionResult r = lab::deposit_under_gravity(sim, d);
-  body.time_step_s = sim.dt_s();
-  body.state = std::move(sim).take_state();
-  return r;
+  // The soft start's stages: the factor, then up to 1 by kStagesPerDecade
+  // per tenfold. One jump to the full stiffness would release the soft
+  // overlaps' surplus at once (measured: a 1,964-sphere layer jumped from
+  // 0.01 to 1 rearranged for 880,000 steps); small ratios release little.
+  constexpr double kStagesPerDecade = 5;
+  const double decades = -std::log10(settings.soft_start_stiffness);
+  const int stages = settings.soft_start_stiffness < 1 ? int(std::ceil(decades * kStagesPerDecade)) : 0;
+  lab::DepositionResult total;
+  for (int k = 0; k <= stages; ++k) {
+    const double factor = std::pow(10.0, -decades * (1.0 - double(k) / std::max(stages, 1)));
+    SimModel model = body.model;
+    if (k < stages)  // NormK scales k_N, k_T = ShearK k_N and the critical step (a negative NormK, k_N itself, too)
+      for (PairCoefficients& c : model.pair_coefficients) c.norm_k *= factor;
+    d.max_steps = settings.max_steps - total.steps;
+    Simulation sim(std::move(model), std::move(body.state));
+    const lab::DepositionResult r = lab::deposit_under_gravity(sim, d);
+    total.steps += r.steps;
+    total.wall_s += r.wall_s;
+    total.converged = r.converged;
+    total.unbalanced_force_ratio = r.unbalanced_force_ratio;
+    total.kinetic_energy_ratio = r.kinetic_energy_ratio;
+    body.time_step_s = sim.dt_s();
+    if (k == 0 && stages > 0) {
+      body.soft_start_steps = r.steps;
+      body.soft_start_time_step_s = sim.dt_s();
+    }
+    body.state = std::move(sim).take_state();
+    if (!r.converged || total.steps >= settings.max_steps) {
+      total.converged = total.converged && k == stages;
+      break;
+    }
+    // After a stiffening the body was at rest: the rule applies at once.
+    d.wait_for_motion = false;
+  }
+  return total;
 }
 
 }  // namespace soilunit::assembly

@@ -52,6 +52,12 @@ struct SettleSettings {
   std::uint64_t max_steps = 2'000'000;
   double local_damping = 0.0;  ///< Cundall non-viscous damping while settling, [0, 1)
   std::optional<double> wall_mu_sliding;  ///< the walls' sliding friction (default: each grain's own)
+  /// (0, 1]: settle first with every contact's stiffness scaled by this (so
+  /// a time step 1/sqrt(factor) longer), then again at the material's own.
+  /// A stiff material at geostatic stresses spends its settling steps on
+  /// gravity-driven rearrangement, whose duration does not depend on the
+  /// stiffness; the body's equilibrium is still checked at its own.
+  double soft_start_stiffness = 1.0;
 };
 
 struct AssemblySpec {
@@ -72,6 +78,8 @@ struct Body {
   std::size_t spheres_tiled = 0;    ///< before seam overlaps were dropped
   std::size_t spheres_dropped = 0;  ///< at region and seam boundaries
   double time_step_s = 0;           ///< of the settling run (set by settle_body)
+  std::uint64_t soft_start_steps = 0;  ///< of the soft stage (SettleSettings::soft_start_stiffness < 1)
+  double soft_start_time_step_s = 0;
 };
 
 /// The region of each model species as build_body numbers them: each
@@ -89,7 +97,9 @@ Body build_body(const AssemblySpec& spec);
 
 /// Settles the body under gravity until the stop rule of lab/deposition.hpp
 /// holds (checks begin once the grains have started to move: a packed body
-/// at rest has no kinetic energy before gravity has loaded it).
+/// at rest has no kinetic energy before gravity has loaded it). With a soft
+/// start, the soft stage must meet the rule first, and the result is the
+/// second stage's (its steps counting both: max_steps bounds the sum).
 lab::DepositionResult settle_body(Body& body, const SettleSettings& settings);
 
 }  // namespace soilunit::assembly

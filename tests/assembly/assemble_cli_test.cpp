@@ -203,6 +203,13 @@ TEST_F(AssembleCli, TheLammpsDeckCarriesTheBodyItsLawItsWallsAndTheStopRule) {
     "revs": {"radius_m": 0.01}})");
   EXPECT_EQ(run("assemble \"" + damped + "\" --export lammps --out \"" + (dir_ / "d").string() + "\""), 2);
   EXPECT_NE(log().find("/settle/local_damping"), std::string::npos) << log();
+  const std::string soft = write("soft.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "regions": [{"z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}], "settle": {"soft_start_stiffness": 0.1},
+    "revs": {"radius_m": 0.01}})");
+  EXPECT_EQ(run("assemble \"" + soft + "\" --export lammps --out \"" + (dir_ / "s").string() + "\""), 2);
+  EXPECT_NE(log().find("/settle/soft_start_stiffness"), std::string::npos) << log();
+  EXPECT_EQ(log().find("tile of"), std::string::npos) << log();
 }
 
 TEST_F(AssembleCli, GeostaticReadsADumpAndRefusesOneThatIsMalformedOrUnsettled) {
@@ -273,6 +280,9 @@ TEST_F(AssembleCli, BadScenesAreRefusedNamingTheKeyAndNothingIsWritten) {
       {R"({"container": {"shape": "box", "size_x_m": 0.04, "size_y_m": 0.04},
            "regions": [{"box_m": {"lo": [0.1, 0.1, 0], "hi": [0.2, 0.2, 0.01]}, "unit": {"lab_config": "unit.json"}}]})",
        {"/regions/0", "outside the container"}},
+      {R"({"container": {"shape": "cylinder", "radius_m": 0.02},
+           "regions": [{"z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}], "settle": {"soft_start_stiffness": 0}})",
+       {"/settle/soft_start_stiffness", "the soft start's stiffness factor"}},
   };
   // A body past any machine's memory: refused from the tiles' number density, before it is allocated.
   cases.push_back({R"({"container": {"shape": "cylinder", "radius_m": 100},

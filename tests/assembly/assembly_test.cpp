@@ -142,11 +142,8 @@ TEST(AssemblyBody, ADialectBodyIsMadeOfOneUnit) {
   }
 }
 
-// A periodic layer settled under gravity: no side wall carries any weight,
-// so the whole body's moments obey sum M_zz = g sum m z exactly at rest, and
-// a slab's vertical stress is the weight above it per unit area.
-TEST(Geostatic, ASettledPeriodicLayerCarriesItsOwnWeight) {
-  test::use_one_thread();
+// A periodic layer two tiles wide and three deep.
+AssemblySpec periodic_layer_spec() {
   const lab::Specimen& tile = small_tile();
   AssemblySpec spec;
   spec.container.shape = ContainerShape::kPeriodicBox;
@@ -158,11 +155,44 @@ TEST(Geostatic, ASettledPeriodicLayerCarriesItsOwnWeight) {
                            Vec3(spec.container.size_x_m / 2, spec.container.size_y_m / 2, spec.container.height_m)},
                           0});
   spec.settle.unbalanced_force_tolerance = 1e-3;
-  Body body = build_body(spec);
-  const lab::DepositionResult r = settle_body(body, spec.settle);
+  return spec;
+}
+
+struct SettledBody {
+  Body body;
+  lab::DepositionResult result;
+};
+
+// That layer settled at the material's stiffness (shared: 20 s of settling).
+const SettledBody& settled_periodic_layer() {
+  static const SettledBody settled = [] {
+    test::use_one_thread();
+    const AssemblySpec spec = periodic_layer_spec();
+    SettledBody out{build_body(spec), {}};
+    out.result = settle_body(out.body, spec.settle);
+    return out;
+  }();
+  return settled;
+}
+
+double sum_mzz_over_g_sum_mz(const SimState& s, double gravity_m_s2) {
+  const std::vector<Mat3> moments = particle_stress_moments_Nm(s);
+  double sum_mzz = 0, sum_gmz = 0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    sum_mzz += moments[i](2, 2), sum_gmz += gravity_m_s2 * s.particles.mass_kg[i] * s.particles.z[i];
+  return sum_mzz / sum_gmz;
+}
+
+// A periodic layer settled under gravity: no side wall carries any weight,
+// so the whole body's moments obey sum M_zz = g sum m z exactly at rest, and
+// a slab's vertical stress is the weight above it per unit area.
+TEST(Geostatic, ASettledPeriodicLayerCarriesItsOwnWeight) {
+  const AssemblySpec spec = periodic_layer_spec();
+  const SettledBody& settled = settled_periodic_layer();
+  const lab::DepositionResult& r = settled.result;
   ASSERT_TRUE(r.converged) << "steps " << r.steps << " UFR " << r.unbalanced_force_ratio << " KE "
                            << r.kinetic_energy_ratio;
-  const SimState& s = body.state;
+  const SimState& s = settled.body.state;
   const std::vector<Mat3> moments = particle_stress_moments_Nm(s);
   double sum_mzz = 0, sum_gmz = 0;
   for (std::size_t i = 0; i < s.particles.size(); ++i)
@@ -193,6 +223,43 @@ TEST(Geostatic, ASettledPeriodicLayerCarriesItsOwnWeight) {
   EXPECT_LT(rs.k0(), 1.5);
 }
 
+// The soft start: the same body settled first with softer contacts, then
+// stiffened in stages, ends in equilibrium at the material's own stiffness
+// with the same packing, and the soft stage ran at the longer time step that
+// the critical step's 1/sqrt(NormK) gives.
+TEST(Geostatic, ASoftStartEndsAtTheMaterialsStiffnessInEquilibrium) {
+  test::use_one_thread();
+  const SettledBody& plain = settled_periodic_layer();
+  ASSERT_TRUE(plain.result.converged);
+  AssemblySpec spec = periodic_layer_spec();
+  // A quarter: this soft unit's stiffness number k_N / (sigma d) is only
+  // about 2e3 at the tile's 10 kPa, so a hundredth would leave the rigid limit
+  // that the soft start relies on (the report's material has 2e7).
+  spec.settle.soft_start_stiffness = 0.25;
+  Body soft = build_body(spec);
+  const lab::DepositionResult rs = settle_body(soft, spec.settle);
+  ASSERT_TRUE(rs.converged) << "steps " << rs.steps << " UFR " << rs.unbalanced_force_ratio;
+  // The final stage is the material's: the plain body's step, to the bit.
+  EXPECT_EQ(soft.time_step_s, plain.body.time_step_s);
+  // Every step limit (Cundall's, the tangential spring's and dashpot's) goes
+  // as sqrt(m / k): a quarter of the stiffness, twice the step.
+  EXPECT_NEAR(soft.soft_start_time_step_s / soft.time_step_s, 2.0, 1e-9);
+  EXPECT_GT(soft.soft_start_steps, 0u);
+  EXPECT_LT(soft.soft_start_steps, rs.steps);  // the stiffening stages ran too
+  const double identity = sum_mzz_over_g_sum_mz(soft.state, spec.settle.gravity_m_s2);
+  const double n_plain = bulk_volumes(plain.body.state, spec.container).porosity;
+  const double n_soft = bulk_volumes(soft.state, spec.container).porosity;
+  note("soft start: " + std::to_string(rs.steps) + " steps (" + std::to_string(soft.soft_start_steps) +
+       " soft) against " + std::to_string(plain.result.steps) + "; porosity " + num(n_soft) + " against " +
+       num(n_plain) + "; sum M_zz / g sum m z " + num(identity));
+  // In equilibrium at the full stiffness: the periodic layer's identity, to
+  // the same 0.5% as above (measured 0.2%).
+  EXPECT_NEAR(identity, 1.0, 0.005);
+  // The same packing: 0.005 is the LAMMPS comparison's bound on porosity
+  // (measured 0.0004).
+  EXPECT_NEAR(n_soft, n_plain, 0.005);
+}
+
 // A rigid box with frictionless side walls: a wall pushes only horizontally,
 // so it carries no weight and the identity of the periodic layer holds
 // again; with friction the walls carry part of the weight (Janssen) and the
@@ -214,14 +281,10 @@ TEST(Geostatic, FrictionlessSideWallsCarryNoWeightAndFrictionalOnesDo) {
       EXPECT_TRUE(sphere_inside(spec.container, body.state.particles.position(Index(i)), body.state.particles.radius_m[i]));
     const lab::DepositionResult r = settle_body(body, spec.settle);
     EXPECT_TRUE(r.converged) << "wall friction " << wall_mu << ": " << r.steps << " steps";
-    const std::vector<Mat3> moments = particle_stress_moments_Nm(body.state);
-    double sum_mzz = 0, sum_gmz = 0;
-    for (std::size_t i = 0; i < body.state.particles.size(); ++i)
-      sum_mzz += moments[i](2, 2),
-          sum_gmz += spec.settle.gravity_m_s2 * body.state.particles.mass_kg[i] * body.state.particles.z[i];
-    note("box, wall friction " + num(wall_mu) + ": sum M_zz / g sum m z = " + num(sum_mzz / sum_gmz) + " after " +
+    const double identity = sum_mzz_over_g_sum_mz(body.state, spec.settle.gravity_m_s2);
+    note("box, wall friction " + num(wall_mu) + ": sum M_zz / g sum m z = " + num(identity) + " after " +
          std::to_string(r.steps) + " steps");
-    return sum_mzz / sum_gmz;
+    return identity;
   };
   // As the periodic layer's identity (0.5%, measured there 1e-4).
   EXPECT_NEAR(settle_in_box(0.0), 1.0, 0.005);

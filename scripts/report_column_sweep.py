@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""The report's geostatic case (Sec. 4.3, Tables 4.3.1.1-4.3.1.2) over its eight frictions.
+
+    python3 scripts/report_column_sweep.py [--mu 0.1,0.2,...] [--jobs 2] [--out out/report_column]
+
+For each Coulomb friction it writes a copy of configs/assembly/report_column_mu_0.3.json with the
+unit's mu_sliding set, runs `soilunit assemble` on it (one thread each, --jobs at a time), and
+then writes OUT/table.csv and prints a Markdown table: spheres, steps, wall time, H_s, the body's
+porosity (V_void / V_total, as Table 4.3.1.2) and the inner slab's (regions.csv), each REV's
+sigma_v and K0, beside the report's H_s and porosity from tests/data/reference. The column is
+shorter than the report's (edit z_m in the scene), so H_s is compared as its rise over the
+lowest friction's, and the body's porosity includes its floor and surface layers, which a
+0.7 m column dilutes 25 times more.
+"""
+import argparse
+import concurrent.futures
+import csv
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run_one(mu, out_root, binary):
+    scene = json.load(open(os.path.join(ROOT, "configs/assembly/report_column_mu_0.3.json")))
+    scene["description"] = "report_column_mu_0.3.json with mu_sliding %g (scripts/report_column_sweep.py)" % mu
+    scene["regions"][0]["unit"]["mu_sliding"] = mu
+    scene["regions"][0]["unit"]["lab_config"] = os.path.join(ROOT, "configs/assembly/table_4_3_1_1_unit.json")
+    case = os.path.join(out_root, "mu_%g" % mu)
+    os.makedirs(out_root, exist_ok=True)
+    scene_path = case + ".json"
+    with open(scene_path, "w") as f:
+        json.dump(scene, f, indent=1)
+    with open(case + ".log", "w") as log:
+        rc = subprocess.call([binary, "assemble", scene_path, "--out", case, "--threads", "1"],
+                             stdout=log, stderr=subprocess.STDOUT, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    return mu, rc, case
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--mu", default="0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--out", default="out/report_column")
+    parser.add_argument("--soilunit", default=os.path.join(ROOT, "build/soilunit"))
+    args = parser.parse_args()
+    mus = [float(m) for m in args.mu.split(",")]
+    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        done = list(pool.map(lambda m: run_one(m, args.out, args.soilunit), mus))
+    report = {row["mu"]: row for row in
+              json.load(open(os.path.join(ROOT, "tests/data/reference/geostatic_tables_4_3_1.json")))["rows"]}
+    rows = []
+    for mu, rc, case in done:
+        if rc != 0:
+            print("mu %g: soilunit assemble exited %d (see %s.log)" % (mu, rc, case), file=sys.stderr)
+            continue
+        s = json.load(open(os.path.join(case, "summary.json")))
+        g = s["geostatic"]
+        revs = g["revs"]
+        rows.append({
+            "mu": mu, "spheres": g["particles"], "steps": s["settle"]["steps"],
+            "soft_start_steps": s["settle"]["soft_start_steps"], "wall_s": round(s["wall_s"], 1),
+            "H_s_m": g["surface_height_m"], "porosity": g["porosity"],
+            "slab_porosity": g["regions"][0]["porosity"],
+            "report_H_s_m": report.get(mu, {}).get("height_m"), "report_porosity": report.get(mu, {}).get("porosity"),
+            "sigma_v_kPa": ";".join("%.3f" % (r["sigma_zz_Pa"] / 1e3) for r in revs),
+            "K0": ";".join("%.3f" % r["K0"] if r["K0"] is not None else "" for r in revs),
+        })
+    if not rows:
+        sys.exit("report_column_sweep.py: no case finished")
+    with open(os.path.join(args.out, "table.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    base = rows[0]
+    print("| mu | spheres | steps (soft) | wall s | H_s m | H_s / H_s(mu %g) | report's | porosity | slab | report's |"
+          " REVs sigma_v kPa | REVs K0 |" % base["mu"])
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        rep_ratio = (r["report_H_s_m"] / report[base["mu"]]["height_m"]
+                     if r["report_H_s_m"] and base["mu"] in report else float("nan"))
+        print("| %g | %d | %d (%d) | %.0f | %.4f | %.3f | %.3f | %.4f | %.4f | %s | %s | %s |" % (
+            r["mu"], r["spheres"], r["steps"], r["soft_start_steps"], r["wall_s"], r["H_s_m"],
+            r["H_s_m"] / base["H_s_m"], rep_ratio, r["porosity"], r["slab_porosity"], r["report_porosity"],
+            r["sigma_v_kPa"], r["K0"]))
+    return 0 if len(rows) == len(done) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
