@@ -302,7 +302,8 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
     for (const assembly::AssemblyUnit& u : scene.spec.units)
       if (u.config.law.dialect != Dialect::kLsDyna)
         root.fail(root.at("settle") + "/soft_start_stiffness",
-                  "scales the report's law's NormK; " + u.label + " is in another engine's dialect");
+                  format_number(scene.spec.settle.soft_start_stiffness) + " scales the report's law's NormK; " + u.label +
+                      " is in another engine's dialect, so only 1 is allowed");
   if (scene.spec.settle.wall_mu_sliding)
     for (const assembly::AssemblyUnit& u : scene.spec.units)
       if (u.config.law.dialect != Dialect::kLsDyna)

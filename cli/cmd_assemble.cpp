@@ -1,4 +1,4 @@
-// soilunit assemble SCENE.json [--db FILE] [--out DIR] [--threads N]
+// soilunit assemble SCENE.json [--db FILE] [--out DIR] [--threads N] [--body BODY.json] [--export lammps]
 //
 // A megascopic body from the library (issue 25): each region of the scene
 // tiled from its soil unit's packed specimen, the whole body settled under
@@ -7,6 +7,8 @@
 // reaches equilibrium: the output folder is staged (io/staged_dir.hpp).
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -39,10 +41,40 @@ struct AssembleArgs {
   std::string db = "soilunit.db";
   std::string out_dir = "out/assembly";
   std::string export_engine;  ///< "lammps": write the engine's deck instead of settling
+  std::string body;           ///< a saved body.json of this scene, instead of tiling anew
   int threads = 0;
 };
 
-/// The body, unsettled, as LAMMPS's deck (lammps_body_deck.hpp).
+/// The scene's body from a body.json that `assemble` saved for it: the same
+/// container (a periodic box of tiles takes the saved box's edges), the same
+/// regions and species. InputError naming the body file otherwise.
+assembly::Body load_saved_body(const AssembleArgs& a, calibrator::AssemblyScene& scene) {
+  const lab::Specimen saved = lab::load_specimen(a.body);
+  if (scene.periodic_tiles[0] > 0) {
+    calibrator::set_periodic_box(scene, saved.state.domain.cell_m(0, 0), saved.state.domain.cell_m(1, 1));
+    calibrator::check_revs_fit(scene);
+  }
+  const assembly::Container& c = scene.spec.container;
+  const json& was = saved.provenance.value("container", json::object());
+  const bool same_container =
+      was.value("shape", "") == assembly::container_shape_name(c.shape) &&
+      std::abs(was.value("radius_m", -1.0) - c.radius_m) <= 1e-12 * std::max(1.0, c.radius_m) &&
+      std::abs(was.value("size_x_m", -1.0) - c.size_x_m) <= 1e-12 * std::max(1.0, c.size_x_m) &&
+      std::abs(was.value("size_y_m", -1.0) - c.size_y_m) <= 1e-12 * std::max(1.0, c.size_y_m) &&
+      std::abs(was.value("height_m", -1.0) - c.height_m) <= 1e-12 * std::max(1.0, c.height_m);
+  if (!same_container)
+    throw InputError(a.body, "/provenance/container",
+                     was.dump() + " is not " + a.scene + "'s container (" + assembly::container_shape_name(c.shape) +
+                         ", radius " + brief(c.radius_m) + " m, " + brief(c.size_x_m) + " x " + brief(c.size_y_m) +
+                         " m, height " + brief(c.height_m) + " m): a saved body is reused with the scene that made it");
+  try {
+    return assembly::body_from_saved(scene.spec, saved);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(a.body, "/species", std::string(e.what()) + " (" + a.scene + ")");
+  }
+}
+
+/// The body (unsettled, or as saved) as LAMMPS's deck (lammps_body_deck.hpp).
 void export_lammps(const AssembleArgs& a, const calibrator::AssemblyScene& scene, const assembly::Body& body) {
   decks::EngineDeck deck;
   try {
@@ -81,20 +113,29 @@ void run_assemble(const AssembleArgs& a) {
       throw InputError(a.scene, "/settle/local_damping",
                        brief(scene.spec.settle.local_damping) + " cannot be exported to LAMMPS, which has no Cundall "
                        "local damping for granular pairs; 0 is allowed");
-    if (scene.spec.settle.soft_start_stiffness < 1)
+    if (scene.spec.settle.soft_start_stiffness < 1 && a.body.empty())
       throw InputError(a.scene, "/settle/soft_start_stiffness",
                        brief(scene.spec.settle.soft_start_stiffness) + " is soilunit's own settling stage; the LAMMPS "
-                       "deck settles at the material's stiffness, so only 1 is allowed for export");
+                       "deck settles at the material's stiffness, so only 1 is allowed for export (or settle in "
+                       "soilunit and export its body.json with --body)");
   }
-  calibrator::pack_tiles(scene, std::cout);
   assembly::Body body;
-  try {
-    body = assembly::build_body(scene.spec);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(a.scene, "/regions", e.what());
+  if (!a.body.empty()) {
+    body = load_saved_body(a, scene);
+    // At rest as saved: the rule applies at once, at the material's stiffness.
+    scene.spec.settle.soft_start_stiffness = 1;
+    scene.spec.settle.from_rest = true;
+    std::cout << "body: " << body.state.particles.size() << " spheres from " << a.body << '\n';
+  } else {
+    calibrator::pack_tiles(scene, std::cout);
+    try {
+      body = assembly::build_body(scene.spec);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(a.scene, "/regions", e.what());
+    }
+    std::cout << "body: " << body.state.particles.size() << " spheres (" << body.spheres_dropped
+              << " dropped at region and seam boundaries)\n";
   }
-  std::cout << "body: " << body.state.particles.size() << " spheres (" << body.spheres_dropped
-            << " dropped at region and seam boundaries)\n";
   if (a.export_engine == "lammps") return export_lammps(a, scene, body);
   StagedOutputDir out(a.out_dir, is_assembly_output);
   const lab::DepositionResult settled = assembly::settle_body(body, scene.spec.settle);
@@ -140,6 +181,7 @@ void run_assemble(const AssembleArgs& a) {
   saved.provenance = record;
   lab::save_specimen(out.file("body.json"), saved);
   json summary = record;
+  if (!a.body.empty()) summary["body_from"] = a.body;
   summary["threads"] = omp_get_max_threads();
   summary["spheres_tiled"] = body.spheres_tiled;
   summary["spheres_dropped"] = body.spheres_dropped;
@@ -181,9 +223,12 @@ void register_assemble_command(CLI::App& app) {
   c->add_option("scene", a->scene, "assembly scene (JSON; see configs/README.md)")->required();
   c->add_option("--db", a->db, "library database (needed where a region names a library row)")->capture_default_str();
   c->add_option("--out", a->out_dir, "output folder")->capture_default_str();
-  c->add_option("--export", a->export_engine, "write the unsettled body as this engine's deck into --out instead of "
-                                              "settling it (docs/decks.md, \"Assemblies\")")
+  c->add_option("--export", a->export_engine, "write the body (unsettled, or the --body one) as this engine's deck "
+                                              "into --out instead of settling it (docs/decks.md, \"Assemblies\")")
       ->check(CLI::IsMember({"lammps"}));
+  c->add_option("--body", a->body, "a body.json that assemble saved for this scene: measure it (settled again from "
+                                  "rest) or --export it, instead of tiling and settling anew")
+      ->check(CLI::ExistingFile);
   c->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   c->callback([a]() { run_assemble(*a); });
 }

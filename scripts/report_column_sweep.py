@@ -46,7 +46,7 @@ def main():
     parser.add_argument("--out", default="out/report_column")
     parser.add_argument("--soilunit", default=os.path.join(ROOT, "build/soilunit"))
     args = parser.parse_args()
-    mus = [float(m) for m in args.mu.split(",")]
+    mus = sorted(float(m) for m in args.mu.split(","))
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         done = list(pool.map(lambda m: run_one(m, args.out, args.soilunit), mus))
     report = {row["mu"]: row for row in
@@ -74,7 +74,7 @@ def main():
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         w.writerows(rows)
-    base = rows[0]
+    base = rows[0]  # the lowest friction that finished (the columns' H_s ratio is to it)
     print("| mu | spheres | steps (soft) | wall s | H_s m | H_s / H_s(mu %g) | report's | porosity | slab | report's |"
           " REVs sigma_v kPa | REVs K0 |" % base["mu"])
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")

@@ -41,7 +41,7 @@ double expected_spheres(const AssemblySpec& spec) {
   return n;
 }
 
-Body build_body(const AssemblySpec& spec) {
+Body compose_body(const AssemblySpec& spec) {
   if (spec.regions.empty()) throw std::invalid_argument("an assembly needs at least one region");
   const lab::LabConfig& first = spec.units.at(spec.regions[0].unit).config;
   for (const AssemblyUnit& u : spec.units) {
@@ -58,10 +58,8 @@ Body build_body(const AssemblySpec& spec) {
   Body body;
   std::vector<SpeciesOrigin> origin;
   std::vector<Species> species;
-  std::vector<std::uint16_t> offset(spec.regions.size());
   for (std::size_t r = 0; r < spec.regions.size(); ++r) {
     const AssemblyUnit& u = spec.units.at(spec.regions[r].unit);
-    offset[r] = std::uint16_t(species.size());
     const std::vector<Species> own = u.config.species();
     for (std::size_t k = 0; k < own.size(); ++k) {
       Species s = own[k];
@@ -127,6 +125,15 @@ Body build_body(const AssemblySpec& spec) {
   m.gravity_m_s2 = Vec3(0, 0, -spec.settle.gravity_m_s2);
   m.walls = container_walls(spec.container, body.wall_species);
   m.local_damping = spec.settle.local_damping;
+  return body;
+}
+
+Body build_body(const AssemblySpec& spec) {
+  Body body = compose_body(spec);
+  const std::vector<Species>& species = body.model.species;
+  std::vector<std::uint16_t> offset(spec.regions.size());
+  for (std::size_t r = 1; r < spec.regions.size(); ++r)
+    offset[r] = std::uint16_t(offset[r - 1] + spec.units.at(spec.regions[r - 1].unit).config.specimen.grains.size());
 
   // The spheres, region by region, then the seams cleared.
   std::vector<PlacedSphere> placed;
@@ -155,18 +162,46 @@ Body build_body(const AssemblySpec& spec) {
   return body;
 }
 
+Body body_from_saved(const AssemblySpec& spec, const lab::Specimen& saved) {
+  Body body = compose_body(spec);
+  const std::vector<Species>& species = body.model.species;
+  if (saved.species.size() != species.size())
+    throw std::invalid_argument("holds " + std::to_string(saved.species.size()) + " species; the scene's body has " +
+                                std::to_string(species.size()) + " (regions x grain classes, and the walls)");
+  for (std::size_t k = 0; k < species.size(); ++k)
+    if (saved.species[k].name != species[k].name)
+      throw std::invalid_argument("species " + std::to_string(k) + " is \"" + saved.species[k].name +
+                                  "\"; the scene's is \"" + species[k].name + "\"");
+  body.state.domain = saved.state.domain;
+  const ParticleArrays& from = saved.state.particles;
+  ParticleArrays& p = body.state.particles;
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    const Vec3 x = from.position(Index(i));
+    // A settled sphere presses into the floor and walls by its contact's
+    // overlap: a twentieth of its radius is far deeper than any at rest.
+    if (from.species[i] == body.wall_species || !sphere_inside(spec.container, x, 0.95 * from.radius_m[i]))
+      throw std::invalid_argument("sphere " + std::to_string(from.id[i]) + " lies outside the scene's container");
+    const Species& s = species[from.species[i]];
+    p.add(from.id[i], from.species[i], x, from.radius_m[i], s.density_kg_m3, s.bulk_modulus_Pa(), false);
+  }
+  body.spheres_tiled = from.size();
+  return body;
+}
+
 lab::DepositionResult settle_body(Body& body, const SettleSettings& settings) {
   if (!(settings.soft_start_stiffness > 0 && settings.soft_start_stiffness <= 1))
     throw std::invalid_argument("settle.soft_start_stiffness must be in (0, 1]");
-  if (settings.soft_start_stiffness < 1 && body.model.law.dialect != Dialect::kLsDyna)
-    throw std::invalid_argument("settle.soft_start_stiffness scales the report's law's NormK; this body is in "
-                                "another engine's dialect");
+  if (settings.soft_start_stiffness < 1 &&
+      (body.model.law.dialect != Dialect::kLsDyna || body.model.law.normal_law != NormalLaw::kLinear))
+    throw std::invalid_argument("settle.soft_start_stiffness scales the linear law's NormK; this body's law has none "
+                                "(another engine's dialect, or Hertz-Mindlin)");
   lab::DepositionSettings d;
   d.gravity_m_s2 = settings.gravity_m_s2;
   d.unbalanced_force_tolerance = settings.unbalanced_force_tolerance;
   d.kinetic_energy_tolerance = settings.kinetic_energy_tolerance;
   d.check_every_steps = settings.check_every_steps;
   d.wait_for_motion = true;
+  d.check_at_once = settings.from_rest;
   // The soft start's stages: the factor, then up to 1 by kStagesPerDecade
   // per tenfold. One jump to the full stiffness would release the soft
   // overlaps' surplus at once (measured: a 1,964-sphere layer jumped from
@@ -176,7 +211,8 @@ lab::DepositionResult settle_body(Body& body, const SettleSettings& settings) {
   const int stages = settings.soft_start_stiffness < 1 ? int(std::ceil(decades * kStagesPerDecade)) : 0;
   lab::DepositionResult total;
   for (int k = 0; k <= stages; ++k) {
-    const double factor = std::pow(10.0, -decades * (1.0 - double(k) / std::max(stages, 1)));
+    const double factor = k == 0 ? settings.soft_start_stiffness
+                                 : std::pow(10.0, -decades * (1.0 - double(k) / std::max(stages, 1)));
     SimModel model = body.model;
     if (k < stages)  // NormK scales k_N, k_T = ShearK k_N and the critical step (a negative NormK, k_N itself, too)
       for (PairCoefficients& c : model.pair_coefficients) c.norm_k *= factor;
@@ -190,6 +226,7 @@ lab::DepositionResult settle_body(Body& body, const SettleSettings& settings) {
     total.kinetic_energy_ratio = r.kinetic_energy_ratio;
     body.time_step_s = sim.dt_s();
     if (k == 0 && stages > 0) {
+      body.soft_start_stages = stages;
       body.soft_start_steps = r.steps;
       body.soft_start_time_step_s = sim.dt_s();
     }
@@ -199,7 +236,7 @@ lab::DepositionResult settle_body(Body& body, const SettleSettings& settings) {
       break;
     }
     // After a stiffening the body was at rest: the rule applies at once.
-    d.wait_for_motion = false;
+    d.check_at_once = true;
   }
   return total;
 }

@@ -58,6 +58,10 @@ struct SettleSettings {
   /// gravity-driven rearrangement, whose duration does not depend on the
   /// stiffness; the body's equilibrium is still checked at its own.
   double soft_start_stiffness = 1.0;
+  /// Check the stop rule from the first chunk: a saved body (body_from_saved)
+  /// lies at rest as it settled, so there is neither a fall nor a first
+  /// motion to wait for (its tangential springs start unloaded).
+  bool from_rest = false;
 };
 
 struct AssemblySpec {
@@ -79,6 +83,7 @@ struct Body {
   std::size_t spheres_dropped = 0;  ///< at region and seam boundaries
   double time_step_s = 0;           ///< of the settling run (set by settle_body)
   std::uint64_t soft_start_steps = 0;  ///< of the soft stage (SettleSettings::soft_start_stiffness < 1)
+  int soft_start_stages = 0;           ///< the stiffening stages after it, the last at the material's own
   double soft_start_time_step_s = 0;
 };
 
@@ -89,17 +94,25 @@ std::vector<std::uint16_t> region_of_species(const AssemblySpec& spec);
 /// The particles the spec will tile, estimated before anything is allocated.
 double expected_spheres(const AssemblySpec& spec);
 
-/// Tiles every region and composes the settling model (gravity, walls,
-/// coefficients, the time step of the units' smallest factor).
-/// std::invalid_argument naming the region or unit on laws that cannot be
-/// mixed, a unit whose tile is not periodic, or a region with no sphere.
+/// The settling model (species, coefficients, walls, gravity, the units'
+/// smallest time-step factor) with no sphere yet. std::invalid_argument
+/// naming the unit on laws that cannot be mixed.
+Body compose_body(const AssemblySpec& spec);
+
+/// compose_body, and every region tiled from its unit's tile.
+/// std::invalid_argument as compose_body, or naming a region with no sphere.
 Body build_body(const AssemblySpec& spec);
+
+/// compose_body with the spheres of a saved body (body.json, the specimen
+/// format): the species must be the spec's, name by name, and every sphere
+/// inside the container; std::invalid_argument saying which is not.
+Body body_from_saved(const AssemblySpec& spec, const lab::Specimen& saved);
 
 /// Settles the body under gravity until the stop rule of lab/deposition.hpp
 /// holds (checks begin once the grains have started to move: a packed body
 /// at rest has no kinetic energy before gravity has loaded it). With a soft
-/// start, the soft stage must meet the rule first, and the result is the
-/// second stage's (its steps counting both: max_steps bounds the sum).
+/// start, every stage must meet the rule in turn, and the result is the
+/// last stage's (its steps counting all: max_steps bounds the sum).
 lab::DepositionResult settle_body(Body& body, const SettleSettings& settings);
 
 }  // namespace soilunit::assembly

@@ -85,7 +85,7 @@ decks::EngineDeck lammps_body_deck(const Body& body, const Container& container,
   const std::size_t types = body.model.species.size() - 1;
 
   std::ostringstream data;
-  data << "soilunit assembly, before settling, SI units\n\n" << p.size() << " atoms\n" << types << " atom types\n\n";
+  data << "soilunit assembly, SI units\n\n" << p.size() << " atoms\n" << types << " atom types\n\n";
   const char* axes[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a)
     data << number(s.domain.origin_m[a]) << " " << number(s.domain.origin_m[a] + s.domain.cell_m(a, a)) << " " << axes[a]

@@ -50,7 +50,8 @@ DepositionResult deposit_under_gravity(Simulation& sim, const DepositionSettings
     sim.run(chunk);
     done += chunk;
     out.steps = done;
-    if (c.wait_for_motion) {
+    if (c.check_at_once) {
+    } else if (c.wait_for_motion) {
       out.kinetic_energy_ratio = grain_froude_squared(sim.model().spec, s);
       moved = moved || out.kinetic_energy_ratio > 10 * c.kinetic_energy_tolerance;
       if (!moved) continue;

@@ -42,6 +42,8 @@ struct DepositionSettings {
   /// the highest sphere: a body that starts packed (assembly/body.hpp) has
   /// nothing to fall, and at rest before gravity loads it would pass both.
   bool wait_for_motion = false;
+  /// Check from the first chunk on (a body already at rest when it starts).
+  bool check_at_once = false;
 };
 
 struct DepositionResult {

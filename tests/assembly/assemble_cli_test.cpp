@@ -78,6 +78,35 @@ TEST_F(AssembleCli, ALayerFromALabConfigSettlesAndCarriesItsWeight) {
   while (std::getline(vtk, line)) points = points || line == "POINTS " + std::to_string(n) + " double";
   EXPECT_TRUE(points);
   for (const char* f : {"revs.csv", "grid.csv", "regions.csv"}) EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
+
+  // The saved body is reused: measured again (settled from rest, its
+  // tangential springs reloaded by the first steps) and exported, untiled.
+  const std::string saved = (dir_ / "out" / "body.json").string();
+  ASSERT_EQ(run("assemble \"" + scene + "\" --body \"" + saved + "\" --out \"" + (dir_ / "again").string() + "\""), 0)
+      << log();
+  EXPECT_EQ(log().find("tile of"), std::string::npos) << log();
+  const json again = summary("again");
+  EXPECT_EQ(again["geostatic"]["particles"].get<std::size_t>(), n);
+  EXPECT_LT(again["settle"]["steps"].get<std::uint64_t>(), s["settle"]["steps"].get<std::uint64_t>());
+  // Spheres at rest barely move while the springs reload: the porosity of a
+  // body at rest again within a thousandth of the saved one's.
+  EXPECT_NEAR(again["geostatic"]["porosity"].get<double>(), g["porosity"].get<double>(), 1e-3);
+  ASSERT_EQ(run("assemble \"" + scene + "\" --body \"" + saved + "\" --export lammps --out \"" + (dir_ / "deck").string() +
+                "\""),
+            0)
+      << log();
+  std::ifstream data(dir_ / "deck" / "body.data");
+  bool atoms = false;
+  while (std::getline(data, line)) atoms = atoms || line == std::to_string(n) + " atoms";
+  EXPECT_TRUE(atoms);
+  // Another container's scene refuses it, naming the file and the key.
+  const std::string other = write("other.json", R"({
+    "container": {"shape": "periodic_box", "size_x_m": 0.05, "size_y_m": 0.05},
+    "regions": [{"name": "sand", "z_m": [0, 0.04], "unit": {"lab_config": "unit.json"}}],
+    "revs": {"radius_m": 0.01, "height_m": 0.01}})");
+  EXPECT_EQ(run("assemble \"" + other + "\" --body \"" + saved + "\" --out \"" + (dir_ / "other").string() + "\""), 2);
+  EXPECT_NE(log().find(saved + ": /provenance/container"), std::string::npos) << log();
+  EXPECT_FALSE(fs::exists(dir_ / "other"));
 }
 
 TEST_F(AssembleCli, ABodyThatDoesNotReachEquilibriumWritesNothing) {

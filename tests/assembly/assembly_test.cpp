@@ -245,6 +245,9 @@ TEST(Geostatic, ASoftStartEndsAtTheMaterialsStiffnessInEquilibrium) {
   // as sqrt(m / k): a quarter of the stiffness, twice the step.
   EXPECT_NEAR(soft.soft_start_time_step_s / soft.time_step_s, 2.0, 1e-9);
   EXPECT_GT(soft.soft_start_steps, 0u);
+  // From a quarter up in factors of at most 10^(1/5): ceil(5 log10 4) = 4
+  // stages, the last at the material's own.
+  EXPECT_EQ(soft.soft_start_stages, 4);
   EXPECT_LT(soft.soft_start_steps, rs.steps);  // the stiffening stages ran too
   const double identity = sum_mzz_over_g_sum_mz(soft.state, spec.settle.gravity_m_s2);
   const double n_plain = bulk_volumes(plain.body.state, spec.container).porosity;
