@@ -8,14 +8,17 @@ unit's mu_sliding set, runs `soilunit assemble` on it (one thread each, --jobs a
 then writes OUT/table.csv and prints a Markdown table: spheres, steps, wall time, H_s, the body's
 porosity (V_void / V_total, as Table 4.3.1.2) and the inner slab's (regions.csv), each REV's
 sigma_v and K0, beside the report's H_s and porosity from tests/data/reference. The column is
-shorter than the report's (edit z_m in the scene), so H_s is compared as its rise over the
-lowest friction's, and the body's porosity includes its floor and surface layers, which a
-0.7 m column dilutes 25 times more.
+shorter than the report's (edit z_m in the scene) and filled to a height rather than with a
+number of spheres, so its H_s is the region's: the table gives instead the height that the
+report's solids (V_solid = 8.24e-2 m3 in the same cylinder) would fill at the slab's porosity.
+The body's porosity includes its floor and surface layers, which a 0.7 m column dilutes 25 times
+more; the slab's leaves them out. --reuse keeps a case whose summary.json exists.
 """
 import argparse
 import concurrent.futures
 import csv
 import json
+import math
 import os
 import subprocess
 import sys
@@ -23,12 +26,18 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def run_one(mu, out_root, binary):
+REPORT_SOLID_M3 = 8.24e-2  # Table 4.3.1.2, every friction
+REPORT_RADIUS_M = 0.25     # the cylinder that holds it (V_total / H_s = 0.196 m2)
+
+
+def run_one(mu, out_root, binary, reuse):
     scene = json.load(open(os.path.join(ROOT, "configs/assembly/report_column_mu_0.3.json")))
     scene["description"] = "report_column_mu_0.3.json with mu_sliding %g (scripts/report_column_sweep.py)" % mu
     scene["regions"][0]["unit"]["mu_sliding"] = mu
     scene["regions"][0]["unit"]["lab_config"] = os.path.join(ROOT, "configs/assembly/table_4_3_1_1_unit.json")
     case = os.path.join(out_root, "mu_%g" % mu)
+    if reuse and os.path.exists(os.path.join(case, "summary.json")):
+        return mu, 0, case
     os.makedirs(out_root, exist_ok=True)
     scene_path = case + ".json"
     with open(scene_path, "w") as f:
@@ -45,10 +54,11 @@ def main():
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", default="out/report_column")
     parser.add_argument("--soilunit", default=os.path.join(ROOT, "build/soilunit"))
+    parser.add_argument("--reuse", action="store_true", help="keep cases already run into --out")
     args = parser.parse_args()
     mus = sorted(float(m) for m in args.mu.split(","))
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-        done = list(pool.map(lambda m: run_one(m, args.out, args.soilunit), mus))
+        done = list(pool.map(lambda m: run_one(m, args.out, args.soilunit, args.reuse), mus))
     report = {row["mu"]: row for row in
               json.load(open(os.path.join(ROOT, "tests/data/reference/geostatic_tables_4_3_1.json")))["rows"]}
     rows = []
@@ -64,6 +74,7 @@ def main():
             "soft_start_steps": s["settle"]["soft_start_steps"], "wall_s": round(s["wall_s"], 1),
             "H_s_m": g["surface_height_m"], "porosity": g["porosity"],
             "slab_porosity": g["regions"][0]["porosity"],
+            "H_report_solids_m": REPORT_SOLID_M3 / (math.pi * REPORT_RADIUS_M ** 2 * (1 - g["regions"][0]["porosity"])),
             "report_H_s_m": report.get(mu, {}).get("height_m"), "report_porosity": report.get(mu, {}).get("porosity"),
             "sigma_v_kPa": ";".join("%.3f" % (r["sigma_zz_Pa"] / 1e3) for r in revs),
             "K0": ";".join("%.3f" % r["K0"] if r["K0"] is not None else "" for r in revs),
@@ -74,17 +85,14 @@ def main():
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         w.writerows(rows)
-    base = rows[0]  # the lowest friction that finished (the columns' H_s ratio is to it)
-    print("| mu | spheres | steps (soft) | wall s | H_s m | H_s / H_s(mu %g) | report's | porosity | slab | report's |"
-          " REVs sigma_v kPa | REVs K0 |" % base["mu"])
+    print("| mu | spheres | steps (soft) | wall s | H_s m | porosity | slab | report's | H for the report's solids m |"
+          " report's H_s m | REVs sigma_v kPa | REVs K0 |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        rep_ratio = (r["report_H_s_m"] / report[base["mu"]]["height_m"]
-                     if r["report_H_s_m"] and base["mu"] in report else float("nan"))
-        print("| %g | %d | %d (%d) | %.0f | %.4f | %.3f | %.3f | %.4f | %.4f | %s | %s | %s |" % (
-            r["mu"], r["spheres"], r["steps"], r["soft_start_steps"], r["wall_s"], r["H_s_m"],
-            r["H_s_m"] / base["H_s_m"], rep_ratio, r["porosity"], r["slab_porosity"], r["report_porosity"],
-            r["sigma_v_kPa"], r["K0"]))
+        print("| %g | %d | %d (%d) | %.0f | %.4f | %.4f | %.4f | %s | %.3f | %s | %s | %s |" % (
+            r["mu"], r["spheres"], r["steps"], r["soft_start_steps"], r["wall_s"], r["H_s_m"], r["porosity"],
+            r["slab_porosity"], r["report_porosity"], r["H_report_solids_m"], r["report_H_s_m"], r["sigma_v_kPa"],
+            r["K0"]))
     return 0 if len(rows) == len(done) else 1
 
 
