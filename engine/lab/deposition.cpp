@@ -51,6 +51,7 @@ DepositionResult deposit_under_gravity(Simulation& sim, const DepositionSettings
     done += chunk;
     out.steps = done;
     if (c.check_at_once) {
+      // At rest from the start: nothing to wait for.
     } else if (c.wait_for_motion) {
       out.kinetic_energy_ratio = grain_froude_squared(sim.model().spec, s);
       moved = moved || out.kinetic_energy_ratio > 10 * c.kinetic_energy_tolerance;
