@@ -313,6 +313,11 @@ TEST_F(AssembleCli, BadScenesAreRefusedNamingTheKeyAndNothingIsWritten) {
            "regions": [{"z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}], "settle": {"soft_start_stiffness": 0}})",
        {"/settle/soft_start_stiffness", "the soft start's stiffness factor"}},
   };
+  // A soft start scales the report's law's NormK: a unit in LAMMPS's dialect has none.
+  cases.push_back({R"({"container": {"shape": "cylinder", "radius_m": 0.02},
+           "regions": [{"z_m": [0, 0.02], "unit": {"lab_config": ")" SOILUNIT_SOURCE_DIR
+                   R"(/configs/triaxial_periodic_lammps.json"}}], "settle": {"soft_start_stiffness": 0.1}})",
+                   {"/settle/soft_start_stiffness", "0.1 scales the report's law's NormK", "only 1 is allowed"}});
   // A body past any machine's memory: refused from the tiles' number density, before it is allocated.
   cases.push_back({R"({"container": {"shape": "cylinder", "radius_m": 100},
            "regions": [{"z_m": [0, 100], "unit": {"lab_config": "unit.json"}}]})",
