@@ -75,6 +75,21 @@ assembly::Body load_saved_body(const AssembleArgs& a, calibrator::AssemblyScene&
 }
 
 /// The body (unsettled, or as saved) as LAMMPS's deck (lammps_body_deck.hpp).
+// A line on stderr about once a minute of a long settle (a stiff body takes
+// hours): which stage, how far, and how far from the stop rule.
+assembly::SettleObserver settle_progress_printer() {
+  constexpr double kEvery_s = 60;
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [last](const assembly::SettleProgress& p) {
+    if (seconds_since(*last) < kEvery_s) return;
+    *last = std::chrono::steady_clock::now();
+    std::cerr << "  settling: step " << p.steps_total << ", stage " << p.stage << " of " << p.stages
+              << " (contacts " << brief(p.stiffness_factor, "%.3g") << " times as stiff, step " << p.stage_result.steps
+              << " of the stage): unbalanced-force ratio " << brief(p.stage_result.unbalanced_force_ratio, "%.2g")
+              << ", kinetic-energy ratio " << brief(p.stage_result.kinetic_energy_ratio, "%.2g") << '\n';
+  };
+}
+
 void export_lammps(const AssembleArgs& a, const calibrator::AssemblyScene& scene, const assembly::Body& body) {
   decks::EngineDeck deck;
   try {
@@ -138,7 +153,7 @@ void run_assemble(const AssembleArgs& a) {
   }
   if (a.export_engine == "lammps") return export_lammps(a, scene, body);
   StagedOutputDir out(a.out_dir, is_assembly_output);
-  const lab::DepositionResult settled = assembly::settle_body(body, scene.spec.settle);
+  const lab::DepositionResult settled = assembly::settle_body(body, scene.spec.settle, settle_progress_printer());
   std::cout << "settled: " << (settled.converged ? "in equilibrium" : "NOT in equilibrium") << " after "
             << settled.steps << " steps of " << brief(body.time_step_s, "%.3g") << " s (unbalanced-force ratio "
             << brief(settled.unbalanced_force_ratio, "%.2g") << ", kinetic-energy ratio "

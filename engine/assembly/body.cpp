@@ -188,7 +188,7 @@ Body body_from_saved(const AssemblySpec& spec, const lab::Specimen& saved) {
   return body;
 }
 
-lab::DepositionResult settle_body(Body& body, const SettleSettings& settings) {
+lab::DepositionResult settle_body(Body& body, const SettleSettings& settings, const SettleObserver& observe) {
   if (!(settings.soft_start_stiffness > 0 && settings.soft_start_stiffness <= 1))
     throw std::invalid_argument("settle.soft_start_stiffness must be in (0, 1]");
   if (settings.soft_start_stiffness < 1 &&
@@ -218,7 +218,12 @@ lab::DepositionResult settle_body(Body& body, const SettleSettings& settings) {
       for (PairCoefficients& c : model.pair_coefficients) c.norm_k *= factor;
     d.max_steps = settings.max_steps - total.steps;
     Simulation sim(std::move(model), std::move(body.state));
-    const lab::DepositionResult r = lab::deposit_under_gravity(sim, d);
+    lab::DepositionObserver on_check;
+    if (observe)
+      on_check = [&](const lab::DepositionResult& now) {
+        observe(SettleProgress{k, stages, factor, total.steps + now.steps, now});
+      };
+    const lab::DepositionResult r = lab::deposit_under_gravity(sim, d, on_check);
     total.steps += r.steps;
     total.wall_s += r.wall_s;
     total.converged = r.converged;

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -113,6 +114,16 @@ Body body_from_saved(const AssemblySpec& spec, const lab::Specimen& saved);
 /// at rest has no kinetic energy before gravity has loaded it). With a soft
 /// start, every stage must meet the rule in turn, and the result is the
 /// last stage's (its steps counting all: max_steps bounds the sum).
-lab::DepositionResult settle_body(Body& body, const SettleSettings& settings);
+/// A long settle's progress, at each check of the stop rule.
+struct SettleProgress {
+  int stage = 0;                  ///< 0: the soft stage (or the only one); the last is `stages`
+  int stages = 0;                 ///< the stiffening stages after the soft one (0 without a soft start)
+  double stiffness_factor = 1;    ///< this stage's NormK over the material's
+  std::uint64_t steps_total = 0;  ///< of all stages so far
+  lab::DepositionResult stage_result;  ///< this stage's check: its steps and the two ratios
+};
+using SettleObserver = std::function<void(const SettleProgress&)>;
+
+lab::DepositionResult settle_body(Body& body, const SettleSettings& settings, const SettleObserver& observe = {});
 
 }  // namespace soilunit::assembly

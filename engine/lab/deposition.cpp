@@ -34,7 +34,7 @@ double grain_froude_squared(const SimModel& model, const SimState& s) {
   return reference > 0 ? 2 * kinetic_energy(s).translational_J / reference : 0.0;
 }
 
-DepositionResult deposit_under_gravity(Simulation& sim, const DepositionSettings& c) {
+DepositionResult deposit_under_gravity(Simulation& sim, const DepositionSettings& c, const DepositionObserver& observe) {
   const auto start = std::chrono::steady_clock::now();
   SimState& s = sim.mutable_state();
   s.record_pair_forces = true;
@@ -62,11 +62,13 @@ DepositionResult deposit_under_gravity(Simulation& sim, const DepositionSettings
     const StressReport r = average_stress(s, 1.0);  // only the mean contact force is read
     out.unbalanced_force_ratio = unbalanced_force_ratio(sim.model(), s, r.mean_contact_force_N);
     out.kinetic_energy_ratio = grain_froude_squared(sim.model().spec, s);
-    if (r.mean_contact_force_N > 0 && out.unbalanced_force_ratio <= c.unbalanced_force_tolerance &&
-        out.kinetic_energy_ratio <= c.kinetic_energy_tolerance) {
-      out.converged = true;
-      break;
+    out.converged = r.mean_contact_force_N > 0 && out.unbalanced_force_ratio <= c.unbalanced_force_tolerance &&
+                    out.kinetic_energy_ratio <= c.kinetic_energy_tolerance;
+    if (observe) {
+      out.wall_s = seconds_since(start);
+      observe(out);
     }
+    if (out.converged) break;
   }
   out.wall_s = seconds_since(start);
   return out;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 
 #include "step/simulation.hpp"
 
@@ -54,13 +55,18 @@ struct DepositionResult {
   double wall_s = 0;
 };
 
+/// Called after every check of the stop rule with the result so far (a
+/// long settle's progress; it must not touch the simulation).
+using DepositionObserver = std::function<void(const DepositionResult&)>;
+
 /// The vessel's walls (floor, then cylinder) for a model; `species` is the
 /// wall material (the pair coefficients of that species apply).
 std::vector<WallSpec> cylinder_container_walls(const CylinderContainer& container, std::uint16_t species);
 
 /// Runs the deposition until the stop rule holds. The model must have the
 /// container's walls and gravity (-z, settings.gravity_m_s2).
-DepositionResult deposit_under_gravity(Simulation& sim, const DepositionSettings& settings);
+DepositionResult deposit_under_gravity(Simulation& sim, const DepositionSettings& settings,
+                                       const DepositionObserver& observe = {});
 
 /// 2 KE_translational / sum(m |g| d): the mean squared grain Froude number (0 without gravity).
 double grain_froude_squared(const SimModel& model, const SimState& state);

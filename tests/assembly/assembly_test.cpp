@@ -237,8 +237,23 @@ TEST(Geostatic, ASoftStartEndsAtTheMaterialsStiffnessInEquilibrium) {
   // that the soft start relies on (the report's material has 2e7).
   spec.settle.soft_start_stiffness = 0.25;
   Body soft = build_body(spec);
-  const lab::DepositionResult rs = settle_body(soft, spec.settle);
+  std::vector<SettleProgress> seen;
+  const lab::DepositionResult rs = settle_body(soft, spec.settle, [&](const SettleProgress& p) { seen.push_back(p); });
   ASSERT_TRUE(rs.converged) << "steps " << rs.steps << " UFR " << rs.unbalanced_force_ratio;
+  // The progress reports walk the stages in order, at the stated stiffness,
+  // and the last one is the result.
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front().stage, 0);
+  EXPECT_EQ(seen.front().stiffness_factor, 0.25);
+  EXPECT_EQ(seen.back().stage, seen.back().stages);
+  EXPECT_EQ(seen.back().stiffness_factor, 1.0);
+  EXPECT_EQ(seen.back().steps_total, rs.steps);
+  EXPECT_EQ(seen.back().stage_result.unbalanced_force_ratio, rs.unbalanced_force_ratio);
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    EXPECT_GT(seen[i].steps_total, seen[i - 1].steps_total);
+    EXPECT_GE(seen[i].stage, seen[i - 1].stage);
+    EXPECT_LE(seen[i].stage, seen[i - 1].stage + 1);
+  }
   // The final stage is the material's: the plain body's step, to the bit.
   EXPECT_EQ(soft.time_step_s, plain.body.time_step_s);
   // Every step limit (Cundall's, the tangential spring's and dashpot's) goes
