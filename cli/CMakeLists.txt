@@ -9,6 +9,7 @@ add_executable(soilunit
   lab_report.cpp
   cmd_study.cpp
   cmd_library.cpp
+  calibrate_dry_run.cpp
   cmd_crosscheck.cpp
   cmd_convert.cpp
   cmd_suggest.cpp

@@ -1,5 +1,5 @@
 // Calibration and library commands:
-//   soilunit calibrate TARGET.json [--db FILE] [--threads N]
+//   soilunit calibrate TARGET.json... [--db FILE] [--threads N] [--dry-run]
 //   soilunit query [--db FILE] [--state S] [--psd mono|binary] [--source soilunit|report]
 //                  [--phi-min D] [--phi-max D] [--drel-min P] [--drel-max P] [--json]
 //   soilunit show ID [--db FILE]
@@ -25,6 +25,7 @@
 #include "full_size_check.hpp"
 #include "suggest.hpp"
 
+#include "calibrate_dry_run.hpp"
 #include "campaign.hpp"
 #include "campaign_lock.hpp"
 #include "commands.hpp"
@@ -130,14 +131,7 @@ void print_table(const std::vector<library::SoilUnitRecord>& units, std::ostream
   out << units.size() << " soil unit" << (units.size() == 1 ? "" : "s") << '\n';
 }
 
-void calibrate(const std::string& target_path, const std::string& db, int threads, bool break_lock) {
-  if (threads > 0) omp_set_num_threads(threads);
-  const calibrator::Target target = calibrator::load_target(target_path);
-  // A cross-check the target asks for must be possible before the campaign spends its budget.
-  for (const std::string& engine : target.crosscheck_engines) {
-    decks::require_engine(decks::engine_program(engine, 1));
-    decks::require_triaxial_deck(engine, target.lab);
-  }
+void calibrate(const calibrator::Target& target, const std::string& db, bool break_lock) {
   library::Library lib(db);
   // The campaign's lock for the whole command, its cross-checks included: a
   // second `calibrate` of the same target waits for none of this, it stops.
@@ -206,6 +200,34 @@ void calibrate(const std::string& target_path, const std::string& db, int thread
             << "  ./build/soilunit query --db " << db << '\n'
             << "  ./build/soilunit import-reference --db " << db << "   # the report's Table 3.4.4.1 beside yours\n"
             << "  ./build/soilunit export --format markdown --db " << db << '\n';
+}
+
+/// Every target is read and checked before the first campaign starts: a bad
+/// file among several stops the command with nothing run. The campaigns
+/// then run in the order given; a failure stops there, and the same command
+/// resumes it (the finished ones report their stored unit).
+void calibrate_all(const std::vector<std::string>& paths, const std::string& db, int threads, bool break_lock,
+                   bool dry_run) {
+  if (threads > 0) omp_set_num_threads(threads);
+  std::vector<calibrator::Target> targets;
+  for (const std::string& path : paths) {
+    calibrator::Target t = calibrator::load_target(path);
+    for (const calibrator::Target& earlier : targets)
+      if (earlier.canonical_text == t.canonical_text)
+        throw InputError(path, "", "is the same target as " + earlier.source + " (one campaign): give it once");
+    targets.push_back(std::move(t));
+  }
+  if (dry_run) return print_dry_run(targets, db, threads, std::cout);
+  // A cross-check a target asks for must be possible before any campaign spends its budget.
+  for (const calibrator::Target& target : targets)
+    for (const std::string& engine : target.crosscheck_engines) {
+      decks::require_engine(decks::engine_program(engine, 1));
+      decks::require_triaxial_deck(engine, target.lab);
+    }
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    if (targets.size() > 1) std::cout << (k ? "\n" : "") << "== target " << k + 1 << " of " << targets.size() << ": " << targets[k].source << '\n';
+    calibrate(targets[k], db, break_lock);
+  }
 }
 
 /// One line per confinement: each property's mean +- its spread over the
@@ -382,18 +404,22 @@ void import_reference(const std::string& db, const std::string& file) {
 void register_library_commands(CLI::App& app) {
   {
     struct Args {
-      std::string target, db = kDefaultDb;
+      std::vector<std::string> targets;
+      std::string db = kDefaultDb;
       int threads = 0;
-      bool break_lock = false;
+      bool break_lock = false, dry_run = false;
     };
     auto a = std::make_shared<Args>();
-    CLI::App* c = app.add_subcommand("calibrate", "Run (or resume) a calibration campaign into the library");
-    c->add_option("target", a->target, "target file (JSON; see targets/README.md)")->required();
+    CLI::App* c = app.add_subcommand("calibrate", "Run (or resume) calibration campaigns into the library, one target after another");
+    c->add_option("target", a->targets, "target files (JSON; see targets/README.md)")->required();
+    c->add_flag("--dry-run", a->dry_run,
+                "print how many evaluations the targets need at most and their core-hours at the library's past costs; "
+                "run and write nothing");
     c->add_option("--db", a->db, "library database (SQLite)")->capture_default_str();
     c->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
     c->add_flag("--break-lock", a->break_lock,
                 "take the campaign's lock from a process on another host that is known to be gone");
-    c->callback([a]() { calibrate(a->target, a->db, a->threads, a->break_lock); });
+    c->callback([a]() { calibrate_all(a->targets, a->db, a->threads, a->break_lock, a->dry_run); });
   }
   {
     struct Args {
