@@ -19,6 +19,18 @@ find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+# MPI campaigns where OpenMPI's headers are installed (libopenmpi-dev);
+# without them the binary runs campaigns in one process and refuses to be
+# launched as several ranks (cli/mpi_campaign.hpp).
+option(SOILUNIT_MPI "Build MPI campaigns if MPI is found" ON)
+if(SOILUNIT_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  message(STATUS "soilunit: MPI campaigns (MPI ${MPI_CXX_VERSION})")
+else()
+  message(STATUS "soilunit: no MPI found: campaigns run in one process")
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No FMA contraction: the serial and the threaded force paths must round

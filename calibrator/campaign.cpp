@@ -10,6 +10,7 @@
 #include <limits>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <map>
 #include <nlopt.hpp>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
 #include "core/text_format.hpp"
+#include "evaluation_farm.hpp"
 #include "evaluation_results.hpp"
 #include "fault_points.hpp"
 #include "lab/lab_program.hpp"
@@ -42,7 +44,7 @@ class Campaign {
  public:
   Campaign(const Target& t, library::Library& lib, std::ostream& log, const CampaignOptions& options)
       : t_(t), options_(options), lib_(lib), log_(log), start_(clock::now()), record_(open_campaign_of(t, lib)),
-        lock_(lib, record_.id) {
+        lock_(lib, record_.id), farm_(options.farm ? options.farm : &local_farm_) {
     if (const auto& stale = lock_.taken_over())
       log_ << "  took over the lock of process " << stale->pid << " on " << stale->host << " (no longer running)\n";
   }
@@ -147,26 +149,82 @@ class Campaign {
     return v;
   }
 
-  /// The stored evaluation for this point, or a new one computed and stored.
-  library::EvaluationRecord evaluate(const std::string& stage, const json& point,
-                                     const std::function<json(std::int64_t&, std::int64_t&)>& compute) {
-    const std::string key = library::canonical(point);
-    if (auto hit = lib_.find_evaluation(record_.id, stage, key)) {
+  /// An evaluation to look up or compute: its stage, its point (the
+  /// library's key) and the job that computes it.
+  struct Pending {
+    std::string stage;
+    json point;
+    EvaluationJob job;
+  };
+  struct Evaluated {
+    library::EvaluationRecord record;
+    json curves;  ///< the job's curves, if it asked for them
+  };
+
+  /// `slot`: the seed's place in its list.
+  Pending density_pending(const Values& values, std::uint64_t seed, std::size_t slot, const std::string& stage) const {
+    EvaluationJob job;
+    job.target_text = t_.canonical_text, job.packing = values, job.seed = seed, job.slot = slot;
+    return {stage, json{{"seed", seed}, {"packing", values}}, job};
+  }
+
+  /// On the specimen packed with the density stage's values.
+  Pending strength_pending(const Values& values, std::uint64_t seed, std::size_t slot, const std::string& stage,
+                           bool curves = false) const {
+    EvaluationJob job;
+    job.target_text = t_.canonical_text, job.triaxial = true, job.packing = density_values_, job.test = values;
+    job.seed = seed, job.curves = curves, job.slot = slot;
+    return {stage, json{{"seed", seed}, {"packing", density_values_}, {"test", values}}, job};
+  }
+
+  /// Every evaluation of `batch`, in its order: those stored served from the
+  /// library, the rest computed on the farm (independent, so in any process)
+  /// and stored in the batch's order, each as soon as all before it are.
+  /// A job that asks for curves is computed even when its numbers are
+  /// stored, since curves are not kept per evaluation (they come out the
+  /// same: the objective is deterministic); an unstable one has none.
+  /// A point given twice (a seed listed twice) is computed once and served
+  /// the second time, as the library would serve it.
+  std::vector<Evaluated> evaluate_all(const std::vector<Pending>& batch) {
+    std::vector<Evaluated> out(batch.size());
+    std::vector<std::size_t> to_compute;
+    std::vector<bool> store;
+    std::vector<EvaluationJob> jobs;
+    std::map<std::string, std::size_t> first_of;  // stage and key -> the batch's first place
+    std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (place, first place)
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+      const Pending& p = batch[k];
+      const std::string key = library::canonical(p.point);
+      if (auto [it, fresh] = first_of.emplace(p.stage + "\n" + key, k); !fresh && !p.job.curves) {
+        repeats.emplace_back(k, it->second);
+        continue;
+      }
+      if (auto hit = lib_.find_evaluation(record_.id, p.stage, key)) {
+        ++served_;
+        out[k].record = *hit;
+        if (!p.job.curves || hit->status != "ok") continue;
+        to_compute.push_back(k), store.push_back(false), jobs.push_back(p.job);
+        continue;
+      }
+      to_compute.push_back(k), store.push_back(true), jobs.push_back(p.job);
+    }
+    farm_->run(jobs, [&](std::size_t j, const EvaluationOutcome& o) {
+      const std::size_t k = to_compute[j];
+      out[k].curves = o.curves;
+      if (store[j]) out[k].record = store_outcome(batch[k].stage, batch[k].point, o);
+    });
+    for (const auto& [k, first] : repeats) {
       ++served_;
-      return *hit;
+      out[k].record = out[first].record;
     }
+    return out;
+  }
+
+  library::EvaluationRecord store_outcome(const std::string& stage, const json& point, const EvaluationOutcome& o) {
     library::EvaluationRecord e;
-    e.campaign_id = record_.id, e.stage = stage, e.params_key = key, e.params = point;
-    e.threads = omp_get_max_threads();
-    const auto t0 = clock::now();
-    try {
-      e.results = compute(e.particles, e.steps);
-      e.status = "ok";
-    } catch (const SimulationError& err) {
-      e.results = {{"error", err.what()}};
-      e.status = "unstable";
-    }
-    e.wall_s = seconds_since(t0);
+    e.campaign_id = record_.id, e.stage = stage, e.params_key = library::canonical(point), e.params = point;
+    e.results = o.results, e.status = o.status, e.particles = o.particles, e.steps = o.steps;
+    e.wall_s = o.wall_s, e.threads = o.threads;
     e.objective = evaluation_objective(t_, e);
     library::fault_point("evaluation-computed");
     e.id = lib_.store_evaluation(e);
@@ -174,57 +232,6 @@ class Campaign {
     ++computed_;
     compute_wall_ += e.wall_s;
     return e;
-  }
-
-  library::EvaluationRecord density_evaluation(const Values& values, std::uint64_t seed,
-                                               const std::string& stage = "density") {
-    const json point = {{"seed", seed}, {"packing", values}};
-    return evaluate(stage, point, [&](std::int64_t& particles, std::int64_t& steps) {
-      lab::LabConfig lab = apply_parameters(t_, values);
-      lab.specimen.seed = seed;
-      const lab::PackResult r = lab::pack_specimen(lab);
-      particles = std::int64_t(r.specimen.state.particles.size());
-      steps = std::int64_t(r.compression.steps);
-      return pack_results(r);
-    });
-  }
-
-  const lab::Specimen& specimen_for(std::uint64_t seed) {
-    auto it = specimens_.find(seed);
-    if (it == specimens_.end()) {
-      lab::LabConfig lab = apply_parameters(t_, density_values_);
-      lab.specimen.seed = seed;
-      it = specimens_.emplace(seed, lab::pack_specimen(lab).specimen).first;
-    }
-    return it->second;
-  }
-
-  library::EvaluationRecord strength_evaluation(const Values& values, std::uint64_t seed, const std::string& stage,
-                                                std::vector<lab::TriaxialTest>* tests = nullptr) {
-    const json point = {{"seed", seed}, {"packing", density_values_}, {"test", values}};
-    auto compute = [&](std::int64_t& particles, std::int64_t& steps) {
-      Values all = density_values_;
-      all.insert(values.begin(), values.end());
-      const lab::LabConfig lab = apply_parameters(t_, all);
-      const lab::Specimen& specimen = specimen_for(seed);
-      StrengthOutcome out = strength_results(lab, specimen, t_.measured_curves);
-      particles = std::int64_t(specimen.state.particles.size());
-      steps = std::int64_t(out.steps);
-      if (tests) *tests = std::move(out.tests);
-      return out.results;
-    };
-    if (tests) {
-      // The caller needs the curves, which are not kept per evaluation:
-      // recompute them even when the numbers are stored (they come out the
-      // same, the objective being deterministic).
-      if (auto hit = lib_.find_evaluation(record_.id, stage, library::canonical(point))) {
-        std::int64_t particles = 0, steps = 0;
-        if (hit->status == "ok") compute(particles, steps);  // an unstable one has no curves to give
-        ++served_;
-        return *hit;
-      }
-    }
-    return evaluate(stage, point, compute);
   }
 
   Values optimise(Stage stage) {
@@ -261,8 +268,15 @@ class Campaign {
       std::map<std::string, std::size_t> measured_by;
       double wall = 0;
       bool stable = true;
-      for (std::uint64_t seed : t_.calibration_seeds) {
-        e = density ? density_evaluation(values, seed) : strength_evaluation(values, seed, "strength");
+      // The seeds are independent: one batch, spread over the farm.
+      std::vector<Pending> batch;
+      for (std::size_t k = 0; k < t_.calibration_seeds.size(); ++k) {
+        const std::uint64_t seed = t_.calibration_seeds[k];
+        batch.push_back(density ? density_pending(values, seed, k, "density")
+                                : strength_pending(values, seed, k, "strength"));
+      }
+      for (const Evaluated& evaluated : evaluate_all(batch)) {
+        e = evaluated.record;
         wall += e.wall_s;
         stable = stable && e.status == "ok";
         for (const auto& [k, v] : properties_of(e.results)) {
@@ -283,11 +297,25 @@ class Campaign {
       if (seconds_since(start_) > t_.wall_s) throw nlopt::forced_stop();
       return obj;
     };
-    set_min_objective(opt, f);
+    // NLopt's C++ wrapper turns any other exception from the objective into
+    // "nlopt failure": keep it, stop the search, and throw it as it was.
+    std::exception_ptr failure;
+    Objective guarded = [&](const std::vector<double>& u) {
+      try {
+        return f(u);
+      } catch (const nlopt::forced_stop&) {
+        throw;
+      } catch (...) {
+        failure = std::current_exception();
+        throw nlopt::forced_stop();
+      }
+    };
+    set_min_objective(opt, guarded);
     double value = 0;
     try {
       opt.optimize(x, value);
     } catch (const nlopt::forced_stop&) {
+      if (failure) std::rethrow_exception(failure);
       log_ << "  " << name << ": wall-time budget of " << t_.wall_s << " s reached\n";
     } catch (const nlopt::roundoff_limited&) {
       // The optimizer could not improve further in floating point: keep the best.
@@ -314,12 +342,26 @@ class Campaign {
 
   CampaignResult verify() {
     std::vector<json> runs;
-    std::vector<lab::TriaxialTest> first_tests;
-    for (std::size_t k = 0; k < t_.verification_seeds.size(); ++k) {
+    // The seeds' packings and triaxial programmes in batches of as many
+    // seeds as the farm has workers (one process: seed by seed, stopping at
+    // the first unstable run); the first seed's curves go with the unit.
+    const std::size_t seeds = t_.verification_seeds.size();
+    const std::size_t per_batch = std::size_t(std::max(1, farm_->workers()));
+    std::vector<Evaluated> evaluated;
+    json first_curves;
+    for (std::size_t k = 0; k < seeds; ++k) {
+      if (k % per_batch == 0) {
+        std::vector<Pending> batch;
+        for (std::size_t j = k; j < std::min(seeds, k + per_batch); ++j) {
+          batch.push_back(density_pending(density_values_, t_.verification_seeds[j], j, "verify"));
+          batch.push_back(strength_pending(strength_values_, t_.verification_seeds[j], j, "verify", j == 0));
+        }
+        evaluated = evaluate_all(batch);
+        if (k == 0) first_curves = evaluated[1].curves;
+      }
       const std::uint64_t seed = t_.verification_seeds[k];
-      const library::EvaluationRecord d = density_evaluation(density_values_, seed, "verify");
-      library::EvaluationRecord s =
-          strength_evaluation(strength_values_, seed, "verify", k == 0 ? &first_tests : nullptr);
+      const library::EvaluationRecord& d = evaluated[2 * (k % per_batch)].record;
+      const library::EvaluationRecord& s = evaluated[2 * (k % per_batch) + 1].record;
       if (d.status != "ok") fail_verification(seed, "packing", d);
       if (s.status != "ok") fail_verification(seed, "triaxial", s);
       json merged = d.results;
@@ -332,18 +374,7 @@ class Campaign {
     CampaignResult r;
     r.row = soil_unit_row(runs);
     std::vector<library::CurveRecord> curves;
-    for (const lab::TriaxialTest& t : first_tests) {
-      json series = {{"axial_strain", json::array()}, {"q_Pa", json::array()}, {"p_Pa", json::array()},
-                     {"volumetric_strain", json::array()}, {"void_ratio", json::array()}};
-      for (const lab::TriaxialPoint& p : t.run.curve) {
-        series["axial_strain"].push_back(p.axial_strain);
-        series["q_Pa"].push_back(p.q_Pa);
-        series["p_Pa"].push_back(p.p_Pa);
-        series["volumetric_strain"].push_back(p.volumetric_strain);
-        series["void_ratio"].push_back(p.void_ratio);
-      }
-      curves.push_back({t.confining_Pa, series});
-    }
+    for (const json& c : first_curves) curves.push_back({c["confining_Pa"].get<double>(), c["series"]});
     if (options_.require_goals_met) {
       std::string missed;
       for (const auto& [name, g] : r.row["goals"].items())
@@ -526,7 +557,8 @@ class Campaign {
   library::CampaignRecord record_;
   library::CampaignLock lock_;  ///< nested in the command's own, if it holds one
   Values density_values_, strength_values_;
-  std::map<std::uint64_t, lab::Specimen> specimens_;
+  LocalFarm local_farm_;
+  EvaluationFarm* farm_;  ///< options_.farm, or local_farm_
   std::size_t computed_ = 0, served_ = 0;
   double compute_wall_ = 0;
 };

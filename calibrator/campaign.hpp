@@ -27,6 +27,8 @@
 
 namespace soilunit::calibrator {
 
+class EvaluationFarm;
+
 /// Objective of an evaluation whose run became unstable: finite, so the
 /// optimizer backs away instead of crashing.
 inline constexpr double kUnstablePenalty = 1e6;
@@ -48,6 +50,10 @@ struct CampaignOptions {
   /// seeds; otherwise the campaign ends "rejected", its evaluations kept, and
   /// GoalsNotMet is thrown.
   bool require_goals_met = false;
+  /// Where the independent evaluations are computed (the calibration seeds
+  /// of one objective call, the verification runs); null: in this process.
+  /// Results are the same whichever farm computes them.
+  EvaluationFarm* farm = nullptr;
 };
 
 /// A verification that missed a goal under CampaignOptions::require_goals_met.

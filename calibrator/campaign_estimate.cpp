@@ -100,8 +100,8 @@ CampaignEstimate estimate_campaign(const Target& target, library::Library* libra
   // Each triaxial's specimen is packed once per seed and process, not
   // stored; the first verification seed's programme is rerun for its
   // curves when it is served from the library.
-  out.specimens = (strength_left ? calibration : 0) + verify_triaxials_left;
-  const std::size_t curve_reruns = stored_verify_triaxials > 0 ? 1 : 0;
+  const std::size_t curve_reruns = stored_verify_triaxials > 0 ? 1 : 0;  // and its specimen
+  out.specimens = (strength_left ? calibration : 0) + verify_triaxials_left + curve_reruns;
   const std::size_t packing_runs = out.packings + out.specimens, triaxial_runs = out.triaxials + curve_reruns;
   if ((packing_runs && !out.packing_cost.samples) || (triaxial_runs && !out.triaxial_cost.samples)) return out;
   out.core_hours = (double(packing_runs) * out.packing_cost.core_s + double(triaxial_runs) * out.triaxial_cost.core_s) / 3600;

@@ -8,12 +8,16 @@
 // its stop value. A campaign already in the library computes only what it
 // has not stored (a resumed optimizer retraces stored points for free).
 //
+// The specimens are counted once per seed, as one process packs them (an
+// MPI campaign may pack a seed's on more than one rank).
+//
 // The cost of one evaluation is the mean, over the library's stored
 // evaluations of its kind (a packing, or a triaxial programme), of wall_s
 // times the threads it ran on, scaled linearly by the specimen's spheres.
 // Campaigns on the same response surface (compatibility_key: the same
 // specimen, grains, law and test) are used where there are any; otherwise
-// every campaign's.
+// every campaign's. A stored triaxial's time includes its specimen's packing
+// where its process packed it first, so the sum errs high.
 #pragma once
 
 #include <cstddef>

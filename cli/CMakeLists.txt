@@ -2,6 +2,8 @@
 # at build/soilunit whatever the source layout.
 add_executable(soilunit
   main.cpp
+  exit_codes.cpp
+  mpi_campaign.cpp
   cmd_run.cpp
   cmd_bench.cpp
   cmd_lab.cpp
@@ -22,3 +24,10 @@ set_target_properties(soilunit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINAR
 target_compile_definitions(soilunit PRIVATE SOILUNIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(soilunit PRIVATE soilunit_engine soilunit_calibrator soilunit_library soilunit_export
                       CLI11::CLI11)
+
+# MPI campaigns (`mpirun -np K soilunit calibrate`, cli/mpi_campaign.hpp)
+# where MPI was found (the top-level CMakeLists.txt).
+if(MPI_CXX_FOUND)
+  target_link_libraries(soilunit PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(soilunit PRIVATE SOILUNIT_HAVE_MPI)
+endif()

@@ -24,7 +24,7 @@ void print_dry_run(const std::vector<calibrator::Target>& targets, const std::st
   std::optional<library::Library> lib;
   if (std::filesystem::is_regular_file(db)) lib.emplace(db);
   out << "dry run of " << targets.size() << " target" << (targets.size() == 1 ? "" : "s") << " against " << db
-      << (lib ? "" : " (no library there yet)") << ": nothing is run or written\n";
+      << (lib ? "" : " (no library there yet)") << ": nothing is run or stored\n";
   std::size_t evaluations = 0;
   double core_hours = 0;
   std::size_t not_costed = 0;
@@ -40,7 +40,7 @@ void print_dry_run(const std::vector<calibrator::Target>& targets, const std::st
         << "; at most " << e.evaluations() << " evaluations to compute (" << e.packings << " packings, " << e.triaxials
         << " triaxial programmes) and " << e.specimens << " specimen packings\n";
     out << "    cost: " << cost_text("packings", e.packing_cost) << "; " << cost_text("triaxials", e.triaxial_cost) << '\n';
-    out << "    " << (e.core_hours ? "at most " + brief(*e.core_hours, "%.3g") + " core-hours"
+    out << "    " << (e.core_hours ? "about " + brief(*e.core_hours, "%.3g") + " core-hours at the mean past costs"
                                : std::string("core-hours unknown: the library holds no cost of a kind it needs"));
     if (e.full_size_check) out << ", then the full-size check";
     if (e.crosschecks) out << ", then " << e.crosschecks << " cross-check" << (e.crosschecks == 1 ? "" : "s");
@@ -52,7 +52,7 @@ void print_dry_run(const std::vector<calibrator::Target>& targets, const std::st
   }
   out << "total: at most " << evaluations << " evaluations";
   if (not_costed < targets.size()) {
-    out << " and " << brief(core_hours, "%.3g") << " core-hours";
+    out << ", about " << brief(core_hours, "%.3g") << " core-hours";
     if (threads > 0) out << " (" << brief(core_hours / threads, "%.3g") << " h on " << threads << " threads)";
   }
   if (not_costed) out << "; " << not_costed << " target" << (not_costed == 1 ? "" : "s") << " without a cost, not counted";

@@ -1,5 +1,5 @@
 // `soilunit calibrate TARGET... --dry-run`: what the targets will cost,
-// printed, with nothing run and nothing written (campaign_estimate.hpp).
+// printed, with nothing run and nothing stored (campaign_estimate.hpp).
 #pragma once
 
 #include <iosfwd>
@@ -11,7 +11,9 @@
 namespace soilunit {
 
 /// One paragraph per target and a total; `db` need not exist (a new
-/// library: no campaign stored, no past cost), and is not created.
+/// library: no campaign stored, no past cost), and is not created; an
+/// existing one is opened as every command opens it (an older schema is
+/// migrated), and nothing is added to it.
 void print_dry_run(const std::vector<calibrator::Target>& targets, const std::string& db, int threads,
                    std::ostream& out);
 

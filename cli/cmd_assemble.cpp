@@ -74,7 +74,6 @@ assembly::Body load_saved_body(const AssembleArgs& a, calibrator::AssemblyScene&
   }
 }
 
-/// The body (unsettled, or as saved) as LAMMPS's deck (lammps_body_deck.hpp).
 // A line on stderr about once a minute of a long settle (a stiff body takes
 // hours): which stage, how far, and how far from the stop rule.
 assembly::SettleObserver settle_progress_printer() {
@@ -90,6 +89,7 @@ assembly::SettleObserver settle_progress_printer() {
   };
 }
 
+/// The body (unsettled, or as saved) as LAMMPS's deck (lammps_body_deck.hpp).
 void export_lammps(const AssembleArgs& a, const calibrator::AssemblyScene& scene, const assembly::Body& body) {
   decks::EngineDeck deck;
   try {

@@ -28,6 +28,7 @@
 #include "calibrate_dry_run.hpp"
 #include "campaign.hpp"
 #include "campaign_lock.hpp"
+#include "mpi_campaign.hpp"
 #include "commands.hpp"
 #include "option_checks.hpp"
 #include "core/error.hpp"
@@ -131,7 +132,8 @@ void print_table(const std::vector<library::SoilUnitRecord>& units, std::ostream
   out << units.size() << " soil unit" << (units.size() == 1 ? "" : "s") << '\n';
 }
 
-void calibrate(const calibrator::Target& target, const std::string& db, bool break_lock) {
+void calibrate(const calibrator::Target& target, const std::string& db, bool break_lock,
+               calibrator::EvaluationFarm* farm) {
   library::Library lib(db);
   // The campaign's lock for the whole command, its cross-checks included: a
   // second `calibrate` of the same target waits for none of this, it stops.
@@ -139,7 +141,9 @@ void calibrate(const calibrator::Target& target, const std::string& db, bool bre
   if (const auto& stale = lock.taken_over())
     std::cout << "took over the lock of process " << stale->pid << " on " << stale->host
               << (break_lock ? " (--break-lock)\n" : " (no longer running)\n");
-  const calibrator::CampaignResult r = calibrator::run_campaign(target, lib, std::cout);
+  calibrator::CampaignOptions options;
+  options.farm = farm;
+  const calibrator::CampaignResult r = calibrator::run_campaign(target, lib, std::cout, options);
   std::cout << "\nevaluations of campaign " << r.campaign_id << ":\n";
   calibrator::print_evaluation_table(target, lib.evaluations(r.campaign_id), std::cout);
   std::string goals;
@@ -206,9 +210,8 @@ void calibrate(const calibrator::Target& target, const std::string& db, bool bre
 /// file among several stops the command with nothing run. The campaigns
 /// then run in the order given; a failure stops there, and the same command
 /// resumes it (the finished ones report their stored unit).
-void calibrate_all(const std::vector<std::string>& paths, const std::string& db, int threads, bool break_lock,
-                   bool dry_run) {
-  if (threads > 0) omp_set_num_threads(threads);
+void calibrate_targets(const std::vector<std::string>& paths, const std::string& db, int threads, bool break_lock,
+                       bool dry_run, CampaignRanks& ranks) {
   std::vector<calibrator::Target> targets;
   for (const std::string& path : paths) {
     calibrator::Target t = calibrator::load_target(path);
@@ -221,12 +224,42 @@ void calibrate_all(const std::vector<std::string>& paths, const std::string& db,
   // A cross-check a target asks for must be possible before any campaign spends its budget.
   for (const calibrator::Target& target : targets)
     for (const std::string& engine : target.crosscheck_engines) {
+      // The engine would start inside this MPI job's environment.
+      if (ranks.size() > 1)
+        throw InputError(target.source, "/crosscheck",
+                         "\"" + engine + "\" cannot run inside an MPI campaign; leave it out here and run `soilunit "
+                         "crosscheck ID --engine " + engine + "` on the stored row without mpirun");
       decks::require_engine(decks::engine_program(engine, 1));
       decks::require_triaxial_deck(engine, target.lab);
     }
   for (std::size_t k = 0; k < targets.size(); ++k) {
     if (targets.size() > 1) std::cout << (k ? "\n" : "") << "== target " << k + 1 << " of " << targets.size() << ": " << targets[k].source << '\n';
-    calibrate(targets[k], db, break_lock);
+    calibrate(targets[k], db, break_lock, ranks.farm());
+  }
+}
+
+/// Under mpirun, rank 0 runs the campaigns and the other ranks compute the
+/// evaluations it sends them (mpi_campaign.hpp); each rank ends with rank
+/// 0's exit code.
+void calibrate_all(const std::vector<std::string>& paths, const std::string& db, int threads, bool break_lock,
+                   bool dry_run) {
+  if (threads > 0) omp_set_num_threads(threads);
+  CampaignRanks ranks;
+  if (ranks.rank() > 0) {
+    ranks.require_one_build();
+    if (const int code = ranks.serve(); code != kExitOk) throw RankStopped(code);
+    return;
+  }
+  try {
+    ranks.require_one_build();
+    if (ranks.size() > 1)
+      std::cout << "calibrate on " << ranks.size() << " MPI ranks of " << omp_get_max_threads() << " threads; rank 0 "
+                << "alone opens " << db << '\n';
+    calibrate_targets(paths, db, threads, break_lock, dry_run, ranks);
+    ranks.stop_workers(kExitOk);
+  } catch (...) {
+    ranks.stop_workers(exit_code_of(std::current_exception(), nullptr));
+    throw;
   }
 }
 

@@ -5,6 +5,9 @@
 // the same way.
 #pragma once
 
+#include <exception>
+#include <iosfwd>
+
 namespace CLI {
 class App;
 }
@@ -23,6 +26,10 @@ inline constexpr int kExitCampaignBusy = 7;     ///< another live process runs t
 /// (calibrator::CannotSuggest), or a suggestion that missed it on its
 /// verification seeds (calibrator::GoalsNotMet).
 inline constexpr int kExitCannotAnswer = 8;
+
+/// The exit code of a command's failure (an exception it threw); its
+/// message is written to `message` if given ("soilunit: input error: ...").
+int exit_code_of(std::exception_ptr failure, std::ostream* message);
 
 /// `soilunit run CONFIG.json [--out DIR] [--threads N]` (cmd_run.cpp).
 void register_run_command(CLI::App& app);

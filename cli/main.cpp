@@ -7,14 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "core/error.hpp"
 #include "core/version.hpp"
-#include "decks/engine_triaxial.hpp"
-#include "io/output.hpp"
-#include "campaign.hpp"
-#include "library.hpp"
-#include "suggest.hpp"
-#include "sqlite_handle.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"soilunit: discrete-element engine for granular soil"};
@@ -53,33 +46,8 @@ int main(int argc, char** argv) {
     // CLI11 prints the message (or the help, or the version); every refused
     // command line is bad input, exit 2, whatever CLI11's own code (105, 109...).
     return app.exit(e) == 0 ? soilunit::kExitOk : soilunit::kExitInputError;
-  } catch (const soilunit::InputError& e) {
-    std::cerr << "soilunit: input error: " << e.what() << '\n';
-    return soilunit::kExitInputError;
-  } catch (const soilunit::SimulationError& e) {
-    std::cerr << "soilunit: simulation error: " << e.what() << '\n';
-    return soilunit::kExitSimulationError;
-  } catch (const soilunit::OutputError& e) {
-    std::cerr << "soilunit: output error: " << e.what() << '\n';
-    return soilunit::kExitOutputError;
-  } catch (const soilunit::library::CampaignBusy& e) {
-    std::cerr << "soilunit: campaign busy: " << e.what() << '\n';
-    return soilunit::kExitCampaignBusy;
-  } catch (const soilunit::calibrator::CannotSuggest& e) {
-    std::cerr << "soilunit: the library cannot answer: " << e.what() << '\n';
-    return soilunit::kExitCannotAnswer;
-  } catch (const soilunit::calibrator::GoalsNotMet& e) {
-    std::cerr << "soilunit: the suggestion missed the request: " << e.what() << '\n';
-    return soilunit::kExitCannotAnswer;
-  } catch (const soilunit::library::LibraryError& e) {
-    std::cerr << "soilunit: library error: " << e.what() << '\n';
-    return soilunit::kExitLibraryError;
-  } catch (const soilunit::decks::EngineRunError& e) {
-    std::cerr << "soilunit: engine error: " << e.what() << '\n';
-    return soilunit::kExitEngineError;
-  } catch (const std::exception& e) {
-    std::cerr << "soilunit: error: " << e.what() << '\n';
-    return soilunit::kExitOtherError;
+  } catch (...) {
+    return soilunit::exit_code_of(std::current_exception(), &std::cerr);
   }
   return soilunit::kExitOk;
 }

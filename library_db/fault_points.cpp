@@ -31,6 +31,7 @@ FaultSetting& setting() {
       if (colon != std::string::npos) f.hit = std::strtol(text.c_str() + colon + 1, nullptr, 10);
       bool known = false;
       for (int k = 0; k < kFaultPointCount; ++k) known = known || f.name == kFaultPoints[k];
+      known = known || f.name == "worker-job";  // an MPI campaign's worker rank only
       // Armed by mistake or misspelt, it must not pass unnoticed.
       if (!known || f.hit < 1)
         std::fprintf(stderr, "soilunit: SOILUNIT_FAULT_AT=%s names no fault point and visit (NAME or NAME:K, K >= 1); "

@@ -16,6 +16,8 @@
 //   unit-transaction           inside the unit's transaction (unit, curves,
 //                              status), before COMMIT
 //   unit-stored                after that COMMIT, the lock not yet released
+// and, reached only by a worker rank of an MPI campaign (not in kFaultPoints):
+//   worker-job                 a job received from rank 0, not yet computed
 #pragma once
 
 namespace soilunit::library {

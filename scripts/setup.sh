@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake ninja-build libeigen3-dev libnlopt-cxx-dev libsqlite3-dev nlohmann-json3-dev
-          libgtest-dev libbenchmark-dev libcli11-dev lammps liggghts openmpi-bin)
+          libgtest-dev libbenchmark-dev libcli11-dev lammps liggghts openmpi-bin libopenmpi-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -99,6 +99,13 @@ target_link_libraries(test_export_snippets PRIVATE soilunit_export)
 soilunit_engines_test(test_crosscheck_lammps engines/crosscheck_lammps_test.cpp)
 soilunit_engines_test(test_crosscheck_liggghts engines/crosscheck_liggghts_test.cpp)
 soilunit_engines_test(test_assembly_lammps engines/assembly_lammps_test.cpp)
+
+# MPI campaigns run for real under OpenMPI's mpirun (scripts/setup.sh
+# installs it): label "mpi" (ctest -L mpi; CI runs it).
+if(MPI_CXX_FOUND)
+  soilunit_labelled_test(mpi test_mpi_campaign calibrator/mpi_campaign_test.cpp)
+  target_link_libraries(test_mpi_campaign PRIVATE soilunit_calibrator)
+endif()
 soilunit_test(test_suggest calibrator/suggest_test.cpp)
 target_link_libraries(test_suggest PRIVATE soilunit_calibrator)
 soilunit_test(test_measured_curves calibrator/measured_curves_test.cpp)

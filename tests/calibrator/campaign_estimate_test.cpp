@@ -130,9 +130,10 @@ TEST_F(CampaignEstimate, AResumedCampaignComputesOnlyWhatItHasNotStoredAndAFinis
   EXPECT_EQ(e.stored, 8u);
   EXPECT_EQ(e.packings, (20u - 4) + (3 - 1));
   EXPECT_EQ(e.triaxials, (24u - 2) + (3 - 1));
-  EXPECT_EQ(e.specimens, 2u + 2);  // the calibration seeds', and the two verification seeds left
-  // ... and the first verification seed's programme, rerun for its curves.
-  EXPECT_DOUBLE_EQ(*e.core_hours, ((18 + 4) * 10.0 + (24 + 1) * 20.0) / 3600);
+  // The calibration seeds', the two verification seeds left, and the first
+  // verification seed's, whose programme is rerun for its curves.
+  EXPECT_EQ(e.specimens, 2u + 2 + 1);
+  EXPECT_DOUBLE_EQ(*e.core_hours, ((18 + 5) * 10.0 + (24 + 1) * 20.0) / 3600);
 
   library::SoilUnitRecord unit;
   unit.campaign_id = id, unit.source = "soilunit", unit.row = {{"density_state", "medium-dense"}, {"psd", "mono"},
