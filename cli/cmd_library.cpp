@@ -447,7 +447,7 @@ void register_library_commands(CLI::App& app) {
     c->add_option("target", a->targets, "target files (JSON; see targets/README.md)")->required();
     c->add_flag("--dry-run", a->dry_run,
                 "print how many evaluations the targets need at most and their core-hours at the library's past costs; "
-                "run and write nothing");
+                "run and store nothing");
     c->add_option("--db", a->db, "library database (SQLite)")->capture_default_str();
     c->add_option("--threads", a->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
     c->add_flag("--break-lock", a->break_lock,
