@@ -258,8 +258,13 @@ void calibrate_all(const std::vector<std::string>& paths, const std::string& db,
     calibrate_targets(paths, db, threads, break_lock, dry_run, ranks);
     ranks.stop_workers(kExitOk);
   } catch (...) {
-    ranks.stop_workers(exit_code_of(std::current_exception(), nullptr));
-    throw;
+    if (ranks.size() == 1) throw;
+    // The message first: mpirun ends rank 0 as soon as a stopped worker
+    // exits non-zero.
+    const int code = exit_code_of(std::current_exception(), &std::cerr);
+    std::cerr.flush();
+    ranks.stop_workers(code);
+    throw RankStopped(code);
   }
 }
 

@@ -7,7 +7,10 @@
 
 #include <signal.h>
 
+#include <sys/wait.h>
+
 #include <chrono>
+#include <filesystem>
 #include <string>
 #include <thread>
 
@@ -81,6 +84,24 @@ TEST_F(MpiCampaign, AKilledRankZeroLeavesTheLibraryWholeAndTheRerunResumes) {
   wait_for_lock_owner_to_go("rank0.db");
   ASSERT_EQ(run_ranks(3, "rank0.db", "rerun.log"), 0) << read("rerun.log");
   expect_same_as_whole("rank0.db", "rerun after rank 0's kill");
+}
+
+// Bad input on rank 0 (here: another live process runs the campaign) gives
+// its message there, and every rank the same non-zero exit code.
+TEST_F(MpiCampaign, ALockedCampaignStopsEveryRankWithRankZerosMessageAndCode) {
+  ASSERT_EQ(std::system((command("busy.db") + " > \"" + (dir_ / "owner.log").string() + "\" 2>&1 &").c_str()), 0);
+  bool locked = false;
+  for (int k = 0; k < 300 && !locked; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (!std::filesystem::exists(dir_ / "busy.db")) continue;
+    library::Library lib((dir_ / "busy.db").string());
+    locked = !lib.campaigns().empty() && lib.campaign_lock_owner(lib.campaigns()[0].id).has_value();
+  }
+  ASSERT_TRUE(locked) << read("owner.log");
+  const int status = run_ranks(3, "busy.db", "busy.log");
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 7) << status << "\n" << read("busy.log");
+  EXPECT_NE(read("busy.log").find("soilunit: campaign busy:"), std::string::npos) << read("busy.log");
+  wait_for_lock_owner_to_go("busy.db");  // the one-process run finishes on its own
 }
 
 }  // namespace
