@@ -172,7 +172,7 @@ class Campaign {
   Pending strength_pending(const Values& values, std::uint64_t seed, std::size_t slot, const std::string& stage,
                            bool curves = false) const {
     EvaluationJob job;
-    job.target_text = t_.canonical_text, job.triaxial = true, job.packing = density_values_, job.test = values;
+    job.target_text = t_.canonical_text, job.kind = JobKind::kTriaxial, job.packing = density_values_, job.test = values;
     job.seed = seed, job.curves = curves, job.slot = slot;
     return {stage, json{{"seed", seed}, {"packing", density_values_}, {"test", values}}, job};
   }

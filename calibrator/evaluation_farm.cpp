@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
@@ -14,18 +15,39 @@ namespace soilunit::calibrator {
 
 using nlohmann::json;
 
+namespace {
+
+const char* kind_name(JobKind kind) {
+  switch (kind) {
+    case JobKind::kPacking: return "packing";
+    case JobKind::kTriaxial: return "triaxial";
+    case JobKind::kFullSize: return "full-size";
+  }
+  return "?";
+}
+
+JobKind kind_of(const std::string& name) {
+  for (JobKind k : {JobKind::kPacking, JobKind::kTriaxial, JobKind::kFullSize})
+    if (name == kind_name(k)) return k;
+  throw std::invalid_argument("an evaluation job of unknown kind \"" + name + "\"");
+}
+
+}  // namespace
+
 json to_json(const EvaluationJob& job) {
-  return {{"target", job.target_text}, {"triaxial", job.triaxial}, {"packing", job.packing},
-          {"test", job.test},          {"seed", job.seed},         {"curves", job.curves}};
+  return {{"target", job.target_text}, {"kind", kind_name(job.kind)}, {"packing", job.packing},
+          {"test", job.test},          {"seed", job.seed},            {"particles", job.particles},
+          {"curves", job.curves}};
 }
 
 EvaluationJob job_from_json(const json& j) {
   EvaluationJob job;
   job.target_text = j.at("target").get<std::string>();
-  job.triaxial = j.at("triaxial").get<bool>();
+  job.kind = kind_of(j.at("kind").get<std::string>());
   job.packing = j.at("packing").get<ParameterValues>();
   job.test = j.at("test").get<ParameterValues>();
   job.seed = j.at("seed").get<std::uint64_t>();
+  job.particles = j.at("particles").get<std::uint64_t>();
   job.curves = j.at("curves").get<bool>();
   return job;
 }
@@ -76,6 +98,11 @@ const Target& JobRunner::target_of(const std::string& text) {
   return *it->second;
 }
 
+std::string JobRunner::specimen_key(const EvaluationJob& job) {
+  if (job.kind != JobKind::kTriaxial) return "";
+  return library::hash_text(job.target_text) + json(job.packing).dump() + "#" + std::to_string(job.seed);
+}
+
 const lab::Specimen& JobRunner::specimen_of(const Target& target, const ParameterValues& packing, std::uint64_t seed) {
   const std::string key = library::hash_text(target.canonical_text) + json(packing).dump() + "#" + std::to_string(seed);
   auto it = specimens_.find(key);
@@ -93,13 +120,33 @@ EvaluationOutcome JobRunner::run(const EvaluationJob& job) {
   out.threads = omp_get_max_threads();
   const auto start = std::chrono::steady_clock::now();
   try {
-    if (!job.triaxial) {
+    if (job.kind == JobKind::kPacking) {
       lab::LabConfig lab = apply_parameters(target, job.packing);
       lab.specimen.seed = job.seed;
       const lab::PackResult r = lab::pack_specimen(lab);
       out.particles = std::int64_t(r.specimen.state.particles.size());
       out.steps = std::int64_t(r.compression.steps);
       out.results = pack_results(r);
+    } else if (job.kind == JobKind::kFullSize) {
+      // Packed here and tested on its own (not kept: a full-size specimen is large and used once).
+      ParameterValues all = job.packing;
+      all.insert(job.test.begin(), job.test.end());
+      lab::LabConfig lab = apply_parameters(target, all);
+      lab.specimen.particles = job.particles;
+      lab.specimen.seed = job.seed;
+      const lab::PackResult packed = lab::pack_specimen(lab);
+      const StrengthOutcome s = strength_results(lab, packed.specimen);
+      out.particles = std::int64_t(packed.specimen.state.particles.size());
+      out.steps = std::int64_t(packed.compression.steps + s.steps);
+      out.results = {{"e0", packed.void_ratio},
+                     {"D_rel_pct", 100 * packed.relative_density},
+                     {"phi_peak_deg", s.results["phi_peak_deg"]},
+                     {"phi_cv_deg", s.results["phi_cv_deg"]},
+                     {"psi_max_deg", s.results["psi_max_deg"]},
+                     {"tests", s.results["tests"]},
+                     {"packing_steps", packed.compression.steps},
+                     {"packing_wall_s", packed.wall_s},
+                     {"test_steps", s.steps}};
     } else {
       ParameterValues all = job.packing;
       all.insert(job.test.begin(), job.test.end());

@@ -1,5 +1,5 @@
 // Where a campaign's independent evaluations are computed: the seeds of one
-// objective call, the verification runs. A job names everything its result
+// objective call, the verification runs, the full-size check's seeds. A job names everything its result
 // depends on (the target's canonical text, the parameter values, the seed),
 // so any process computes the same numbers (the engine is deterministic
 // whatever the thread count); only the campaign's own process stores them.
@@ -24,14 +24,20 @@ namespace soilunit::calibrator {
 
 using ParameterValues = std::map<std::string, double>;
 
-/// One evaluation to compute: a packing (density stage and verification)
-/// or a triaxial programme on the specimen packed with `packing` values.
+enum class JobKind {
+  kPacking,   ///< a packing (density stage and verification)
+  kTriaxial,  ///< a triaxial programme on the specimen packed with `packing` values
+  kFullSize,  ///< a packing and its triaxial programme at `particles` spheres (full_size_check.hpp)
+};
+
+/// One evaluation to compute.
 struct EvaluationJob {
   std::string target_text;  ///< Target::canonical_text
-  bool triaxial = false;
+  JobKind kind = JobKind::kPacking;
   ParameterValues packing;  ///< the packing-stage values (of the point, or the calibrated ones)
-  ParameterValues test;     ///< the test-stage values (triaxial only)
+  ParameterValues test;     ///< the test-stage values (triaxial and full size)
   std::uint64_t seed = 0;
+  std::uint64_t particles = 0;  ///< full size only: the specimen's sphere count
   bool curves = false;      ///< return the programme's curves too (the unit stores its first seed's)
   /// Its seed's place in the target's seed list (not sent): the MPI farm
   /// gives slot mod K to one rank, so a rank keeps its seeds' specimens.
@@ -59,6 +65,9 @@ EvaluationOutcome outcome_from_json(const nlohmann::json& j);
 class JobRunner {
  public:
   EvaluationOutcome run(const EvaluationJob& job);
+  /// The key of the specimen a triaxial job runs on ("" for the other
+  /// kinds, which keep none): a farm sends a job where its specimen is.
+  static std::string specimen_key(const EvaluationJob& job);
 
  private:
   const Target& target_of(const std::string& text);

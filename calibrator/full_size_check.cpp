@@ -7,6 +7,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "core/memory_budget.hpp"
 #include "core/stopwatch.hpp"
 #include "core/text_format.hpp"
@@ -65,28 +66,27 @@ library::FullSizeCheckRecord full_size_check(library::Library& library, std::int
       << made.target.lab.specimen.particles << "), " << seeds.size() << " seed(s), " << omp_get_max_threads()
       << " threads\n";
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<json> runs;
-  for (std::uint64_t seed : seeds) {
-    const auto ts = std::chrono::steady_clock::now();
-    config.specimen.seed = seed;
-    const lab::PackResult packed = lab::pack_specimen(config);
-    const StrengthOutcome s = strength_results(config, packed.specimen);
-    json run = {{"seed", seed},
-                {"e0", packed.void_ratio},
-                {"D_rel_pct", 100 * packed.relative_density},
-                {"phi_peak_deg", s.results["phi_peak_deg"]},
-                {"phi_cv_deg", s.results["phi_cv_deg"]},
-                {"psi_max_deg", s.results["psi_max_deg"]},
-                {"tests", s.results["tests"]},
-                {"packing_steps", packed.compression.steps},
-                {"packing_wall_s", packed.wall_s},
-                {"test_steps", s.steps},
-                {"wall_s", seconds_since(ts)}};
-    log << "  seed " << seed << ": e0 " << brief(packed.void_ratio, "%.3f") << ", phi_peak "
-        << brief(run["phi_peak_deg"].get<double>(), "%.2f") << " deg, phi_cv " << brief(run["phi_cv_deg"].get<double>(), "%.2f")
-        << " deg (" << brief(run["wall_s"].get<double>(), "%.0f") << " s)\n";
-    runs.push_back(std::move(run));
+  std::vector<EvaluationJob> jobs;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    EvaluationJob job;
+    job.target_text = made.target.canonical_text, job.kind = JobKind::kFullSize, job.packing = made.parameters;
+    job.particles = config.specimen.particles, job.seed = seeds[k], job.slot = k;
+    jobs.push_back(std::move(job));
   }
+  std::vector<json> runs;
+  auto take = [&](std::size_t k, const EvaluationOutcome& o) {
+    if (o.status != "ok")
+      throw SimulationError("the full-size check of soil unit " + std::to_string(soil_unit_id) + ", seed " +
+                            std::to_string(seeds[k]) + ": " + o.results.value("error", std::string("unstable")));
+    json run = o.results;
+    run["seed"] = seeds[k], run["wall_s"] = o.wall_s;
+    log << "  seed " << seeds[k] << ": e0 " << brief(run["e0"].get<double>(), "%.3f") << ", phi_peak "
+        << brief(run["phi_peak_deg"].get<double>(), "%.2f") << " deg, phi_cv " << brief(run["phi_cv_deg"].get<double>(), "%.2f")
+        << " deg (" << brief(o.wall_s, "%.0f") << " s)\n";
+    runs.push_back(std::move(run));
+  };
+  LocalFarm local;
+  (options.farm ? options.farm : static_cast<EvaluationFarm*>(&local))->run(jobs, take);
   json full = {{"e0", mean_of(runs, "e0")},
                {"D_rel_pct", mean_of(runs, "D_rel_pct")},
                {"phi_peak_deg", mean_of(runs, "phi_peak_deg")},

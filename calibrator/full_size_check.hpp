@@ -15,6 +15,7 @@
 #include <iosfwd>
 #include <vector>
 
+#include "evaluation_farm.hpp"
 #include "lab/specimen.hpp"
 #include "library.hpp"
 
@@ -31,6 +32,9 @@ std::uint64_t report_rev_particles(const lab::SpecimenSpec& specimen, double voi
 struct FullSizeOptions {
   std::uint64_t particles = 0;       ///< 0: report_rev_particles at the row's void ratio
   std::vector<std::uint64_t> seeds;  ///< default: the row's first verification seed
+  /// Where the seeds' runs are computed (independent: one batch); null: in
+  /// this process, one after another. The record is the same either way.
+  EvaluationFarm* farm = nullptr;
 };
 
 /// Runs the check and stores it with the row (one transaction).

@@ -4,6 +4,7 @@ add_executable(soilunit
   main.cpp
   exit_codes.cpp
   mpi_campaign.cpp
+  rank_dispatcher.cpp
   cmd_run.cpp
   cmd_bench.cpp
   cmd_lab.cpp

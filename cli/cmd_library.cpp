@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -29,6 +31,7 @@
 #include "campaign.hpp"
 #include "campaign_lock.hpp"
 #include "mpi_campaign.hpp"
+#include "prefixed_lines.hpp"
 #include "commands.hpp"
 #include "option_checks.hpp"
 #include "core/error.hpp"
@@ -132,20 +135,22 @@ void print_table(const std::vector<library::SoilUnitRecord>& units, std::ostream
   out << units.size() << " soil unit" << (units.size() == 1 ? "" : "s") << '\n';
 }
 
+/// One target's campaign and the checks it asks for; `farm`: where its
+/// evaluations are computed (null: here); its lines go to `out`.
 void calibrate(const calibrator::Target& target, const std::string& db, bool break_lock,
-               calibrator::EvaluationFarm* farm) {
+               calibrator::EvaluationFarm* farm, std::ostream& out) {
   library::Library lib(db);
   // The campaign's lock for the whole command, its cross-checks included: a
   // second `calibrate` of the same target waits for none of this, it stops.
   const library::CampaignLock lock(lib, calibrator::open_campaign_of(target, lib).id, break_lock);
   if (const auto& stale = lock.taken_over())
-    std::cout << "took over the lock of process " << stale->pid << " on " << stale->host
+    out << "took over the lock of process " << stale->pid << " on " << stale->host
               << (break_lock ? " (--break-lock)\n" : " (no longer running)\n");
   calibrator::CampaignOptions options;
   options.farm = farm;
-  const calibrator::CampaignResult r = calibrator::run_campaign(target, lib, std::cout, options);
-  std::cout << "\nevaluations of campaign " << r.campaign_id << ":\n";
-  calibrator::print_evaluation_table(target, lib.evaluations(r.campaign_id), std::cout);
+  const calibrator::CampaignResult r = calibrator::run_campaign(target, lib, out, options);
+  out << "\nevaluations of campaign " << r.campaign_id << ":\n";
+  calibrator::print_evaluation_table(target, lib.evaluations(r.campaign_id), out);
   std::string goals;
   bool all_met = true;
   for (const auto& [name, g] : r.row["goals"].items()) {
@@ -153,25 +158,25 @@ void calibrate(const calibrator::Target& target, const std::string& db, bool bre
              " +- " + brief(g["tolerance"].get<double>(), "%g") + (g["met"].get<bool>() ? ", met)" : ", MISSED)");
     all_met = all_met && g["met"].get<bool>();
   }
-  std::cout << "summary: " << r.computed << " evaluations computed, " << r.served_from_library
+  out << "summary: " << r.computed << " evaluations computed, " << r.served_from_library
             << " served from the library, " << brief(r.wall_s, "%.1f") << " s;" << goals << '\n'
             << (all_met ? "all goals met" : "some goals missed: widen the bounds or raise the budget") << "\n\n"
             << "stored soil unit " << r.soil_unit_id << " in " << db << ":\n";
-  print_table({*lib.soil_unit(r.soil_unit_id)}, std::cout);
+  print_table({*lib.soil_unit(r.soil_unit_id)}, out);
   // The target's cross-checks, as its last stage: each engine once per row.
   for (const std::string& engine : target.crosscheck_engines) {
     bool done = false;
     for (const library::CrosscheckRecord& c : lib.crosschecks(r.soil_unit_id)) done = done || c.engine == engine;
     if (done) {
-      std::cout << "\nsoil unit " << r.soil_unit_id << " is already cross-checked in " << engine << " (show lists it)\n";
+      out << "\nsoil unit " << r.soil_unit_id << " is already cross-checked in " << engine << " (show lists it)\n";
       continue;
     }
     calibrator::CrosscheckOptions o;
     o.engine = engine;
     o.work_dir = "crosscheck_unit_" + std::to_string(r.soil_unit_id) + "_" + engine;
-    std::cout << '\n';
-    const calibrator::CrosscheckOutcome c = calibrator::crosscheck_soil_unit(lib, r.soil_unit_id, o, std::cout);
-    std::cout << "  " << c.engine_version << ": dphi_peak " << brief(c.delta_phi_peak_deg, "%+.2f") << " deg, de0 "
+    out << '\n';
+    const calibrator::CrosscheckOutcome c = calibrator::crosscheck_soil_unit(lib, r.soil_unit_id, o, out);
+    out << "  " << c.engine_version << ": dphi_peak " << brief(c.delta_phi_peak_deg, "%+.2f") << " deg, de0 "
               << brief(c.delta_e0, "%+.4f") << "; stored with soil unit " << r.soil_unit_id << "\n";
   }
   // The full-size check the target asks for: once per row.
@@ -189,17 +194,17 @@ void calibrate(const calibrator::Target& target, const std::string& db, bool bre
       if (std::uint64_t(c.particles) == particles && c.result.value("seeds", json::array()) == json(seeds))
         done.push_back(c);
     if (!done.empty()) {
-      std::cout << "\nsoil unit " << r.soil_unit_id << " has its full-size check: " << calibrator::full_size_summary(done.back())
+      out << "\nsoil unit " << r.soil_unit_id << " has its full-size check: " << calibrator::full_size_summary(done.back())
                 << '\n';
     } else {
       calibrator::FullSizeOptions o;
-      o.particles = target.full_size_particles, o.seeds = target.full_size_seeds;
-      std::cout << '\n';
-      const library::FullSizeCheckRecord c = calibrator::full_size_check(lib, r.soil_unit_id, o, std::cout);
-      std::cout << "  stored with soil unit " << r.soil_unit_id << ": " << calibrator::full_size_summary(c) << '\n';
+      o.particles = target.full_size_particles, o.seeds = target.full_size_seeds, o.farm = farm;
+      out << '\n';
+      const library::FullSizeCheckRecord c = calibrator::full_size_check(lib, r.soil_unit_id, o, out);
+      out << "  stored with soil unit " << r.soil_unit_id << ": " << calibrator::full_size_summary(c) << '\n';
     }
   }
-  std::cout << "\nnext:\n"
+  out << "\nnext:\n"
             << "  ./build/soilunit show " << r.soil_unit_id << " --db " << db << '\n'
             << "  ./build/soilunit query --db " << db << '\n'
             << "  ./build/soilunit import-reference --db " << db << "   # the report's Table 3.4.4.1 beside yours\n"
@@ -232,10 +237,45 @@ void calibrate_targets(const std::vector<std::string>& paths, const std::string&
       decks::require_engine(decks::engine_program(engine, 1));
       decks::require_triaxial_deck(engine, target.lab);
     }
-  for (std::size_t k = 0; k < targets.size(); ++k) {
-    if (targets.size() > 1) std::cout << (k ? "\n" : "") << "== target " << k + 1 << " of " << targets.size() << ": " << targets[k].source << '\n';
-    calibrate(targets[k], db, break_lock, ranks.farm());
+  // Each target's campaign row first, in the order given: the same ids
+  // whether the campaigns then run one after another or at once.
+  {
+    library::Library lib(db);
+    for (const calibrator::Target& target : targets) calibrator::open_campaign_of(target, lib);
   }
+  if (ranks.size() == 1) {
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      if (targets.size() > 1)
+        std::cout << (k ? "\n" : "") << "== target " << k + 1 << " of " << targets.size() << ": " << targets[k].source << '\n';
+      calibrate(targets[k], db, break_lock, nullptr, std::cout);
+    }
+    return;
+  }
+  // Over MPI the campaigns run at once and share the ranks; a failed one
+  // does not stop the others (the same command resumes it). Their lines
+  // are prefixed with the target's place when there are several.
+  std::vector<std::function<void(calibrator::EvaluationFarm&)>> campaigns;
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    campaigns.push_back([&, k](calibrator::EvaluationFarm& farm) {
+      if (targets.size() == 1) return calibrate(targets[k], db, break_lock, &farm, std::cout);
+      PrefixedLines lines(std::cout, "[" + std::to_string(k + 1) + "] ");
+      std::ostream out(&lines);
+      out << "== target " << k + 1 << " of " << targets.size() << ": " << targets[k].source << '\n';
+      calibrate(targets[k], db, break_lock, &farm, out);
+    });
+  const std::vector<std::exception_ptr> failures = ranks.run_concurrently(campaigns);
+  // The first failure stops the command with its code; the others are said first.
+  std::exception_ptr first;
+  for (std::size_t k = 0; k < failures.size(); ++k) {
+    if (!failures[k]) continue;
+    if (!first) {
+      first = failures[k];
+      continue;
+    }
+    std::cerr << "target " << k + 1 << " (" << targets[k].source << ") failed too: ";
+    exit_code_of(failures[k], &std::cerr);
+  }
+  if (first) std::rethrow_exception(first);
 }
 
 /// Under mpirun, rank 0 runs the campaigns and the other ranks compute the

@@ -14,6 +14,13 @@
 
 #ifdef SOILUNIT_HAVE_MPI
 #include <mpi.h>
+#include <omp.h>
+
+#include <atomic>
+#include <thread>
+
+#include "mpi_messages.hpp"
+#include "rank_dispatcher.hpp"
 #endif
 
 namespace soilunit {
@@ -36,113 +43,7 @@ std::string this_build() { return std::string("soilunit ") + version() + " (" + 
 
 #ifdef SOILUNIT_HAVE_MPI
 
-namespace {
-
-enum Tag : int { kJob = 1, kOutcome = 2, kStop = 3 };
-
-void send_text(const std::string& text, int to, int tag) {
-  MPI_Send(text.data(), int(text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
-}
-
-/// The next message from `from` (any tag); its tag in *tag.
-std::string receive_text(int from, int* tag) {
-  MPI_Status status;
-  MPI_Probe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
-  int count = 0;
-  MPI_Get_count(&status, MPI_CHAR, &count);
-  std::string text(std::size_t(count), '\0');
-  MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  *tag = status.MPI_TAG;
-  return text;
-}
-
-/// A worker's answer: the outcome, or its failure rethrown here as the
-/// same kind of error (bad input stays bad input: exit code 2 on any rank).
-calibrator::EvaluationOutcome outcome_from_rank(const std::string& text, int rank) {
-  const json j = json::parse(text);
-  if (!j.contains("failed")) return calibrator::outcome_from_json(j);
-  const json& f = j["failed"];
-  if (f.contains("path"))
-    throw InputError(f["file"].get<std::string>(), f["path"].get<std::string>(), f["message"].get<std::string>());
-  throw std::runtime_error("rank " + std::to_string(rank) + " could not compute its evaluation: " +
-                           f["what"].get<std::string>());
-}
-
-class MpiFarm : public calibrator::EvaluationFarm {
- public:
-  explicit MpiFarm(int size) : size_(size) {}
-  int workers() const override { return size_; }
-
-  void run(const std::vector<calibrator::EvaluationJob>& jobs, const calibrator::OutcomeSink& sink) override {
-    const std::size_t n = jobs.size();
-    auto rank_of = [&](std::size_t k) { return int(jobs[k].slot % std::size_t(size_)); };
-    std::vector<std::string> texts(n);
-    std::vector<MPI_Request> sent;
-    for (std::size_t k = 0; k < n; ++k) {
-      const int to = rank_of(k);
-      if (to == 0) continue;
-      texts[k] = calibrator::to_json(jobs[k]).dump();
-      sent.emplace_back();
-      MPI_Isend(texts[k].data(), int(texts[k].size()), MPI_CHAR, to, kJob, MPI_COMM_WORLD, &sent.back());
-    }
-    std::vector<std::optional<calibrator::EvaluationOutcome>> done(n);
-    std::vector<bool> received(n, false);
-    std::size_t next = 0;  // the first outcome not yet handed to the sink
-    // A rank's outcomes come back in the order it was given its jobs, so
-    // the next message from the rank of the first missing outcome is it.
-    auto receive_next = [&](bool wait) {
-      std::size_t k = next;
-      while (k < n && (done[k] || rank_of(k) == 0)) ++k;
-      if (k == n) return false;
-      const int from = rank_of(k);
-      if (!wait) {
-        int ready = 0;
-        MPI_Iprobe(from, kOutcome, MPI_COMM_WORLD, &ready, MPI_STATUS_IGNORE);
-        if (!ready) return false;
-      }
-      int tag = 0;
-      const std::string text = receive_text(from, &tag);
-      received[k] = true;
-      done[k] = outcome_from_rank(text, from);
-      return true;
-    };
-    auto flush = [&] {
-      while (next < n && done[next]) sink(next, *done[next]), ++next;
-    };
-    try {
-      for (std::size_t k = 0; k < n; ++k) {  // this rank's share
-        if (rank_of(k) != 0) continue;
-        done[k] = runner_.run(jobs[k]);
-        while (receive_next(false)) {
-        }
-        flush();
-      }
-      while (next < n) {
-        receive_next(true);
-        flush();
-      }
-    } catch (...) {
-      // A worker that failed, or a store that did: every job sent still
-      // answers (a large answer waits for its receive), so take them all
-      // before the failure goes up, and the ranks are left in step.
-      for (std::size_t k = 0; k < n; ++k) {
-        if (rank_of(k) == 0 || received[k]) continue;
-        int tag = 0;
-        receive_text(rank_of(k), &tag);
-        received[k] = true;
-      }
-      MPI_Waitall(int(sent.size()), sent.data(), MPI_STATUSES_IGNORE);
-      throw;
-    }
-    MPI_Waitall(int(sent.size()), sent.data(), MPI_STATUSES_IGNORE);
-  }
-
- private:
-  int size_;
-  calibrator::JobRunner runner_;
-};
-
-}  // namespace
+using namespace mpi_messages;
 
 CampaignRanks::CampaignRanks() {
   if (launched_ranks() == 0 && !std::getenv("PMIX_RANK")) return;
@@ -206,10 +107,27 @@ int CampaignRanks::serve() {
   }
 }
 
-calibrator::EvaluationFarm* CampaignRanks::farm() {
-  if (size_ == 1) return nullptr;
-  if (!farm_) farm_ = std::make_unique<MpiFarm>(size_);
-  return farm_.get();
+std::vector<std::exception_ptr> CampaignRanks::run_concurrently(
+    const std::vector<std::function<void(calibrator::EvaluationFarm&)>>& campaigns) {
+  const int threads = omp_get_max_threads();
+  std::vector<std::exception_ptr> failures(campaigns.size());
+  std::atomic<std::size_t> ended{0};
+  RankDispatcher dispatcher(size_, threads);
+  std::vector<std::thread> running;
+  for (std::size_t k = 0; k < campaigns.size(); ++k)
+    running.emplace_back([&, k] {
+      omp_set_num_threads(threads);
+      try {
+        const std::unique_ptr<calibrator::EvaluationFarm> farm = dispatcher.farm();
+        campaigns[k](*farm);
+      } catch (...) {
+        failures[k] = std::current_exception();
+      }
+      ++ended;
+    });
+  dispatcher.dispatch_until([&] { return ended == campaigns.size(); });
+  for (std::thread& t : running) t.join();
+  return failures;
 }
 
 void CampaignRanks::stop_workers(int exit_code) {
@@ -230,7 +148,10 @@ CampaignRanks::CampaignRanks() {
 CampaignRanks::~CampaignRanks() = default;
 void CampaignRanks::require_one_build() {}
 int CampaignRanks::serve() { return 0; }
-calibrator::EvaluationFarm* CampaignRanks::farm() { return nullptr; }
+std::vector<std::exception_ptr> CampaignRanks::run_concurrently(
+    const std::vector<std::function<void(calibrator::EvaluationFarm&)>>&) {
+  throw std::logic_error("run_concurrently needs several ranks");
+}
 void CampaignRanks::stop_workers(int) {}
 
 #endif

@@ -1,17 +1,19 @@
-// `mpirun -np K soilunit calibrate ...`: rank 0 runs the campaigns and alone
-// opens the library; every rank, rank 0 included, computes its share of
-// each batch of independent evaluations (calibrator/evaluation_farm.hpp).
-// Job k of a batch goes to rank k mod K, so a rank keeps computing the same
-// seeds and keeps their specimens. The outcomes come back to rank 0, which
-// stores them in the batch's order: the library ends as a one-process run
-// of the same targets leaves it, whatever K is.
+// `mpirun -np K soilunit calibrate ...`: rank 0 runs the campaigns, all the
+// targets of the call at once, and alone opens the library; every rank,
+// rank 0 included, computes jobs of their batches of independent
+// evaluations (calibrator/evaluation_farm.hpp) as it falls idle
+// (rank_dispatcher.hpp). The outcomes come back to rank 0, where each
+// campaign stores them in its batches' order: every campaign ends as a
+// one-process run of the same targets leaves it, whatever K is.
 //
 // Without `mpirun` (or in a build without MPI) there is one rank and the
 // campaign computes everything itself, as it always did.
 #pragma once
 
 #include <exception>
+#include <functional>
 #include <memory>
+#include <vector>
 
 #include "evaluation_farm.hpp"
 
@@ -48,15 +50,17 @@ class CampaignRanks {
   /// Rank > 0: computes the jobs rank 0 sends until it stops them; returns
   /// the exit code rank 0 gives.
   int serve();
-  /// Rank 0: the farm over every rank (null with one rank: compute here).
-  calibrator::EvaluationFarm* farm();
+  /// Rank 0 of several: runs every campaign at once, each on its own
+  /// thread with a farm over every rank, and returns when all have ended:
+  /// each one's failure (null where none), in their order.
+  std::vector<std::exception_ptr> run_concurrently(
+      const std::vector<std::function<void(calibrator::EvaluationFarm&)>>& campaigns);
   /// Rank 0: ends every worker's serve() with `exit_code` (once).
   void stop_workers(int exit_code);
 
  private:
   int rank_ = 0, size_ = 1;
   bool started_ = false, stopped_ = false;
-  std::unique_ptr<calibrator::EvaluationFarm> farm_;
 };
 
 }  // namespace soilunit

@@ -1,5 +1,6 @@
 #include "fault_points.hpp"
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -18,12 +19,13 @@ namespace {
 struct FaultSetting {
   std::string name;  // empty: no fault
   long hit = 1;      // the K-th visit dies
-  long seen = 0;
+  std::atomic<long> seen{0};  // an MPI campaign's rank 0 stores from several threads
 };
 
 FaultSetting& setting() {
-  static FaultSetting s = [] {
-    FaultSetting f;
+  static FaultSetting s;
+  static const bool read = [] {
+    FaultSetting& f = s;
     if (const char* v = std::getenv("SOILUNIT_FAULT_AT")) {
       const std::string text = v;
       const std::size_t colon = text.find(':');
@@ -40,8 +42,9 @@ FaultSetting& setting() {
         std::fprintf(stderr, "soilunit: fault injection armed: SIGKILL at %s, visit %ld\n", f.name.c_str(), f.hit);
       if (!known || f.hit < 1) f.name.clear();
     }
-    return f;
+    return true;
   }();
+  (void)read;
   return s;
 }
 
@@ -49,8 +52,10 @@ FaultSetting& setting() {
 
 void fault_point(const char* name) {
   FaultSetting& f = setting();
-  if (f.name.empty() || f.name != name || ++f.seen != f.hit) return;
-  std::fprintf(stderr, "soilunit: fault injection: killed at %s (visit %ld)\n", name, f.seen);
+  if (f.name.empty() || f.name != name) return;
+  const long visit = ++f.seen;
+  if (visit != f.hit) return;
+  std::fprintf(stderr, "soilunit: fault injection: killed at %s (visit %ld)\n", name, visit);
   std::fflush(nullptr);
   std::raise(SIGKILL);  // as kill -9: no destructor, no rollback, no cleanup
 }

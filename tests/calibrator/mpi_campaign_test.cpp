@@ -86,6 +86,72 @@ TEST_F(MpiCampaign, AKilledRankZeroLeavesTheLibraryWholeAndTheRerunResumes) {
   expect_same_as_whole("rank0.db", "rerun after rank 0's kill");
 }
 
+/// A library's full-size checks without what depends on the machine (wall
+/// times, the thread count).
+nlohmann::json full_size_checks_without_timing(library::Library& lib, std::int64_t unit_id) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const library::FullSizeCheckRecord& c : lib.full_size_checks(unit_id)) {
+    nlohmann::json r = c.result;
+    r.erase("threads");
+    for (nlohmann::json& run : r["runs"]) run.erase("wall_s"), run.erase("packing_wall_s");
+    out.push_back({{"particles", c.particles}, {"phi_peak_deg", c.phi_peak_deg}, {"result", r}});
+  }
+  return out;
+}
+
+// Several targets in one call run at once and share the ranks, the second
+// one's full-size check spread over them too: each campaign ends as the
+// one-process run of the same call leaves it (same campaign ids, the same
+// evaluations in the same order, rows, curves and checks).
+TEST_F(MpiCampaign, TwoTargetsAtOnceOnThreeRanksStoreTheOneProcessLibrary) {
+  nlohmann::json second = nlohmann::json::parse(read("tiny.json"));
+  second["name"] = "tiny-b";
+  second["goals"]["phi_peak_deg"]["value"] = 32;
+  second["full_size_check"] = {{"particles", 300}, {"seeds", {7, 8}}};
+  std::ofstream(dir_ / "second.json") << second.dump();
+  auto calibrate_both = [&](const std::string& db, const std::string& exec, const std::string& log) {
+    const std::string cmd = "OMP_NUM_THREADS=1 " + exec + " \"" + SOILUNIT_BINARY + "\" calibrate \"" +
+                            (dir_ / "tiny.json").string() + "\" \"" + (dir_ / "second.json").string() + "\" --db \"" +
+                            (dir_ / db).string() + "\" > \"" + (dir_ / log).string() + "\" 2>&1";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(calibrate_both("one.db", "", "one.log"), 0) << read("one.log");
+  ASSERT_EQ(calibrate_both("three.db", "mpirun --allow-run-as-root --oversubscribe -np 3", "three.log"), 0)
+      << read("three.log");
+  EXPECT_NE(read("three.log").find("[2] == target 2 of 2"), std::string::npos) << read("three.log");
+  library::Library one((dir_ / "one.db").string()), three((dir_ / "three.db").string());
+  const std::vector<library::CampaignRecord> campaigns = one.campaigns();
+  ASSERT_EQ(campaigns.size(), 2u);
+  ASSERT_EQ(three.campaigns().size(), 2u);
+  for (std::size_t c = 0; c < 2; ++c) {
+    const std::int64_t id = campaigns[c].id;
+    EXPECT_EQ(three.campaigns()[c].id, id);
+    EXPECT_EQ(three.campaigns()[c].name, campaigns[c].name);
+    EXPECT_EQ(three.campaigns()[c].status, "done");
+    const std::vector<library::EvaluationRecord> want = one.evaluations(id), got = three.evaluations(id);
+    ASSERT_EQ(got.size(), want.size()) << campaigns[c].name;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].stage, want[k].stage) << campaigns[c].name << ", evaluation " << k;
+      EXPECT_EQ(got[k].params_key, want[k].params_key) << campaigns[c].name << ", evaluation " << k;
+      EXPECT_EQ(got[k].results, want[k].results) << campaigns[c].name << ", evaluation " << k;
+      EXPECT_EQ(got[k].objective, want[k].objective) << campaigns[c].name << ", evaluation " << k;
+    }
+    const auto unit_one = one.soil_unit_of_campaign(id), unit_three = three.soil_unit_of_campaign(id);
+    ASSERT_TRUE(unit_one && unit_three) << campaigns[c].name;
+    EXPECT_EQ(unit_three->row, unit_one->row) << campaigns[c].name;
+    const std::vector<library::CurveRecord> curves_one = one.curves(unit_one->id), curves_three = three.curves(unit_three->id);
+    ASSERT_EQ(curves_three.size(), curves_one.size());
+    for (std::size_t k = 0; k < curves_one.size(); ++k) EXPECT_EQ(curves_three[k].series, curves_one[k].series);
+    EXPECT_EQ(full_size_checks_without_timing(three, unit_three->id), full_size_checks_without_timing(one, unit_one->id))
+        << campaigns[c].name;
+  }
+  // The second target asked for its check with two seeds: both ran.
+  const auto unit = three.soil_unit_of_campaign(campaigns[1].id);
+  ASSERT_EQ(three.full_size_checks(unit->id).size(), 1u);
+  EXPECT_EQ(three.full_size_checks(unit->id)[0].result["runs"].size(), 2u);
+  EXPECT_EQ(integrity(dir_ / "three.db"), "ok");
+}
+
 // Bad input on rank 0 (here: another live process runs the campaign) gives
 // its message there, and every rank the same non-zero exit code.
 TEST_F(MpiCampaign, ALockedCampaignStopsEveryRankWithRankZerosMessageAndCode) {
