@@ -1,5 +1,4 @@
 #include "campaign.hpp"
-#include "nlopt_objective.hpp"
 #include "core/version.hpp"
 
 #include <omp.h>
@@ -12,7 +11,6 @@
 #include <cstdio>
 #include <exception>
 #include <map>
-#include <nlopt.hpp>
 #include <optional>
 #include <ostream>
 
@@ -24,6 +22,7 @@
 #include "evaluation_farm.hpp"
 #include "evaluation_results.hpp"
 #include "fault_points.hpp"
+#include "lockstep_searches.hpp"
 #include "lab/lab_program.hpp"
 #include "suggest.hpp"
 
@@ -234,6 +233,9 @@ class Campaign {
     return e;
   }
 
+  /// One stage's search: `starts` NLopt searches in lockstep
+  /// (lockstep_searches.hpp), each round's points x the calibration seeds
+  /// one batch for the farm; one start is the plain NLopt search.
   Values optimise(Stage stage) {
     const std::vector<const FreeParameter*> free = t_.free_in(stage);
     const std::vector<const Goal*> goals = t_.goals_in(stage);
@@ -242,90 +244,80 @@ class Campaign {
     const char* name = density ? "density" : "strength";
     const std::size_t n = free.size();
 
-    nlopt::opt opt(t_.optimizer.c_str(), unsigned(n));
-    opt.set_lower_bounds(std::vector<double>(n, 0.0));
-    opt.set_upper_bounds(std::vector<double>(n, 1.0));
-    opt.set_maxeval(int(budget));
-    opt.set_stopval(0.25);  // every goal within half its tolerance: good enough
-    opt.set_xtol_abs(1e-3);
-    opt.set_initial_step(0.2);
-    std::vector<double> x(n);
-    for (std::size_t k = 0; k < n; ++k) x[k] = (free[k]->start - free[k]->lower) / (free[k]->upper - free[k]->lower);
+    LockstepSettings settings;
+    settings.algorithm = t_.optimizer;
+    settings.searches = t_.starts;
+    settings.evaluations_each = budget;
+    settings.good_enough = 0.25;  // every goal within half its tolerance
+    for (const FreeParameter* p : free) settings.start.push_back((p->start - p->lower) / (p->upper - p->lower));
 
-    std::size_t k_eval = 0;
+    std::vector<std::size_t> rounds_of(t_.starts, 0);
     double best = std::numeric_limits<double>::infinity();
     Values best_values = start_values(stage);
-    Objective f = [&](const std::vector<double>& u) {
-      Values values;
-      for (std::size_t k = 0; k < n; ++k) {
-        // Rounded to 12 digits so a resumed optimizer hits the same cache key.
-        const double v = free[k]->lower + std::clamp(u[k], 0.0, 1.0) * (free[k]->upper - free[k]->lower);
-        values[free[k]->name] = std::stod(brief(v, "%.12g"));
-      }
-      // Mean of every measured property over the calibration seeds.
-      library::EvaluationRecord e;
-      Properties mean;
-      std::map<std::string, std::size_t> measured_by;
-      double wall = 0;
-      bool stable = true;
-      // The seeds are independent: one batch, spread over the farm.
+    const std::size_t seeds = t_.calibration_seeds.size();
+    RoundScorer score = [&](const std::vector<std::vector<double>>& points, const std::vector<std::size_t>& searches,
+                            bool& stop) {
+      std::vector<Values> values(points.size());
       std::vector<Pending> batch;
-      for (std::size_t k = 0; k < t_.calibration_seeds.size(); ++k) {
-        const std::uint64_t seed = t_.calibration_seeds[k];
-        batch.push_back(density ? density_pending(values, seed, k, "density")
-                                : strength_pending(values, seed, k, "strength"));
-      }
-      for (const Evaluated& evaluated : evaluate_all(batch)) {
-        e = evaluated.record;
-        wall += e.wall_s;
-        stable = stable && e.status == "ok";
-        for (const auto& [k, v] : properties_of(e.results)) {
-          mean[k] += v / double(t_.calibration_seeds.size());
-          ++measured_by[k];
+      for (std::size_t p = 0; p < points.size(); ++p) {
+        for (std::size_t k = 0; k < n; ++k) {
+          // Rounded to 12 digits so a resumed optimizer hits the same cache key.
+          const double v = free[k]->lower + std::clamp(points[p][k], 0.0, 1.0) * (free[k]->upper - free[k]->lower);
+          values[p][free[k]->name] = std::stod(brief(v, "%.12g"));
+        }
+        // The seeds are independent, and so are the points: one batch, spread over the farm.
+        for (std::size_t k = 0; k < seeds; ++k) {
+          const std::uint64_t seed = t_.calibration_seeds[k];
+          batch.push_back(density ? density_pending(values[p], seed, k, "density")
+                                  : strength_pending(values[p], seed, k, "strength"));
         }
       }
-      // A property some seed could not measure (E50 of a curve without a
-      // loading branch) has no mean: its goal then scores the penalty.
-      std::erase_if(mean, [&](const auto& kv) { return measured_by[kv.first] != t_.calibration_seeds.size(); });
-      for (const auto& [k, v] : mean) e.results[k] = v;
-      e.wall_s = wall;
-      e.status = stable ? "ok" : "unstable";
-      const double obj = stable ? objective_of(goals, mean) : kUnstablePenalty;
-      ++k_eval;
-      if (obj < best) best = obj, best_values = values;
-      progress(name, k_eval, budget, goals, e, obj, best);
-      if (seconds_since(start_) > t_.wall_s) throw nlopt::forced_stop();
-      return obj;
-    };
-    // NLopt's C++ wrapper turns any other exception from the objective into
-    // "nlopt failure": keep it, stop the search, and throw it as it was.
-    std::exception_ptr failure;
-    Objective guarded = [&](const std::vector<double>& u) {
-      try {
-        return f(u);
-      } catch (const nlopt::forced_stop&) {
-        throw;
-      } catch (...) {
-        failure = std::current_exception();
-        throw nlopt::forced_stop();
+      const std::vector<Evaluated> evaluated = evaluate_all(batch);
+      std::vector<double> scores;
+      for (std::size_t p = 0; p < points.size(); ++p) {
+        // Mean of every measured property over the calibration seeds.
+        library::EvaluationRecord e;
+        Properties mean;
+        std::map<std::string, std::size_t> measured_by;
+        double wall = 0;
+        bool stable = true;
+        for (std::size_t k = 0; k < seeds; ++k) {
+          e = evaluated[p * seeds + k].record;
+          wall += e.wall_s;
+          stable = stable && e.status == "ok";
+          for (const auto& [key, v] : properties_of(e.results)) {
+            mean[key] += v / double(seeds);
+            ++measured_by[key];
+          }
+        }
+        // A property some seed could not measure (E50 of a curve without a
+        // loading branch) has no mean: its goal then scores the penalty.
+        std::erase_if(mean, [&](const auto& kv) { return measured_by[kv.first] != seeds; });
+        for (const auto& [key, v] : mean) e.results[key] = v;
+        e.wall_s = wall;
+        e.status = stable ? "ok" : "unstable";
+        const double obj = stable ? objective_of(goals, mean) : kUnstablePenalty;
+        if (obj < best) best = obj, best_values = values[p];
+        const std::size_t j = searches[p];
+        progress(name, ++rounds_of[j], budget, t_.starts > 1 ? j + 1 : 0, goals, e, obj, best);
+        scores.push_back(obj);
       }
+      if (seconds_since(start_) > t_.wall_s) {
+        log_ << "  " << name << ": wall-time budget of " << t_.wall_s << " s reached\n";
+        stop = true;
+      }
+      return scores;
     };
-    set_min_objective(opt, guarded);
-    double value = 0;
-    try {
-      opt.optimize(x, value);
-    } catch (const nlopt::forced_stop&) {
-      if (failure) std::rethrow_exception(failure);
-      log_ << "  " << name << ": wall-time budget of " << t_.wall_s << " s reached\n";
-    } catch (const nlopt::roundoff_limited&) {
-      // The optimizer could not improve further in floating point: keep the best.
-    }
-    log_ << "  " << name << " stage: best objective " << brief(best, "%.3g") << " after " << k_eval
-         << " evaluations\n";
+    run_lockstep(settings, score);
+    std::size_t evaluations = 0;
+    for (std::size_t r : rounds_of) evaluations += r;
+    log_ << "  " << name << " stage: best objective " << brief(best, "%.3g") << " after " << evaluations
+         << " evaluations" << (t_.starts > 1 ? " (" + std::to_string(t_.starts) + " starts)" : std::string()) << "\n";
     return best_values;
   }
 
-  void progress(const char* stage, std::size_t k, std::size_t n, const std::vector<const Goal*>& goals,
+  /// `start`: the search's number among several (0: the only one).
+  void progress(const char* stage, std::size_t k, std::size_t n, std::size_t start, const std::vector<const Goal*>& goals,
                 const library::EvaluationRecord& e, double obj, double best) {
     std::string measured;
     for (const Goal* g : goals) {
@@ -334,7 +326,7 @@ class Campaign {
                   " (goal " + brief(g->value, "%g") + " +- " + brief(g->tolerance, "%g") + ")";
     }
     const double per_eval = computed_ ? compute_wall_ / double(computed_) : 0;
-    log_ << "  " << stage << " " << k << "/" << n << measured << "  objective " << brief(obj, "%.3g") << "  best "
+    log_ << "  " << stage << " " << k << "/" << n << (start ? " start " + std::to_string(start) : std::string()) << measured << "  objective " << brief(obj, "%.3g") << "  best "
          << brief(best, "%.3g") << (e.status == "unstable" ? "  [unstable: penalty]" : "")
          << "  " << brief(e.wall_s, "%.1f") << " s  ETA " << duration_text(per_eval * double(n - std::min(n, k))) << "\n";
     log_.flush();

@@ -52,8 +52,8 @@ CampaignEstimate estimate_campaign(const Target& target, library::Library* libra
   out.full_size_check = target.full_size_check;
   out.crosschecks = target.crosscheck_engines.size();
   const std::size_t calibration = target.calibration_seeds.size(), verification = target.verification_seeds.size();
-  const std::size_t density_at_most = target.free_in(Stage::kPacking).empty() ? 0 : target.density_evaluations * calibration;
-  const std::size_t strength_at_most = target.free_in(Stage::kTest).empty() ? 0 : target.strength_evaluations * calibration;
+  const std::size_t density_at_most = target.free_in(Stage::kPacking).empty() ? 0 : target.density_evaluations * target.starts * calibration;
+  const std::size_t strength_at_most = target.free_in(Stage::kTest).empty() ? 0 : target.strength_evaluations * target.starts * calibration;
 
   std::size_t stored_density = 0, stored_strength = 0, stored_verify_packings = 0, stored_verify_triaxials = 0;
   CostSums packing_compatible, packing_all, triaxial_compatible, triaxial_all;

@@ -190,10 +190,12 @@ void read_curves_of_target(const Obj& root, Target& t) {
 /// "budget" and "optimizer".
 void read_budget(const Obj& root, Target& t) {
   if (root.has("budget")) {
-    const Obj b = root.object("budget", {"density_evaluations", "strength_evaluations", "wall_s"}, "budget");
+    const Obj b = root.object("budget", {"density_evaluations", "strength_evaluations", "starts", "wall_s"}, "budget");
     // At most 100,000 per stage: NLopt counts in an int, and each is a lab test of seconds or more.
     t.density_evaluations = b.whole("density_evaluations", t.density_evaluations, 1, 100000, "density_evaluations");
     t.strength_evaluations = b.whole("strength_evaluations", t.strength_evaluations, 1, 100000, "strength_evaluations");
+    // Each start may spend the stage's budget: a few, or the cost runs away.
+    t.starts = b.whole("starts", t.starts, 1, 64, "searches side by side per stage");
     t.wall_s = b.number("wall_s", t.wall_s, positive("the wall-time budget"));
   }
   t.optimizer = root.string("optimizer", t.optimizer);

@@ -56,6 +56,10 @@ struct Target {
   std::vector<Goal> goals;
   std::size_t density_evaluations = 12;
   std::size_t strength_evaluations = 24;
+  /// NLopt searches side by side in each stage ("budget": {"starts": M};
+  /// lockstep_searches.hpp): each round offers M points at once, each
+  /// search may spend the stage's budget.
+  std::size_t starts = 1;
   double wall_s = 3600;
   std::string optimizer = "LN_SBPLX";
   /// Seeds of the specimens every evaluation measures (common random

@@ -5,12 +5,14 @@
 #
 #   sbatch scripts/calibrate_slurm.sh
 #
-# Ranks help where a batch has independent work: the calibration seeds of
-# one objective call (2 in targets/*.json) and the verification runs (one
-# packing and one triaxial per verification seed, 3 seeds). The simplex is
-# sequential, so past 2 ranks the extra ones work only in verification;
-# targets run one after another, and a target's full-size check runs on
-# rank 0 alone. For more parallelism, submit one job per target: each job
+# Ranks help where there is independent work: the targets of the call (rank
+# 0 runs them all at once), the calibration seeds of one objective call (2
+# in targets/*.json), the points of one round when a target searches from
+# several starts ("budget": {"starts": M}), the verification runs (one
+# packing and one triaxial per verification seed, 3 seeds) and a full-size
+# check's seeds. Each rank takes the next waiting job when it falls idle.
+# One simplex is sequential, so ranks past targets x seeds x starts work
+# only in verification. Submitting one job per target works too: each job
 # holds its own campaign's lock, and SQLite serialises their writes to one
 # library file (each waits up to 10 s for another's transaction).
 # `soilunit calibrate ... --dry-run` prints the evaluations and core-hours

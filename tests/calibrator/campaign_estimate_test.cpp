@@ -84,6 +84,16 @@ TEST_F(CampaignEstimate, ANewCampaignNeedsItsWholeBudgetAndHasNoCostInAnEmptyLib
   EXPECT_FALSE(e.core_hours) << "no stored cost: no estimate";
 }
 
+TEST_F(CampaignEstimate, EachStartMaySpendTheStagesBudget) {
+  json three = target_json(400, "three starts");
+  three["budget"]["starts"] = 3;
+  const calibrator::CampaignEstimate e = calibrator::estimate_campaign(calibrator::parse_target(three.dump(), "t.json"), nullptr);
+  // 3 searches x 10 density calls x 2 seeds + 3 verification packings; 3 x 12 x 2 + 3 triaxials.
+  EXPECT_EQ(e.packings, 63u);
+  EXPECT_EQ(e.triaxials, 75u);
+  EXPECT_EQ(e.specimens, 5u) << "the same seeds' specimens";
+}
+
 TEST_F(CampaignEstimate, CostsComeFromTheSameSurfaceFirstAndAnotherSpecimensScaledPerSphere) {
   library::Library lib(path_);
   // Another specimen size (800 spheres) only: its costs scaled to 400 spheres.

@@ -100,7 +100,7 @@ nlohmann::json full_size_checks_without_timing(library::Library& lib, std::int64
 }
 
 // Several targets in one call run at once and share the ranks, the second
-// one's full-size check spread over them too: each campaign ends as the
+// one searching from two starts and its full-size check spread over them too: each campaign ends as the
 // one-process run of the same call leaves it (same campaign ids, the same
 // evaluations in the same order, rows, curves and checks).
 TEST_F(MpiCampaign, TwoTargetsAtOnceOnThreeRanksStoreTheOneProcessLibrary) {
@@ -108,6 +108,7 @@ TEST_F(MpiCampaign, TwoTargetsAtOnceOnThreeRanksStoreTheOneProcessLibrary) {
   second["name"] = "tiny-b";
   second["goals"]["phi_peak_deg"]["value"] = 32;
   second["full_size_check"] = {{"particles", 300}, {"seeds", {7, 8}}};
+  second["budget"]["starts"] = 2;  // two points a round
   std::ofstream(dir_ / "second.json") << second.dump();
   auto calibrate_both = [&](const std::string& db, const std::string& exec, const std::string& log) {
     const std::string cmd = "OMP_NUM_THREADS=1 " + exec + " \"" + SOILUNIT_BINARY + "\" calibrate \"" +
@@ -150,6 +151,19 @@ TEST_F(MpiCampaign, TwoTargetsAtOnceOnThreeRanksStoreTheOneProcessLibrary) {
   ASSERT_EQ(three.full_size_checks(unit->id).size(), 1u);
   EXPECT_EQ(three.full_size_checks(unit->id)[0].result["runs"].size(), 2u);
   EXPECT_EQ(integrity(dir_ / "three.db"), "ok");
+}
+
+// A launcher that says it started several ranks (PMI_SIZE, as MPICH's and
+// Slurm's PMI set it) while this build's MPI sees one process: another MPI
+// than the launcher's, so every copy would run the whole campaign as rank 0.
+// Refused before anything is opened.
+TEST_F(MpiCampaign, ALauncherWhoseRanksThisMpiCannotSeeIsRefused) {
+  const int status = std::system((command("alone.db", "tiny.json", "PMI_SIZE=3") + " > \"" +
+                                  (dir_ / "alone.log").string() + "\" 2>&1").c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << status << "\n" << read("alone.log");
+  EXPECT_NE(read("alone.log").find("started as one of 3 ranks, but this soilunit's MPI library sees one"),
+            std::string::npos) << read("alone.log");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "alone.db")) << "nothing written";
 }
 
 // Bad input on rank 0 (here: another live process runs the campaign) gives
