@@ -90,6 +90,7 @@ class Campaign {
     } else {
       record.campaign_id = record_.id, record.stage = "warm-start", record.params_key = "{}", record.params = json::object();
       record.threads = omp_get_max_threads();
+      if (options_.wait_for_earlier_targets) options_.wait_for_earlier_targets();
       const auto t0 = clock::now();
       SuggestRequest request;
       for (const Goal& g : t_.goals) {
@@ -101,6 +102,7 @@ class Campaign {
       // The coefficients this target fixes stay fixed: the surrogate searches only its free ones.
       request.pinned = full_parameter_point(t_, {});
       for (const FreeParameter& p : t_.free) request.pinned.erase(p.name);
+      request.excluded_campaigns = options_.later_targets;
       try {
         record.results = suggestion_json(suggest(lib_, request));
         record.status = "ok";
@@ -184,14 +186,18 @@ class Campaign {
   /// same: the objective is deterministic); an unstable one has none.
   /// A point given twice (a seed listed twice) is computed once and served
   /// the second time, as the library would serve it.
-  std::vector<Evaluated> evaluate_all(const std::vector<Pending>& batch) {
+  /// `per_seed` (verification: a seed's packing and triaxial): nothing is
+  /// stored past the seed of the first unstable run, where a one-process
+  /// run, seed by seed, stops; 0: every outcome is stored.
+  std::vector<Evaluated> evaluate_all(const std::vector<Pending>& batch, std::size_t per_seed = 0) {
     std::vector<Evaluated> out(batch.size());
     std::vector<std::size_t> to_compute;
     std::vector<bool> store;
     std::vector<EvaluationJob> jobs;
     std::map<std::string, std::size_t> first_of;  // stage and key -> the batch's first place
     std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (place, first place)
-    for (std::size_t k = 0; k < batch.size(); ++k) {
+    std::size_t store_before = batch.size();
+    for (std::size_t k = 0; k < store_before; ++k) {
       const Pending& p = batch[k];
       const std::string key = library::canonical(p.point);
       if (auto [it, fresh] = first_of.emplace(p.stage + "\n" + key, k); !fresh && !p.job.curves) {
@@ -201,6 +207,7 @@ class Campaign {
       if (auto hit = lib_.find_evaluation(record_.id, p.stage, key)) {
         ++served_;
         out[k].record = *hit;
+        if (per_seed && hit->status != "ok") store_before = std::min(store_before, (k / per_seed + 1) * per_seed);
         if (!p.job.curves || hit->status != "ok") continue;
         to_compute.push_back(k), store.push_back(false), jobs.push_back(p.job);
         continue;
@@ -209,8 +216,10 @@ class Campaign {
     }
     farm_->run(jobs, [&](std::size_t j, const EvaluationOutcome& o) {
       const std::size_t k = to_compute[j];
+      if (k >= store_before) return;
       out[k].curves = o.curves;
       if (store[j]) out[k].record = store_outcome(batch[k].stage, batch[k].point, o);
+      if (per_seed && out[k].record.status != "ok") store_before = std::min(store_before, (k / per_seed + 1) * per_seed);
     });
     for (const auto& [k, first] : repeats) {
       ++served_;
@@ -348,7 +357,7 @@ class Campaign {
           batch.push_back(density_pending(density_values_, t_.verification_seeds[j], j, "verify"));
           batch.push_back(strength_pending(strength_values_, t_.verification_seeds[j], j, "verify", j == 0));
         }
-        evaluated = evaluate_all(batch);
+        evaluated = evaluate_all(batch, 2);
         if (k == 0) first_curves = evaluated[1].curves;
       }
       const std::uint64_t seed = t_.verification_seeds[k];
@@ -383,6 +392,7 @@ class Campaign {
     unit.campaign_id = record_.id;
     unit.source = "soilunit";
     unit.row = r.row;
+    if (options_.wait_for_earlier_targets) options_.wait_for_earlier_targets();
     library::fault_point("unit-computed");
     r.soil_unit_id = lib_.store_campaign_soil_unit(unit, curves);  // with the status "done"
     library::fault_point("unit-stored");

@@ -18,6 +18,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <set>
 #include <iosfwd>
 #include <stdexcept>
 #include <vector>
@@ -54,6 +56,16 @@ struct CampaignOptions {
   /// of one objective call, the verification runs); null: in this process.
   /// Results are the same whichever farm computes them.
   EvaluationFarm* farm = nullptr;
+  /// Set where several campaigns of one call run at once (over MPI): it
+  /// returns once every earlier target of the call has stored its unit or
+  /// ended. Called before the warm start asks the library and before the
+  /// unit is stored, so both happen as in a one-process run, which runs the
+  /// targets in order: the same suggestion, the units' ids in the targets'
+  /// order.
+  std::function<void()> wait_for_earlier_targets;
+  /// Campaigns the warm start does not learn from: the call's later targets
+  /// not done when the call began (a one-process run has not run them yet).
+  std::set<std::int64_t> later_targets;
 };
 
 /// A verification that missed a goal under CampaignOptions::require_goals_met.

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ostream>
@@ -56,11 +57,15 @@ library::FullSizeCheckRecord full_size_check(library::Library& library, std::int
                                   ": nothing to compare the full-size REV with");
   lab::LabConfig config = made.config;
   config.specimen.particles = options.particles ? options.particles : report_rev_particles(config.specimen, row_e);
-  // Refused before anything is allocated, as a lab config's count is.
-  if (const std::string why = particles_beyond_memory(config.specimen.particles); !why.empty())
-    throw std::invalid_argument("the full-size check of soil unit " + std::to_string(soil_unit_id) + ": " + why);
   const std::vector<std::uint64_t> seeds =
       options.seeds.empty() ? std::vector<std::uint64_t>{made.target.verification_seeds.front()} : options.seeds;
+  // Refused before anything is allocated, as a lab config's count is; over
+  // a farm as many specimens as run at once, as if all on this machine.
+  const std::uint64_t at_once = std::min<std::uint64_t>(seeds.size(), options.farm ? options.farm->workers() : 1);
+  if (const std::string why = particles_beyond_memory(saturating_product(config.specimen.particles, at_once)); !why.empty())
+    throw std::invalid_argument("the full-size check of soil unit " + std::to_string(soil_unit_id) +
+                                (at_once > 1 ? " (" + std::to_string(at_once) + " specimens at once)" : std::string()) +
+                                ": " + why);
   log << "full-size check of soil unit " << soil_unit_id << " (" << row.value("density_state", "?") << ", "
       << row.value("psd", "?") << "): " << config.specimen.particles << " spheres (calibrated on "
       << made.target.lab.specimen.particles << "), " << seeds.size() << " seed(s), " << omp_get_max_threads()

@@ -1,5 +1,6 @@
 #include "lockstep_searches.hpp"
 
+#include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -33,11 +34,19 @@ struct Rounds {
 
 }  // namespace
 
-std::vector<double> lockstep_start(const std::vector<double>& start, std::size_t j) {
+std::vector<double> lockstep_start(const std::vector<double>& start, std::size_t j, double xtol) {
   if (j == 0) return start;
   std::vector<double> x(start.size());
-  for (std::size_t d = 0; d < x.size(); ++d) x[d] = radical_inverse(j, kPrimes[d % std::size(kPrimes)]);
-  return x;
+  // The j-th Halton point not within xtol of the start (in every
+  // coordinate): a search from there would only repeat search 0's.
+  for (std::size_t index = 1, found = 0;; ++index) {
+    bool near = true;
+    for (std::size_t d = 0; d < x.size(); ++d) {
+      x[d] = radical_inverse(index, kPrimes[d % std::size(kPrimes)]);
+      near = near && std::abs(x[d] - start[d]) <= xtol;
+    }
+    if (!near && ++found == j) return x;
+  }
 }
 
 void run_lockstep(const LockstepSettings& settings, const RoundScorer& score) {
@@ -65,7 +74,7 @@ void run_lockstep(const LockstepSettings& settings, const RoundScorer& score) {
         return s;
       };
       set_min_objective(opt, f);
-      std::vector<double> x = lockstep_start(settings.start, j);
+      std::vector<double> x = lockstep_start(settings.start, j, settings.xtol);
       double value = 0;
       opt.optimize(x, value);
     } catch (const nlopt::forced_stop&) {
@@ -79,7 +88,17 @@ void run_lockstep(const LockstepSettings& settings, const RoundScorer& score) {
     rounds.changed.notify_all();
   };
   std::vector<std::thread> threads;
-  for (std::size_t j = 0; j < m; ++j) threads.emplace_back(search, j);
+  try {
+    for (std::size_t j = 0; j < m; ++j) threads.emplace_back(search, j);
+  } catch (...) {
+    {
+      std::lock_guard lock(rounds.mutex);
+      rounds.stop = true;  // those started end at their first proposal
+    }
+    rounds.changed.notify_all();
+    for (std::thread& t : threads) t.join();
+    throw;
+  }
   std::exception_ptr failure;
   for (;;) {
     std::vector<std::vector<double>> points;

@@ -9,7 +9,7 @@
 //
 // Search 0 starts where the target says; search j >= 1 at the j-th point
 // of the Halton sequence in the unit cube (deterministic, spread evenly
-// over the bounds). Each may spend the stage's whole budget: M starts cost
+// over the bounds; a point on search 0's start is skipped). Each may spend the stage's whole budget: M starts cost
 // up to M times the evaluations of one, in at most the budget's rounds.
 #pragma once
 
@@ -40,7 +40,8 @@ using RoundScorer = std::function<std::vector<double>(const std::vector<std::vec
 /// every search and is rethrown here as it was.
 void run_lockstep(const LockstepSettings& settings, const RoundScorer& score);
 
-/// The start of search j in the unit cube of `dimensions` (j = 0: `start`).
-std::vector<double> lockstep_start(const std::vector<double>& start, std::size_t j);
+/// The start of search j in the unit cube (j = 0: `start`; then the Halton
+/// points, those within `xtol` of `start` in every coordinate skipped).
+std::vector<double> lockstep_start(const std::vector<double>& start, std::size_t j, double xtol);
 
 }  // namespace soilunit::calibrator

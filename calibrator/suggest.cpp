@@ -51,7 +51,7 @@ std::vector<Group> groups_of(library::Library& library, const SuggestRequest& re
     // Finished campaigns only: a suggestion then stays the same until another
     // campaign finishes (a killed `suggest --verify` or warm start, rerun,
     // meets the same suggestion and resumes its own campaign).
-    if (c.status != "done") continue;
+    if (c.status != "done" || request.excluded_campaigns.count(c.id)) continue;
     Target t;
     try {
       t = parse_target(c.target.dump(), "campaign " + std::to_string(c.id) + "'s target");

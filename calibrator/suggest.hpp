@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -39,6 +40,9 @@ struct SuggestRequest {
   std::optional<std::string> group_key;
   /// Parameters held at these values, not searched (a warm start's fixed coefficients).
   std::map<std::string, double> pinned;
+  /// Campaigns not to learn from even when done (a warm start: the later
+  /// targets of its call, which a one-process run has not run yet).
+  std::set<std::int64_t> excluded_campaigns;
 };
 
 /// A soil unit and its distance to a requested state, in tolerance units:

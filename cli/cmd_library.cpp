@@ -10,11 +10,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <condition_variable>
 #include <exception>
 #include <functional>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -135,10 +137,12 @@ void print_table(const std::vector<library::SoilUnitRecord>& units, std::ostream
   out << units.size() << " soil unit" << (units.size() == 1 ? "" : "s") << '\n';
 }
 
-/// One target's campaign and the checks it asks for; `farm`: where its
-/// evaluations are computed (null: here); its lines go to `out`.
+/// One target's campaign and the checks it asks for; `options.farm`: where
+/// its evaluations are computed (null: here); its lines go to `out`;
+/// `campaign_ended` is called once the campaign has returned, before the checks.
 void calibrate(const calibrator::Target& target, const std::string& db, bool break_lock,
-               calibrator::EvaluationFarm* farm, std::ostream& out) {
+               const calibrator::CampaignOptions& options, std::ostream& out,
+               const std::function<void()>& campaign_ended = {}) {
   library::Library lib(db);
   // The campaign's lock for the whole command, its cross-checks included: a
   // second `calibrate` of the same target waits for none of this, it stops.
@@ -146,9 +150,8 @@ void calibrate(const calibrator::Target& target, const std::string& db, bool bre
   if (const auto& stale = lock.taken_over())
     out << "took over the lock of process " << stale->pid << " on " << stale->host
               << (break_lock ? " (--break-lock)\n" : " (no longer running)\n");
-  calibrator::CampaignOptions options;
-  options.farm = farm;
   const calibrator::CampaignResult r = calibrator::run_campaign(target, lib, out, options);
+  if (campaign_ended) campaign_ended();
   out << "\nevaluations of campaign " << r.campaign_id << ":\n";
   calibrator::print_evaluation_table(target, lib.evaluations(r.campaign_id), out);
   std::string goals;
@@ -198,7 +201,7 @@ void calibrate(const calibrator::Target& target, const std::string& db, bool bre
                 << '\n';
     } else {
       calibrator::FullSizeOptions o;
-      o.particles = target.full_size_particles, o.seeds = target.full_size_seeds, o.farm = farm;
+      o.particles = target.full_size_particles, o.seeds = target.full_size_seeds, o.farm = options.farm;
       out << '\n';
       const library::FullSizeCheckRecord c = calibrator::full_size_check(lib, r.soil_unit_id, o, out);
       out << "  stored with soil unit " << r.soil_unit_id << ": " << calibrator::full_size_summary(c) << '\n';
@@ -238,30 +241,60 @@ void calibrate_targets(const std::vector<std::string>& paths, const std::string&
       decks::require_triaxial_deck(engine, target.lab);
     }
   // Each target's campaign row first, in the order given: the same ids
-  // whether the campaigns then run one after another or at once.
+  // whether the campaigns then run one after another or at once. A warm
+  // start learns from what was done before the call and from the call's
+  // earlier targets, never from its later ones.
+  std::vector<calibrator::CampaignOptions> options(targets.size());
   {
     library::Library lib(db);
-    for (const calibrator::Target& target : targets) calibrator::open_campaign_of(target, lib);
+    std::vector<library::CampaignRecord> records;
+    for (const calibrator::Target& target : targets) records.push_back(calibrator::open_campaign_of(target, lib));
+    for (std::size_t k = 0; k < targets.size(); ++k)
+      for (std::size_t later = k + 1; later < targets.size(); ++later)
+        if (records[later].status != "done") options[k].later_targets.insert(records[later].id);
   }
   if (ranks.size() == 1) {
     for (std::size_t k = 0; k < targets.size(); ++k) {
       if (targets.size() > 1)
         std::cout << (k ? "\n" : "") << "== target " << k + 1 << " of " << targets.size() << ": " << targets[k].source << '\n';
-      calibrate(targets[k], db, break_lock, nullptr, std::cout);
+      calibrate(targets[k], db, break_lock, options[k], std::cout);
     }
     return;
   }
   // Over MPI the campaigns run at once and share the ranks; a failed one
-  // does not stop the others (the same command resumes it). Their lines
-  // are prefixed with the target's place when there are several.
+  // does not stop the others (the same command resumes it). A campaign
+  // waits for the earlier targets only where their order shows in the
+  // library (its warm start, its unit's id). Their lines are prefixed with
+  // the target's place when there are several.
+  std::mutex ended_mutex;
+  std::condition_variable ended_changed;
+  std::vector<bool> ended(targets.size(), false);
+  auto end = [&](std::size_t k) {
+    {
+      const std::lock_guard lock(ended_mutex);
+      ended[k] = true;
+    }
+    ended_changed.notify_all();
+  };
   std::vector<std::function<void(calibrator::EvaluationFarm&)>> campaigns;
   for (std::size_t k = 0; k < targets.size(); ++k)
     campaigns.push_back([&, k](calibrator::EvaluationFarm& farm) {
-      if (targets.size() == 1) return calibrate(targets[k], db, break_lock, &farm, std::cout);
-      PrefixedLines lines(std::cout, "[" + std::to_string(k + 1) + "] ");
-      std::ostream out(&lines);
-      out << "== target " << k + 1 << " of " << targets.size() << ": " << targets[k].source << '\n';
-      calibrate(targets[k], db, break_lock, &farm, out);
+      calibrator::CampaignOptions o = options[k];
+      o.farm = &farm;
+      o.wait_for_earlier_targets = [&, k] {
+        std::unique_lock lock(ended_mutex);
+        ended_changed.wait(lock, [&] { return std::all_of(ended.begin(), ended.begin() + std::ptrdiff_t(k), [](bool e) { return e; }); });
+      };
+      try {
+        if (targets.size() == 1) return calibrate(targets[k], db, break_lock, o, std::cout, [&] { end(k); });
+        PrefixedLines lines(std::cout, "[" + std::to_string(k + 1) + "] ");
+        std::ostream out(&lines);
+        out << "== target " << k + 1 << " of " << targets.size() << ": " << targets[k].source << '\n';
+        calibrate(targets[k], db, break_lock, o, out, [&] { end(k); });
+      } catch (...) {
+        end(k);
+        throw;
+      }
     });
   const std::vector<std::exception_ptr> failures = ranks.run_concurrently(campaigns);
   // The first failure stops the command with its code; the others are said first.

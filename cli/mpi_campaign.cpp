@@ -1,5 +1,6 @@
 #include "mpi_campaign.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <stdexcept>
@@ -102,6 +103,8 @@ int CampaignRanks::serve() {
       reply = json{{"failed", {{"file", e.file()}, {"path", e.path()}, {"message", e.message()}}}}.dump();
     } catch (const std::exception& e) {
       reply = json{{"failed", {{"what", e.what()}}}}.dump();
+    } catch (...) {
+      reply = json{{"failed", {{"what", "an unknown error"}}}}.dump();
     }
     send_text(reply, 0, kOutcome);
   }
@@ -125,7 +128,16 @@ std::vector<std::exception_ptr> CampaignRanks::run_concurrently(
       }
       ++ended;
     });
-  dispatcher.dispatch_until([&] { return ended == campaigns.size(); });
+  try {
+    dispatcher.dispatch_until([&] { return ended == campaigns.size(); });
+  } catch (const std::exception& e) {
+    // Rank 0 can no longer hand out jobs or take outcomes: the campaign
+    // threads would wait for ever. Every stored evaluation is whole, and
+    // the same command resumes.
+    std::fprintf(stderr, "soilunit: error: rank 0 lost track of its ranks (%s); aborting every rank\n", e.what());
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
   for (std::thread& t : running) t.join();
   return failures;
 }

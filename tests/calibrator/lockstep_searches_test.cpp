@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <nlopt.hpp>
 #include <stdexcept>
 #include <vector>
@@ -19,8 +20,9 @@ namespace {
 // A smooth bowl in the unit square, its minimum 0 at (0.3, 0.7).
 double bowl(const std::vector<double>& x) { return 40 * ((x[0] - 0.3) * (x[0] - 0.3) + (x[1] - 0.7) * (x[1] - 0.7)); }
 
-/// The points NLopt proposes alone from `start` with the same settings.
-std::vector<std::vector<double>> alone(const LockstepSettings& s, const std::vector<double>& start) {
+/// The points NLopt proposes alone from `start` with the same settings, on `f`.
+std::vector<std::vector<double>> alone(const LockstepSettings& s, const std::vector<double>& start,
+                                       const std::function<double(const std::vector<double>&)>& score = bowl) {
   nlopt::opt opt(s.algorithm.c_str(), 2);
   opt.set_lower_bounds({0, 0}), opt.set_upper_bounds({1, 1});
   opt.set_maxeval(int(s.evaluations_each)), opt.set_stopval(s.good_enough);
@@ -28,7 +30,7 @@ std::vector<std::vector<double>> alone(const LockstepSettings& s, const std::vec
   std::vector<std::vector<double>> points;
   Objective f = [&](const std::vector<double>& x) {
     points.push_back(x);
-    return bowl(x);
+    return score(x);
   };
   set_min_objective(opt, f);
   std::vector<double> x = start;
@@ -62,15 +64,44 @@ TEST(LockstepSearches, EachSearchProposesWhatItWouldAloneRoundByRound) {
     return scores;
   });
   for (std::size_t j = 0; j < 3; ++j) {
-    const std::vector<double> start = lockstep_start(s.start, j);
+    const std::vector<double> start = lockstep_start(s.start, j, s.xtol);
     EXPECT_EQ(proposed[j], alone(s, start)) << "search " << j;  // the same doubles, not merely close
     EXPECT_EQ(proposed[j].front(), start) << "search " << j << " begins at its start";
   }
   EXPECT_EQ(rounds, 15u) << "each spent its 15 evaluations, one a round";
   // The Halton starts: (1/2, 1/3) and (1/4, 2/3).
-  EXPECT_EQ(lockstep_start(s.start, 1), (std::vector<double>{0.5, 1.0 / 3}));
-  EXPECT_EQ(lockstep_start(s.start, 2), (std::vector<double>{0.25, 2.0 / 3}));
-  EXPECT_EQ(lockstep_start(s.start, 0), s.start);
+  EXPECT_EQ(lockstep_start(s.start, 1, s.xtol), (std::vector<double>{0.5, 1.0 / 3}));
+  EXPECT_EQ(lockstep_start(s.start, 2, s.xtol), (std::vector<double>{0.25, 2.0 / 3}));
+  EXPECT_EQ(lockstep_start(s.start, 0, s.xtol), s.start);
+  // A Halton point on search 0's start is skipped: one parameter started at
+  // the middle of its bounds would otherwise be searched twice.
+  EXPECT_EQ(lockstep_start({0.5}, 1, 1e-3), (std::vector<double>{0.25}));
+  EXPECT_EQ(lockstep_start({0.5}, 2, 1e-3), (std::vector<double>{0.75}));
+}
+
+// One search ends by itself (its simplex shrinks onto a sharp minimum at
+// its start) while the other goes on: the rounds go on with the one left,
+// and each still proposes exactly its lone run's points.
+TEST(LockstepSearches, ASearchThatEndsEarlyLeavesTheOthersRunning) {
+  LockstepSettings s = settings(2);
+  s.evaluations_each = 40;
+  s.xtol = 0.02;
+  auto sharp = [&](const std::vector<double>& x) { return std::abs(x[0] - 0.9) + std::abs(x[1] - 0.1); };
+  // Search 1's landscape keeps its simplex moving: a bowl with ripples.
+  auto rippled = [&](const std::vector<double>& x) { return bowl(x) + 0.5 * std::sin(30 * x[0]) * std::sin(30 * x[1]); };
+  std::vector<std::vector<std::vector<double>>> proposed(2);
+  run_lockstep(s, [&](const std::vector<std::vector<double>>& points, const std::vector<std::size_t>& who, bool&) {
+    std::vector<double> scores;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      proposed[who[k]].push_back(points[k]);
+      scores.push_back(who[k] == 0 ? sharp(points[k]) : rippled(points[k]));
+    }
+    return scores;
+  });
+  // Search 0 ends on its tolerance well before search 1 does.
+  ASSERT_LT(proposed[0].size() + 10, proposed[1].size()) << proposed[0].size() << " and " << proposed[1].size();
+  EXPECT_EQ(proposed[1], alone(s, lockstep_start(s.start, 1, s.xtol), rippled));
+  EXPECT_EQ(proposed[0], alone(s, s.start, sharp));
 }
 
 TEST(LockstepSearches, AGoodEnoughScoreEndsEverySearchAfterItsRound) {

@@ -11,10 +11,13 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 
 #include "campaign_durability_fixture.hpp"
+#include "core/version.hpp"
 
 namespace soilunit {
 namespace {
@@ -99,34 +102,51 @@ nlohmann::json full_size_checks_without_timing(library::Library& lib, std::int64
   return out;
 }
 
-// Several targets in one call run at once and share the ranks, the second
-// one searching from two starts and its full-size check spread over them too: each campaign ends as the
-// one-process run of the same call leaves it (same campaign ids, the same
-// evaluations in the same order, rows, curves and checks).
-TEST_F(MpiCampaign, TwoTargetsAtOnceOnThreeRanksStoreTheOneProcessLibrary) {
+// Several targets in one call run at once and share the ranks: the second
+// one searching from two starts and its full-size check spread over the
+// ranks too, the third warm-starting from the library, so it waits for the
+// first two as a one-process run would. Each campaign ends as the
+// one-process run of the same call leaves it: the same campaign and unit
+// ids, the same evaluations in the same order, rows, curves and checks.
+TEST_F(MpiCampaign, ThreeTargetsAtOnceOnThreeRanksStoreTheOneProcessLibrary) {
   nlohmann::json second = nlohmann::json::parse(read("tiny.json"));
   second["name"] = "tiny-b";
   second["goals"]["phi_peak_deg"]["value"] = 32;
   second["full_size_check"] = {{"particles", 300}, {"seeds", {7, 8}}};
   second["budget"]["starts"] = 2;  // two points a round
   std::ofstream(dir_ / "second.json") << second.dump();
-  auto calibrate_both = [&](const std::string& db, const std::string& exec, const std::string& log) {
-    const std::string cmd = "OMP_NUM_THREADS=1 " + exec + " \"" + SOILUNIT_BINARY + "\" calibrate \"" +
-                            (dir_ / "tiny.json").string() + "\" \"" + (dir_ / "second.json").string() + "\" --db \"" +
-                            (dir_ / db).string() + "\" > \"" + (dir_ / log).string() + "\" 2>&1";
+  nlohmann::json third = nlohmann::json::parse(read("tiny.json"));
+  third["name"] = "tiny-c";
+  // Inside what the first two sample (phi_peak about 16-26 deg, D_rel 34-47%), so the library can suggest.
+  third["goals"]["phi_peak_deg"] = {{"value", 22}, {"tolerance", 5}};  // wide: the surrogate of so few samples is unsure
+  third["goals"]["D_rel_pct"] = {{"value", 40}, {"tolerance", 3}};
+  third["start"] = "library";
+  std::ofstream(dir_ / "third.json") << third.dump();
+  auto calibrate_all = [&](const std::string& db, const std::string& exec, const std::string& log) {
+    std::string cmd = "OMP_NUM_THREADS=1 " + exec + " \"" + SOILUNIT_BINARY + "\" calibrate";
+    for (const char* t : {"tiny.json", "second.json", "third.json"}) cmd += " \"" + (dir_ / t).string() + "\"";
+    cmd += " --db \"" + (dir_ / db).string() + "\" > \"" + (dir_ / log).string() + "\" 2>&1";
     return std::system(cmd.c_str());
   };
-  ASSERT_EQ(calibrate_both("one.db", "", "one.log"), 0) << read("one.log");
-  ASSERT_EQ(calibrate_both("three.db", "mpirun --allow-run-as-root --oversubscribe -np 3", "three.log"), 0)
+  ASSERT_EQ(calibrate_all("one.db", "", "one.log"), 0) << read("one.log");
+  ASSERT_EQ(calibrate_all("three.db", "mpirun --allow-run-as-root --oversubscribe -np 3", "three.log"), 0)
       << read("three.log");
-  EXPECT_NE(read("three.log").find("[2] == target 2 of 2"), std::string::npos) << read("three.log");
+  const std::string log = read("three.log");
+  EXPECT_NE(log.find("[2]   strength 1/4 start 2"), std::string::npos) << "the second target's second search\n" << log;
+  // The first two ran at once: the second's density stage began before the first's verification.
+  ASSERT_NE(log.find("[2]   density 1/"), std::string::npos) << log;
+  EXPECT_LT(log.find("[2]   density 1/"), log.find("[1]   verify seed")) << log;
   library::Library one((dir_ / "one.db").string()), three((dir_ / "three.db").string());
   const std::vector<library::CampaignRecord> campaigns = one.campaigns();
-  ASSERT_EQ(campaigns.size(), 2u);
-  ASSERT_EQ(three.campaigns().size(), 2u);
-  for (std::size_t c = 0; c < 2; ++c) {
+  ASSERT_EQ(campaigns.size(), 3u);
+  ASSERT_EQ(three.campaigns().size(), 3u);
+  // The third learnt from the first two (not a cold start: the check below would then be empty).
+  const std::vector<library::EvaluationRecord> third_one = one.evaluations(campaigns[2].id);
+  ASSERT_FALSE(third_one.empty());
+  EXPECT_EQ(third_one[0].stage, "warm-start");
+  EXPECT_EQ(third_one[0].status, "ok") << third_one[0].results.dump();
+  for (std::size_t c = 0; c < 3; ++c) {
     const std::int64_t id = campaigns[c].id;
-    EXPECT_EQ(three.campaigns()[c].id, id);
     EXPECT_EQ(three.campaigns()[c].name, campaigns[c].name);
     EXPECT_EQ(three.campaigns()[c].status, "done");
     const std::vector<library::EvaluationRecord> want = one.evaluations(id), got = three.evaluations(id);
@@ -139,6 +159,7 @@ TEST_F(MpiCampaign, TwoTargetsAtOnceOnThreeRanksStoreTheOneProcessLibrary) {
     }
     const auto unit_one = one.soil_unit_of_campaign(id), unit_three = three.soil_unit_of_campaign(id);
     ASSERT_TRUE(unit_one && unit_three) << campaigns[c].name;
+    EXPECT_EQ(unit_three->id, unit_one->id) << campaigns[c].name << ": the units' ids in the targets' order";
     EXPECT_EQ(unit_three->row, unit_one->row) << campaigns[c].name;
     const std::vector<library::CurveRecord> curves_one = one.curves(unit_one->id), curves_three = three.curves(unit_three->id);
     ASSERT_EQ(curves_three.size(), curves_one.size());
@@ -151,6 +172,37 @@ TEST_F(MpiCampaign, TwoTargetsAtOnceOnThreeRanksStoreTheOneProcessLibrary) {
   ASSERT_EQ(three.full_size_checks(unit->id).size(), 1u);
   EXPECT_EQ(three.full_size_checks(unit->id)[0].result["runs"].size(), 2u);
   EXPECT_EQ(integrity(dir_ / "three.db"), "ok");
+}
+
+// Ranks that run different builds are refused at start: a copy of this
+// binary with its git commit overwritten (the same length, so nothing else
+// moves) as rank 1 beside the binary itself as rank 0 (mpirun's MPMD form).
+// Rank 0 names both builds, every rank exits with its code, and nothing is
+// written.
+TEST_F(MpiCampaign, RanksOfDifferentBuildsAreRefusedBeforeAnythingIsWritten) {
+  const std::string commit = soilunit::git_commit();
+  if (commit.size() < 7 || commit == "unknown") GTEST_SKIP() << "a build without its git commit: nothing to overwrite";
+  std::ifstream in(SOILUNIT_BINARY, std::ios::binary);
+  std::string image((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string other(commit.size(), 'f');
+  std::size_t replaced = 0;
+  for (std::size_t at = image.find(commit + '\0'); at != std::string::npos; at = image.find(commit + '\0', at + 1))
+    image.replace(at, commit.size(), other), ++replaced;
+  ASSERT_GT(replaced, 0u) << "the commit text is in the binary";
+  const std::filesystem::path copy = dir_ / "soilunit_other_build";
+  std::ofstream(copy, std::ios::binary) << image;
+  std::filesystem::permissions(copy, std::filesystem::perms::owner_all);
+  const std::string args = " calibrate \"" + (dir_ / "tiny.json").string() + "\" --db \"" + (dir_ / "mixed.db").string() + "\"";
+  const std::string cmd = "OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np 1 \"" +
+                          std::string(SOILUNIT_BINARY) + "\"" + args + " : -np 1 \"" + copy.string() + "\"" + args +
+                          " > \"" + (dir_ / "mixed.log").string() + "\" 2>&1";
+  const int status = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << status << "\n" << read("mixed.log");
+  const std::string log = read("mixed.log");
+  EXPECT_NE(log.find("every rank must run the same soilunit: rank 0 runs soilunit " + std::string(soilunit::version()) +
+                     " (" + commit + "), rank 1 runs soilunit " + soilunit::version() + " (" + other + ")"),
+            std::string::npos) << log;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "mixed.db")) << "nothing written";
 }
 
 // A launcher that says it started several ranks (PMI_SIZE, as MPICH's and
