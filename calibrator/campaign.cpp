@@ -162,19 +162,19 @@ class Campaign {
     json curves;  ///< the job's curves, if it asked for them
   };
 
-  /// `slot`: the seed's place in its list.
-  Pending density_pending(const Values& values, std::uint64_t seed, std::size_t slot, const std::string& stage) const {
+  /// A packing with `values` at `seed`.
+  Pending density_pending(const Values& values, std::uint64_t seed, const std::string& stage) const {
     EvaluationJob job;
-    job.target_text = t_.canonical_text, job.packing = values, job.seed = seed, job.slot = slot;
+    job.target_text = t_.canonical_text, job.packing = values, job.seed = seed;
     return {stage, json{{"seed", seed}, {"packing", values}}, job};
   }
 
   /// On the specimen packed with the density stage's values.
-  Pending strength_pending(const Values& values, std::uint64_t seed, std::size_t slot, const std::string& stage,
+  Pending strength_pending(const Values& values, std::uint64_t seed, const std::string& stage,
                            bool curves = false) const {
     EvaluationJob job;
     job.target_text = t_.canonical_text, job.kind = JobKind::kTriaxial, job.packing = density_values_, job.test = values;
-    job.seed = seed, job.curves = curves, job.slot = slot;
+    job.seed = seed, job.curves = curves;
     return {stage, json{{"seed", seed}, {"packing", density_values_}, {"test", values}}, job};
   }
 
@@ -277,8 +277,8 @@ class Campaign {
         // The seeds are independent, and so are the points: one batch, spread over the farm.
         for (std::size_t k = 0; k < seeds; ++k) {
           const std::uint64_t seed = t_.calibration_seeds[k];
-          batch.push_back(density ? density_pending(values[p], seed, k, "density")
-                                  : strength_pending(values[p], seed, k, "strength"));
+          batch.push_back(density ? density_pending(values[p], seed, "density")
+                                  : strength_pending(values[p], seed, "strength"));
         }
       }
       const std::vector<Evaluated> evaluated = evaluate_all(batch);
@@ -354,8 +354,8 @@ class Campaign {
       if (k % per_batch == 0) {
         std::vector<Pending> batch;
         for (std::size_t j = k; j < std::min(seeds, k + per_batch); ++j) {
-          batch.push_back(density_pending(density_values_, t_.verification_seeds[j], j, "verify"));
-          batch.push_back(strength_pending(strength_values_, t_.verification_seeds[j], j, "verify", j == 0));
+          batch.push_back(density_pending(density_values_, t_.verification_seeds[j], "verify"));
+          batch.push_back(strength_pending(strength_values_, t_.verification_seeds[j], "verify", j == 0));
         }
         evaluated = evaluate_all(batch, 2);
         if (k == 0) first_curves = evaluated[1].curves;

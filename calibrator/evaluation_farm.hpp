@@ -39,9 +39,6 @@ struct EvaluationJob {
   std::uint64_t seed = 0;
   std::uint64_t particles = 0;  ///< full size only: the specimen's sphere count
   bool curves = false;      ///< return the programme's curves too (the unit stores its first seed's)
-  /// Its seed's place in the target's seed list (not sent): the MPI farm
-  /// gives slot mod K to one rank, so a rank keeps its seeds' specimens.
-  std::size_t slot = 0;
 };
 
 /// What the campaign stores of a computed evaluation.

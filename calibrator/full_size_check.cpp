@@ -75,7 +75,7 @@ library::FullSizeCheckRecord full_size_check(library::Library& library, std::int
   for (std::size_t k = 0; k < seeds.size(); ++k) {
     EvaluationJob job;
     job.target_text = made.target.canonical_text, job.kind = JobKind::kFullSize, job.packing = made.parameters;
-    job.particles = config.specimen.particles, job.seed = seeds[k], job.slot = k;
+    job.particles = config.specimen.particles, job.seed = seeds[k];
     jobs.push_back(std::move(job));
   }
   std::vector<json> runs;
