@@ -521,7 +521,7 @@ void register_library_commands(CLI::App& app) {
       bool break_lock = false, dry_run = false;
     };
     auto a = std::make_shared<Args>();
-    CLI::App* c = app.add_subcommand("calibrate", "Run (or resume) calibration campaigns into the library, one target after another");
+    CLI::App* c = app.add_subcommand("calibrate", "Run (or resume) calibration campaigns into the library: one target after another, or all at once under mpirun");
     c->add_option("target", a->targets, "target files (JSON; see targets/README.md)")->required();
     c->add_flag("--dry-run", a->dry_run,
                 "print how many evaluations the targets need at most and their core-hours at the library's past costs; "
