@@ -282,7 +282,7 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
   if (root.has("settle")) {
     const Obj s = root.object("settle", {"gravity_m_s2", "unbalanced_force_tolerance", "kinetic_energy_tolerance",
                                          "check_every_steps", "max_steps", "local_damping", "wall_mu_sliding",
-                                         "soft_start_stiffness"},
+                                         "soft_start_stiffness", "stiffening_local_damping"},
                               "the settling stage");
     assembly::SettleSettings& t = scene.spec.settle;
     t.gravity_m_s2 = s.number("gravity_m_s2", t.gravity_m_s2, config::positive("gravity [m/s^2]"));
@@ -297,6 +297,8 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
       t.wall_mu_sliding = s.number("wall_mu_sliding", config::non_negative("the walls' sliding friction"));
     t.soft_start_stiffness = s.number("soft_start_stiffness", t.soft_start_stiffness,
                                       config::Range{"the soft start's stiffness factor", 0.0, 1.0, false, true});
+    t.stiffening_local_damping = s.number("stiffening_local_damping", t.stiffening_local_damping,
+                                          config::Range{"the stiffening stages' local damping", 0.0, 1.0, true, false});
   }
   if (scene.spec.settle.soft_start_stiffness < 1)
     for (const assembly::AssemblyUnit& u : scene.spec.units)

@@ -160,7 +160,12 @@ void run_assemble(const AssembleArgs& a) {
             << brief(settled.kinetic_energy_ratio, "%.2g") << ") in " << brief(settled.wall_s, "%.1f") << " s\n";
   if (body.soft_start_steps > 0)
     std::cout << "  of which " << body.soft_start_steps << " steps of " << brief(body.soft_start_time_step_s, "%.3g")
-              << " s with the contacts " << brief(scene.spec.settle.soft_start_stiffness, "%.3g") << " times as stiff\n";
+              << " s with the contacts " << brief(scene.spec.settle.soft_start_stiffness, "%.3g")
+              << " times as stiff; the stiffening stages' local damping "
+              << brief(scene.spec.settle.stiffening_local_damping, "%.3g") << '\n';
+  if (scene.spec.settle.local_damping > 0)
+    std::cout << "  local damping " << brief(scene.spec.settle.local_damping, "%.3g")
+              << (body.soft_start_steps > 0 ? " in the soft stage\n" : "\n");
   if (!settled.converged)
     throw SimulationError("the body did not reach equilibrium within settle.max_steps = " +
                           std::to_string(scene.spec.settle.max_steps) + " (" + a.scene +
@@ -206,6 +211,10 @@ void run_assemble(const AssembleArgs& a) {
                        {"soft_start_stiffness", scene.spec.settle.soft_start_stiffness},
                        {"soft_start_steps", body.soft_start_steps},
                        {"soft_start_time_step_s", body.soft_start_time_step_s},
+                       {"local_damping", scene.spec.settle.local_damping},
+                       {"stiffening_local_damping", scene.spec.settle.soft_start_stiffness < 1
+                                                        ? json(scene.spec.settle.stiffening_local_damping)
+                                                        : json(nullptr)},
                        {"unbalanced_force_ratio", settled.unbalanced_force_ratio},
                        {"kinetic_energy_ratio", settled.kinetic_energy_ratio},
                        {"wall_s", settled.wall_s}};

@@ -191,6 +191,8 @@ Body body_from_saved(const AssemblySpec& spec, const lab::Specimen& saved) {
 lab::DepositionResult settle_body(Body& body, const SettleSettings& settings, const SettleObserver& observe) {
   if (!(settings.soft_start_stiffness > 0 && settings.soft_start_stiffness <= 1))
     throw std::invalid_argument("settle.soft_start_stiffness must be in (0, 1]");
+  if (!(settings.stiffening_local_damping >= 0 && settings.stiffening_local_damping < 1))
+    throw std::invalid_argument("settle.stiffening_local_damping must be in [0, 1)");
   if (settings.soft_start_stiffness < 1 &&
       (body.model.law.dialect != Dialect::kLsDyna || body.model.law.normal_law != NormalLaw::kLinear))
     throw std::invalid_argument("settle.soft_start_stiffness scales the linear law's NormK; this body's law has none "
@@ -214,6 +216,7 @@ lab::DepositionResult settle_body(Body& body, const SettleSettings& settings, co
     const double factor = k == 0 ? settings.soft_start_stiffness
                                  : std::pow(10.0, -decades * (1.0 - double(k) / std::max(stages, 1)));
     SimModel model = body.model;
+    if (k > 0) model.local_damping = settings.stiffening_local_damping;
     if (k < stages)  // NormK scales k_N, k_T = ShearK k_N and the critical step (a negative NormK, k_N itself, too)
       for (PairCoefficients& c : model.pair_coefficients) c.norm_k *= factor;
     d.max_steps = settings.max_steps - total.steps;

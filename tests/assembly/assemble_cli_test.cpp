@@ -312,6 +312,10 @@ TEST_F(AssembleCli, BadScenesAreRefusedNamingTheKeyAndNothingIsWritten) {
       {R"({"container": {"shape": "cylinder", "radius_m": 0.02},
            "regions": [{"z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}], "settle": {"soft_start_stiffness": 0}})",
        {"/settle/soft_start_stiffness", "the soft start's stiffness factor"}},
+      {R"({"container": {"shape": "cylinder", "radius_m": 0.02},
+           "regions": [{"z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}],
+           "settle": {"soft_start_stiffness": 0.1, "stiffening_local_damping": 1}})",
+       {"/settle/stiffening_local_damping", "the stiffening stages' local damping"}},
   };
   // A soft start scales the report's law's NormK: a unit in LAMMPS's dialect has none.
   cases.push_back({R"({"container": {"shape": "cylinder", "radius_m": 0.02},

@@ -271,11 +271,22 @@ TEST(Geostatic, ASoftStartEndsAtTheMaterialsStiffnessInEquilibrium) {
        " soft) against " + std::to_string(plain.result.steps) + "; porosity " + num(n_soft) + " against " +
        num(n_plain) + "; sum M_zz / g sum m z " + num(identity));
   // In equilibrium at the full stiffness: the periodic layer's identity, to
-  // the same 0.5% as above (measured 0.2%).
+  // the same 0.5% as above (measured 0.12% with the stages damped, the
+  // default; 0.2% undamped).
   EXPECT_NEAR(identity, 1.0, 0.005);
   // The same packing: 0.005 is the LAMMPS comparison's bound on porosity
-  // (measured 0.0004).
+  // (measured 0.0006 damped, 0.0004 undamped).
   EXPECT_NEAR(n_soft, n_plain, 0.005);
+}
+
+// The stiffening stages' local damping must be a damping factor, [0, 1)
+// (its effect on the stages: tests/assembly/stiff_settle_validation_test.cpp).
+TEST(Geostatic, AStiffeningDampingOfOneIsRefused) {
+  AssemblySpec spec = periodic_layer_spec();
+  spec.settle.soft_start_stiffness = 0.25;
+  spec.settle.stiffening_local_damping = 1.0;
+  Body body = build_body(spec);
+  EXPECT_THROW(settle_body(body, spec.settle), std::invalid_argument);
 }
 
 // A rigid box with frictionless side walls: a wall pushes only horizontally,
