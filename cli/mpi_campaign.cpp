@@ -95,9 +95,9 @@ int CampaignRanks::serve() {
     int tag = 0;
     const std::string text = receive_text(0, &tag);
     if (tag == kStop) return std::atoi(text.c_str());
-    library::fault_point("worker-job");
     std::string reply;
     try {
+      library::fault_point("worker-job");  // inside: a thrown fault is this job's failure
       reply = calibrator::to_json(runner.run(calibrator::job_from_json(json::parse(text)))).dump();
     } catch (const InputError& e) {
       reply = json{{"failed", {{"file", e.file()}, {"path", e.path()}, {"message", e.message()}}}}.dump();

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <stdexcept>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -19,6 +20,7 @@ namespace {
 struct FaultSetting {
   std::string name;  // empty: no fault
   long hit = 1;      // the K-th visit dies
+  bool throws = false;  // SOILUNIT_FAULT_THROWS=1: throw instead of dying
   std::atomic<long> seen{0};  // an MPI campaign's rank 0 stores from several threads
 };
 
@@ -38,8 +40,11 @@ FaultSetting& setting() {
       if (!known || f.hit < 1)
         std::fprintf(stderr, "soilunit: SOILUNIT_FAULT_AT=%s names no fault point and visit (NAME or NAME:K, K >= 1); "
                              "ignored\n", v);
-      else
-        std::fprintf(stderr, "soilunit: fault injection armed: SIGKILL at %s, visit %ld\n", f.name.c_str(), f.hit);
+      const char* throws = std::getenv("SOILUNIT_FAULT_THROWS");
+      f.throws = throws && std::strcmp(throws, "1") == 0;
+      if (known && f.hit >= 1)
+        std::fprintf(stderr, "soilunit: fault injection armed: %s at %s, visit %ld\n",
+                     f.throws ? "an exception" : "SIGKILL", f.name.c_str(), f.hit);
       if (!known || f.hit < 1) f.name.clear();
     }
     return true;
@@ -55,6 +60,9 @@ void fault_point(const char* name) {
   if (f.name.empty() || f.name != name) return;
   const long visit = ++f.seen;
   if (visit != f.hit) return;
+  if (f.throws)
+    throw std::runtime_error("fault injection: an exception at " + std::string(name) + " (visit " +
+                             std::to_string(visit) + ")");
   std::fprintf(stderr, "soilunit: fault injection: killed at %s (visit %ld)\n", name, visit);
   std::fflush(nullptr);
   std::raise(SIGKILL);  // as kill -9: no destructor, no rollback, no cleanup

@@ -4,9 +4,11 @@
 // ends in the library an uninterrupted run leaves.
 //
 // SOILUNIT_FAULT_AT=NAME kills the process the first time it reaches point
-// NAME; NAME:K the K-th time (K from 1). Unset (always, outside the tests)
-// each point costs one comparison; set, the process says so on stderr at
-// its first point. The points, in the order `calibrate` reaches them:
+// NAME; NAME:K the K-th time (K from 1). With SOILUNIT_FAULT_THROWS=1 the
+// point throws std::runtime_error instead (a computation that fails rather
+// than a process that dies). Unset (always, outside the tests) each point
+// costs one comparison; set, the process says so on stderr at its first
+// point. The points, in the order `calibrate` reaches them:
 //   campaign-opened            after the campaign row's transaction, no lock yet
 //   lock-taken                 after the lock row's transaction
 //   evaluation-computed        an evaluation's result in memory, not yet stored
@@ -26,7 +28,8 @@ namespace soilunit::library {
 extern const char* const kFaultPoints[];
 extern const int kFaultPointCount;
 
-/// Dies by SIGKILL here if SOILUNIT_FAULT_AT names this point (and count).
+/// Dies by SIGKILL here if SOILUNIT_FAULT_AT names this point (and count),
+/// or throws std::runtime_error under SOILUNIT_FAULT_THROWS=1.
 void fault_point(const char* name);
 
 }  // namespace soilunit::library

@@ -75,6 +75,28 @@ TEST_F(MpiCampaign, AKilledWorkerStopsTheRunAndTheRerunLosesAndRepeatsNothing) {
   expect_same_as_whole("worker.db", "rerun after a worker's kill");
 }
 
+// A worker whose computation throws answers {"failed"}: rank 0 names the
+// rank and the error, stops every rank with a non-zero code, and has stored
+// nothing of the failed batch's evaluation that it could not finish.
+TEST_F(MpiCampaign, AWorkerWhoseJobFailsStopsTheRunNamingItAndTheRerunLosesAndRepeatsNothing) {
+  ASSERT_NO_FATAL_FAILURE(run_whole());
+  EXPECT_NE(run_ranks(3, "failed.db", "fault.log", "SOILUNIT_FAULT_AT=worker-job:3 SOILUNIT_FAULT_THROWS=1"), 0)
+      << read("fault.log");
+  const std::string log = read("fault.log");
+  EXPECT_NE(log.find("could not compute its evaluation: fault injection: an exception at worker-job"), std::string::npos)
+      << log;
+  EXPECT_EQ(integrity(dir_ / "failed.db"), "ok");
+  {
+    library::Library failed((dir_ / "failed.db").string());
+    ASSERT_EQ(failed.campaigns().size(), 1u);
+    EXPECT_LT(failed.evaluations(failed.campaigns()[0].id).size(), whole_.size()) << "the failure came before the end";
+    EXPECT_TRUE(failed.soil_units().empty());
+  }
+  wait_for_lock_owner_to_go("failed.db");
+  ASSERT_EQ(run_ranks(3, "failed.db", "rerun.log"), 0) << read("rerun.log");
+  expect_same_as_whole("failed.db", "rerun after a worker's failure");
+}
+
 TEST_F(MpiCampaign, AKilledRankZeroLeavesTheLibraryWholeAndTheRerunResumes) {
   ASSERT_NO_FATAL_FAILURE(run_whole());
   EXPECT_NE(run_ranks(3, "rank0.db", "fault.log", "SOILUNIT_FAULT_AT=evaluation-stored:5"), 0) << read("fault.log");
