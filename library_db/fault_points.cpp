@@ -2,10 +2,10 @@
 
 #include <atomic>
 #include <csignal>
-#include <stdexcept>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 
 namespace soilunit::library {

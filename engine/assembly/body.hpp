@@ -64,7 +64,7 @@ struct SettleSettings {
   /// a body that has already settled; left undamped at high friction it sets
   /// off rearrangements that take up to 10^5 steps per stage to die out (measured:
   /// a 1,960-sphere layer of Table 4.3.1.1's material at mu 0.6 spent 574,000
-  /// steps in its stiffening stages, 57,500 with 0.7, at the same porosity).
+  /// steps in its stiffening stages, 57,500 with 0.7, porosity 0.0011 apart).
   double stiffening_local_damping = 0.7;
   /// Check the stop rule from the first chunk: a saved body (body_from_saved)
   /// lies at rest as it settled, so there is neither a fall nor a first

@@ -41,6 +41,24 @@ class MpiCampaign : public CampaignDurability {
     for (int k = 0; k < 300 && ::kill(pid_t(owner->pid), 0) == 0; ++k)
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
+  /// A 3-rank run under `fault_env` stops non-zero saying `said`, leaves the
+  /// library whole with fewer evaluations than the whole run and no unit,
+  /// and its rerun ends in the one-process library.
+  void expect_stopped_whole_and_resumed(const std::string& db, const std::string& fault_env, const std::string& said,
+                                        const std::string& what) {
+    EXPECT_NE(run_ranks(3, db, "fault.log", fault_env), 0) << read("fault.log");
+    EXPECT_NE(read("fault.log").find(said), std::string::npos) << read("fault.log");
+    EXPECT_EQ(integrity(dir_ / db), "ok");
+    {
+      library::Library stopped((dir_ / db).string());
+      ASSERT_EQ(stopped.campaigns().size(), 1u);
+      EXPECT_LT(stopped.evaluations(stopped.campaigns()[0].id).size(), whole_.size()) << what << " came before the end";
+      EXPECT_TRUE(stopped.soil_units().empty());
+    }
+    wait_for_lock_owner_to_go(db);
+    ASSERT_EQ(run_ranks(3, db, "rerun.log"), 0) << read("rerun.log");
+    expect_same_as_whole(db, "rerun after " + what);
+  }
   /// `mpirun -np K` of the same command; its exit code.
   int run_ranks(int ranks, const std::string& db, const std::string& log, const std::string& env = "") const {
     const std::string mpirun = "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(ranks);
@@ -61,40 +79,17 @@ TEST_F(MpiCampaign, TwoAndThreeRanksStoreTheOneProcessLibraryBitForBit) {
 TEST_F(MpiCampaign, AKilledWorkerStopsTheRunAndTheRerunLosesAndRepeatsNothing) {
   ASSERT_NO_FATAL_FAILURE(run_whole());
   // Each worker dies at its third job: mid-way through the density stage.
-  EXPECT_NE(run_ranks(3, "worker.db", "fault.log", "SOILUNIT_FAULT_AT=worker-job:3"), 0) << read("fault.log");
-  EXPECT_NE(read("fault.log").find("killed at worker-job"), std::string::npos) << read("fault.log");
-  EXPECT_EQ(integrity(dir_ / "worker.db"), "ok");
-  {
-    library::Library killed((dir_ / "worker.db").string());
-    ASSERT_EQ(killed.campaigns().size(), 1u);
-    EXPECT_LT(killed.evaluations(killed.campaigns()[0].id).size(), whole_.size()) << "the kill came before the end";
-    EXPECT_TRUE(killed.soil_units().empty());
-  }
-  wait_for_lock_owner_to_go("worker.db");
-  ASSERT_EQ(run_ranks(3, "worker.db", "rerun.log"), 0) << read("rerun.log");
-  expect_same_as_whole("worker.db", "rerun after a worker's kill");
+  expect_stopped_whole_and_resumed("worker.db", "SOILUNIT_FAULT_AT=worker-job:3", "killed at worker-job",
+                                   "a worker's kill");
 }
 
 // A worker whose computation throws answers {"failed"}: rank 0 names the
-// rank and the error, stops every rank with a non-zero code, and has stored
-// nothing of the failed batch's evaluation that it could not finish.
+// error and stops every rank with a non-zero code, as after a kill.
 TEST_F(MpiCampaign, AWorkerWhoseJobFailsStopsTheRunNamingItAndTheRerunLosesAndRepeatsNothing) {
   ASSERT_NO_FATAL_FAILURE(run_whole());
-  EXPECT_NE(run_ranks(3, "failed.db", "fault.log", "SOILUNIT_FAULT_AT=worker-job:3 SOILUNIT_FAULT_THROWS=1"), 0)
-      << read("fault.log");
-  const std::string log = read("fault.log");
-  EXPECT_NE(log.find("could not compute its evaluation: fault injection: an exception at worker-job"), std::string::npos)
-      << log;
-  EXPECT_EQ(integrity(dir_ / "failed.db"), "ok");
-  {
-    library::Library failed((dir_ / "failed.db").string());
-    ASSERT_EQ(failed.campaigns().size(), 1u);
-    EXPECT_LT(failed.evaluations(failed.campaigns()[0].id).size(), whole_.size()) << "the failure came before the end";
-    EXPECT_TRUE(failed.soil_units().empty());
-  }
-  wait_for_lock_owner_to_go("failed.db");
-  ASSERT_EQ(run_ranks(3, "failed.db", "rerun.log"), 0) << read("rerun.log");
-  expect_same_as_whole("failed.db", "rerun after a worker's failure");
+  expect_stopped_whole_and_resumed("failed.db", "SOILUNIT_FAULT_AT=worker-job:3 SOILUNIT_FAULT_THROWS=1",
+                                   "could not compute its evaluation: fault injection: an exception at worker-job",
+                                   "a worker's failure");
 }
 
 TEST_F(MpiCampaign, AKilledRankZeroLeavesTheLibraryWholeAndTheRerunResumes) {
