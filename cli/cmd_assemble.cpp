@@ -166,10 +166,20 @@ void run_assemble(const AssembleArgs& a) {
   if (scene.spec.settle.local_damping > 0)
     std::cout << "  local damping " << brief(scene.spec.settle.local_damping, "%.3g")
               << (body.soft_start_steps > 0 ? " in the soft stage\n" : "\n");
-  if (!settled.converged)
+  if (!settled.converged) {
+    const assembly::SettleSettings& rule = scene.spec.settle;
+    // Name the criterion that held it: a body that creeps (high friction,
+    // BENCHMARKS.md "Megascopic assemblies") needs other remedies than one
+    // that ran out of steps while still falling.
     throw SimulationError("the body did not reach equilibrium within settle.max_steps = " +
-                          std::to_string(scene.spec.settle.max_steps) + " (" + a.scene +
-                          "; raise it, or settle.local_damping); nothing was written");
+                          std::to_string(rule.max_steps) + " (" + a.scene + "): at the end its unbalanced-force ratio was " +
+                          brief(settled.unbalanced_force_ratio, "%.2g") + " (settle.unbalanced_force_tolerance " +
+                          brief(rule.unbalanced_force_tolerance, "%.2g") + ") and its kinetic-energy ratio " +
+                          brief(settled.kinetic_energy_ratio, "%.2g") + " (settle.kinetic_energy_tolerance " +
+                          brief(rule.kinetic_energy_tolerance, "%.2g") +
+                          "); raise settle.max_steps, or damp it (settle.local_damping, "
+                          "settle.stiffening_local_damping); nothing was written");
+  }
   json geostatic = write_geostatic_report(body.state, assembly::particle_stress_moments_Nm(body.state),
                                          body.region_of_species, scene, out);
 

@@ -122,6 +122,9 @@ TEST_F(AssembleCli, ABodyThatDoesNotReachEquilibriumWritesNothing) {
   std::ofstream(dir_ / "out" / "summary.json") << "{\"earlier\": true}";
   EXPECT_EQ(run("assemble \"" + scene + "\" --out \"" + (dir_ / "out").string() + "\""), 3) << log();
   EXPECT_NE(log().find("did not reach equilibrium within settle.max_steps = 1000"), std::string::npos) << log();
+  // It names both criteria with their keys, so the reader sees which one held the body.
+  EXPECT_NE(log().find("(settle.unbalanced_force_tolerance 0.005)"), std::string::npos) << log();
+  EXPECT_NE(log().find("(settle.kinetic_energy_tolerance 1e-06)"), std::string::npos) << log();
   EXPECT_EQ(summary("out"), json::parse(R"({"earlier": true})"));
   EXPECT_FALSE(fs::exists(dir_ / "out" / "body.json"));
 }
