@@ -2,6 +2,7 @@
 """The report's geostatic case (Sec. 4.3, Tables 4.3.1.1-4.3.1.2) over its eight frictions.
 
     python3 scripts/report_column_sweep.py [--mu 0.1,0.2,...] [--jobs 2] [--out out/report_column]
+                                           [--settle KEY=VALUE ...]
 
 For each Coulomb friction it writes a copy of configs/assembly/report_column_mu_0.3.json with the
 unit's mu_sliding set, runs `soilunit assemble` on it (one thread each, --jobs at a time), and
@@ -12,7 +13,9 @@ shorter than the report's (edit z_m in the scene) and filled to a height rather 
 number of spheres, so its H_s is the region's: the table gives instead the height that the
 report's solids (V_solid = 8.24e-2 m3 in the same cylinder) would fill at the slab's porosity.
 The body's porosity includes its floor and surface layers, which a 0.7 m column dilutes 25 times
-more; the slab's leaves them out. --reuse keeps a case whose summary.json exists.
+more; the slab's leaves them out. --reuse keeps a case whose summary.json exists. --settle sets
+a key of the scene's "settle" object (configs/README.md) in every case, e.g. the stop rule's
+unbalanced_force_tolerance.
 """
 import argparse
 import concurrent.futures
@@ -30,9 +33,10 @@ REPORT_SOLID_M3 = 8.24e-2  # Table 4.3.1.2, every friction
 REPORT_RADIUS_M = 0.25     # the cylinder that holds it (V_total / H_s = 0.196 m2)
 
 
-def run_one(mu, out_root, binary, reuse):
+def run_one(mu, out_root, binary, reuse, settle):
     scene = json.load(open(os.path.join(ROOT, "configs/assembly/report_column_mu_0.3.json")))
     scene["description"] = "report_column_mu_0.3.json with mu_sliding %g (scripts/report_column_sweep.py)" % mu
+    scene.setdefault("settle", {}).update(settle)
     scene["regions"][0]["unit"]["mu_sliding"] = mu
     scene["regions"][0]["unit"]["lab_config"] = os.path.join(ROOT, "configs/assembly/table_4_3_1_1_unit.json")
     case = os.path.join(out_root, "mu_%g" % mu)
@@ -55,10 +59,21 @@ def main():
     parser.add_argument("--out", default="out/report_column")
     parser.add_argument("--soilunit", default=os.path.join(ROOT, "build/soilunit"))
     parser.add_argument("--reuse", action="store_true", help="keep cases already run into --out")
+    parser.add_argument("--settle", action="append", default=[], metavar="KEY=VALUE",
+                        help="set settle.KEY to the number VALUE in every case's scene")
     args = parser.parse_args()
+    settle = {}
+    for item in args.settle:
+        key, sep, value = item.partition("=")
+        try:
+            settle[key] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or not key:
+            parser.error("--settle %r: expected KEY=NUMBER, e.g. unbalanced_force_tolerance=0.01" % item)
     mus = sorted(float(m) for m in args.mu.split(","))
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-        done = list(pool.map(lambda m: run_one(m, args.out, args.soilunit, args.reuse), mus))
+        done = list(pool.map(lambda m: run_one(m, args.out, args.soilunit, args.reuse, settle), mus))
     report = {row["mu"]: row for row in
               json.load(open(os.path.join(ROOT, "tests/data/reference/geostatic_tables_4_3_1.json")))["rows"]}
     rows = []
