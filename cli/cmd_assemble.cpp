@@ -168,17 +168,25 @@ void run_assemble(const AssembleArgs& a) {
               << (body.soft_start_steps > 0 ? " in the soft stage\n" : "\n");
   if (!settled.converged) {
     const assembly::SettleSettings& rule = scene.spec.settle;
-    // Name the criterion that held it: a body that creeps (high friction,
-    // BENCHMARKS.md "Megascopic assemblies") needs other remedies than one
-    // that ran out of steps while still falling.
-    throw SimulationError("the body did not reach equilibrium within settle.max_steps = " +
-                          std::to_string(rule.max_steps) + " (" + a.scene + "): at the end its unbalanced-force ratio was " +
-                          brief(settled.unbalanced_force_ratio, "%.2g") + " (settle.unbalanced_force_tolerance " +
-                          brief(rule.unbalanced_force_tolerance, "%.2g") + ") and its kinetic-energy ratio " +
-                          brief(settled.kinetic_energy_ratio, "%.2g") + " (settle.kinetic_energy_tolerance " +
-                          brief(rule.kinetic_energy_tolerance, "%.2g") +
-                          "); raise settle.max_steps, or damp it (settle.local_damping, "
-                          "settle.stiffening_local_damping); nothing was written");
+    // Name each criterion's last value beside its key, and mark the one that
+    // held the body: a body that creeps (high friction, BENCHMARKS.md
+    // "Megascopic assemblies") needs other remedies than one still falling.
+    auto criterion = [](const char* what, double value, const char* key, double tolerance) {
+      return std::string(what) + " " + brief(value, "%.3g") + " (" + key + " " + brief(tolerance, "%g") +
+             (value > tolerance ? ", above it)" : ")");
+    };
+    const bool soft_start = rule.soft_start_stiffness < 1;
+    throw SimulationError(
+        "the body did not reach equilibrium within settle.max_steps = " + std::to_string(rule.max_steps) + " (" +
+        a.scene + "): at its last check " +
+        criterion("the unbalanced-force ratio", settled.unbalanced_force_ratio, "settle.unbalanced_force_tolerance",
+                  rule.unbalanced_force_tolerance) +
+        ", " +
+        criterion("the kinetic-energy ratio", settled.kinetic_energy_ratio, "settle.kinetic_energy_tolerance",
+                  rule.kinetic_energy_tolerance) +
+        "; raise settle.max_steps, damp it (settle.local_damping" +
+        (soft_start ? ", settle.stiffening_local_damping" : "") +
+        "), or, for a body that no longer moves, loosen settle.unbalanced_force_tolerance; nothing was written");
   }
   json geostatic = write_geostatic_report(body.state, assembly::particle_stress_moments_Nm(body.state),
                                          body.region_of_species, scene, out);

@@ -114,7 +114,7 @@ TEST_F(AssembleCli, ABodyThatDoesNotReachEquilibriumWritesNothing) {
   const std::string scene = write("scene.json", R"({
     "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
     "regions": [{"name": "sand", "z_m": [0, 0.03], "unit": {"lab_config": "unit.json"}}],
-    "settle": {"max_steps": 1000},
+    "settle": {"max_steps": 1000, "unbalanced_force_tolerance": 0.0125},
     "revs": {"radius_m": 0.01, "height_m": 0.01}
   })");
   // A folder from an earlier run stays as it was: the staged outputs are dropped.
@@ -122,9 +122,11 @@ TEST_F(AssembleCli, ABodyThatDoesNotReachEquilibriumWritesNothing) {
   std::ofstream(dir_ / "out" / "summary.json") << "{\"earlier\": true}";
   EXPECT_EQ(run("assemble \"" + scene + "\" --out \"" + (dir_ / "out").string() + "\""), 3) << log();
   EXPECT_NE(log().find("did not reach equilibrium within settle.max_steps = 1000"), std::string::npos) << log();
-  // It names both criteria with their keys, so the reader sees which one held the body.
-  EXPECT_NE(log().find("(settle.unbalanced_force_tolerance 0.005)"), std::string::npos) << log();
-  EXPECT_NE(log().find("(settle.kinetic_energy_tolerance 1e-06)"), std::string::npos) << log();
+  // It names both criteria's last values beside their keys as the scene set
+  // them; 1,000 steps into the fall the grains still move, far above 1e-6.
+  EXPECT_NE(log().find("the unbalanced-force ratio "), std::string::npos) << log();
+  EXPECT_NE(log().find("(settle.unbalanced_force_tolerance 0.0125"), std::string::npos) << log();
+  EXPECT_NE(log().find("(settle.kinetic_energy_tolerance 1e-06, above it)"), std::string::npos) << log();
   EXPECT_EQ(summary("out"), json::parse(R"({"earlier": true})"));
   EXPECT_FALSE(fs::exists(dir_ / "out" / "body.json"));
 }
