@@ -37,13 +37,24 @@ def run_one(mu, out_root, binary, reuse, settle):
     scene = json.load(open(os.path.join(ROOT, "configs/assembly/report_column_mu_0.3.json")))
     scene["description"] = "report_column_mu_0.3.json with mu_sliding %g (scripts/report_column_sweep.py)" % mu
     scene.setdefault("settle", {}).update(settle)
+    if settle:
+        scene["description"] += "; settle " + ", ".join("%s %s" % kv for kv in sorted(settle.items()))
     scene["regions"][0]["unit"]["mu_sliding"] = mu
     scene["regions"][0]["unit"]["lab_config"] = os.path.join(ROOT, "configs/assembly/table_4_3_1_1_unit.json")
     case = os.path.join(out_root, "mu_%g" % mu)
-    if reuse and os.path.exists(os.path.join(case, "summary.json")):
-        return mu, 0, case
-    os.makedirs(out_root, exist_ok=True)
     scene_path = case + ".json"
+    # A case is kept only if it ran the same scene (its description aside): a
+    # table must not mix stop rules.
+    if reuse and os.path.exists(os.path.join(case, "summary.json")) and os.path.exists(scene_path):
+        with open(scene_path) as f:
+            ran = json.load(f)
+        if {k: v for k, v in ran.items() if k != "description"} == {k: v for k, v in scene.items() if k != "description"}:
+            return mu, 0, case
+    os.makedirs(out_root, exist_ok=True)
+    # A failed run leaves an earlier run's folder as it was: its summary must not
+    # pass for this scene's.
+    if os.path.exists(os.path.join(case, "summary.json")):
+        os.remove(os.path.join(case, "summary.json"))
     with open(scene_path, "w") as f:
         json.dump(scene, f, indent=1)
     with open(case + ".log", "w") as log:
@@ -58,7 +69,7 @@ def main():
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", default="out/report_column")
     parser.add_argument("--soilunit", default=os.path.join(ROOT, "build/soilunit"))
-    parser.add_argument("--reuse", action="store_true", help="keep cases already run into --out")
+    parser.add_argument("--reuse", action="store_true", help="keep cases already run into --out with the same scene")
     parser.add_argument("--settle", action="append", default=[], metavar="KEY=VALUE",
                         help="set settle.KEY to the number VALUE in every case's scene")
     args = parser.parse_args()
@@ -66,11 +77,13 @@ def main():
     for item in args.settle:
         key, sep, value = item.partition("=")
         try:
-            settle[key] = float(value)
-        except ValueError:
+            number = float(value)
+            # A whole number stays one: the scene reader wants max_steps as an integer.
+            settle[key] = int(number) if number.is_integer() else number
+        except (ValueError, OverflowError):
             sep = ""
-        if not sep or not key:
-            parser.error("--settle %r: expected KEY=NUMBER, e.g. unbalanced_force_tolerance=0.01" % item)
+        if not sep or not key or not math.isfinite(settle.get(key, 0)):
+            parser.error("--settle %r: expected KEY=NUMBER (a finite number), e.g. unbalanced_force_tolerance=0.01" % item)
     mus = sorted(float(m) for m in args.mu.split(","))
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         done = list(pool.map(lambda m: run_one(m, args.out, args.soilunit, args.reuse, settle), mus))
