@@ -127,6 +127,8 @@ TEST_F(AssembleCli, ABodyThatDoesNotReachEquilibriumWritesNothing) {
   EXPECT_NE(log().find("the unbalanced-force ratio "), std::string::npos) << log();
   EXPECT_NE(log().find("(settle.unbalanced_force_tolerance 0.0125"), std::string::npos) << log();
   EXPECT_NE(log().find("(settle.kinetic_energy_tolerance 1e-06, above it)"), std::string::npos) << log();
+  // No soft start here: the stiffening stages' damping is not offered.
+  EXPECT_EQ(log().find("stiffening_local_damping"), std::string::npos) << log();
   EXPECT_EQ(summary("out"), json::parse(R"({"earlier": true})"));
   EXPECT_FALSE(fs::exists(dir_ / "out" / "body.json"));
 }
