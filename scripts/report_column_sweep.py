@@ -13,10 +13,9 @@ shorter than the report's (edit z_m in the scene) and filled to a height rather 
 number of spheres, so its H_s is the region's: the table gives instead the height that the
 report's solids (V_solid = 8.24e-2 m3 in the same cylinder) would fill at the slab's porosity.
 The body's porosity includes its floor and surface layers, which a 0.7 m column dilutes 25 times
-more; the slab's leaves them out. --reuse keeps a case whose summary.json exists and whose saved scene equals the
-new one (its description aside). --settle sets
-a key of the scene's "settle" object (configs/README.md) in every case, e.g. the stop rule's
-unbalanced_force_tolerance.
+more; the slab's leaves them out. --reuse keeps a case whose summary.json exists and whose
+saved scene equals the new one (its description aside). --settle sets a key of the scene's
+"settle" object (configs/README.md) in every case, e.g. the stop rule's unbalanced_force_tolerance.
 """
 import argparse
 import concurrent.futures
