@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "core/memory_budget.hpp"
 #include "core/text_format.hpp"
 #include "crosscheck.hpp"
@@ -216,7 +217,8 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
   const std::string source = path.string();
   const json doc = config::parse_strict(config::read_input_file(path, "assembly scene"), source);
   const Obj root(source, doc, "",
-                 {"description", "container", "regions", "seed", "tile_particles", "settle", "revs", "grid"},
+                 {"description", "container", "regions", "seed", "tile_particles", "tile_packing_max_steps",
+                  "allow_unfinished_tiles", "settle", "revs", "grid"},
                  "an assembly scene");
   AssemblyScene scene;
   scene.source = source;
@@ -227,6 +229,9 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
   scene.tile_particles = root.whole("tile_particles", 0, 0, 10'000'000, "the spheres of each tile (0: the unit's own)");
   if (scene.tile_particles > 0 && scene.tile_particles < 10)
     root.fail(root.at("tile_particles"), std::to_string(scene.tile_particles) + " is not allowed; a tile holds at least 10 spheres");
+  scene.tile_packing_max_steps = root.whole("tile_packing_max_steps", 0, 0, 10'000'000'000ULL,
+                                            "the steps of each tile's packing (0: the unit's own)");
+  scene.allow_unfinished_tiles = root.boolean("allow_unfinished_tiles", false);
 
   const json& regions = root.array("regions");
   if (regions.empty()) root.fail(root.at("regions"), "an assembly needs at least one region");
@@ -266,7 +271,10 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
         fill.unit = std::size_t(same_row - scene.units.begin());
       } else {
         fill.unit = scene.spec.units.size();
-        const std::string label = info.soil_unit_id ? "soil unit " + std::to_string(*info.soil_unit_id) : config.source;
+        // Two units of one lab config differ by their friction: the label says which.
+        const std::string label = info.soil_unit_id ? "soil unit " + std::to_string(*info.soil_unit_id)
+                                  : u.has("mu_sliding") ? config.source + " at mu_sliding " + format_number(config.test.pair_coefficients.at(0).mu_sliding)
+                                                        : config.source;
         scene.spec.units.push_back({label, std::move(config), {}});
         scene.units.push_back(info);
       }
@@ -337,22 +345,31 @@ void pack_tiles(AssemblyScene& scene, std::ostream& log) {
     lab::LabConfig config = u.config;
     config.specimen.seed = scene.seed;
     if (scene.tile_particles > 0) config.specimen.particles = scene.tile_particles;
+    if (scene.tile_packing_max_steps > 0) config.packing_compression.max_steps = scene.tile_packing_max_steps;
     const lab::PackResult r = lab::pack_specimen(config);
     u.tile = r.specimen;
     u.tile_packing = r.compression;
+    u.tile_packing_max_steps = config.packing_compression.max_steps;
     u.tile_void_ratio = r.void_ratio;
     log << "tile of " << u.label << ": " << config.specimen.particles << " spheres packed to e " << format_number(r.void_ratio)
         << " (D_rel " << format_number(100 * r.relative_density) << "%) in " << format_number(r.wall_s) << " s\n";
     if (!r.compression.converged) {  // the region would start from a packing its recipe did not finish
       const Mat3& sigma = r.compression.stress_Pa;
-      log << "  warning: the tile's packing did NOT meet its stop rule in packing.max_steps = "
-          << config.packing_compression.max_steps << " steps (axial stresses " << brief(sigma(0, 0)) << ", "
-          << brief(sigma(1, 1)) << ", " << brief(sigma(2, 2)) << " Pa against its " << brief(config.packing_compression.pressure_Pa, "%g")
-          << " Pa within " << brief(100 * config.packing_compression.stress_tolerance, "%g") << "%, unbalanced-force ratio "
-          << brief(r.compression.unbalanced_force_ratio, "%.3g") << " against "
-          << brief(config.packing_compression.unbalanced_force_tolerance, "%g")
-          << "): the region starts from an unfinished packing; raise packing.max_steps of " << u.label
-          << "'s packing recipe\n";
+      const std::string what =
+          "the tile of " + u.label + " did NOT meet its packing's stop rule in " +
+          std::to_string(config.packing_compression.max_steps) + " steps (axial stresses " + brief(sigma(0, 0)) + ", " +
+          brief(sigma(1, 1)) + ", " + brief(sigma(2, 2)) + " Pa against its " +
+          brief(config.packing_compression.pressure_Pa, "%g") + " Pa within " +
+          brief(100 * config.packing_compression.stress_tolerance, "%g") + "%, unbalanced-force ratio " +
+          brief(r.compression.unbalanced_force_ratio, "%.3g") + " against " +
+          brief(config.packing_compression.unbalanced_force_tolerance, "%g") + ")";
+      if (!scene.allow_unfinished_tiles)
+        throw SimulationError(what + " (" + scene.source + "): " +
+                              (scene.tile_packing_max_steps > 0
+                                   ? std::string("raise the scene's tile_packing_max_steps")
+                                   : std::string("set the scene's tile_packing_max_steps above it (now the unit's own packing.max_steps)")) +
+                              ", or set allow_unfinished_tiles to start the region from it as it stands; nothing was written");
+      log << "  warning: " << what << ": the region starts from an unfinished packing (allow_unfinished_tiles)\n";
     }
   }
   if (scene.periodic_tiles[0] > 0) {

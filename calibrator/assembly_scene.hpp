@@ -50,6 +50,12 @@ struct AssemblyScene {
   std::vector<SceneUnit> units;  ///< parallel to spec.units
   std::uint64_t seed = 1;        ///< of every unit's tile
   std::uint64_t tile_particles = 0;  ///< 0: each unit's own calibration size
+  /// Steps each tile's isotropic compression may take (0: its unit's own
+  /// packing.max_steps): the one remedy a library row's fixed recipe allows.
+  std::uint64_t tile_packing_max_steps = 0;
+  /// A tile whose packing stops short of its stop rule is refused unless this
+  /// is set; then it is used as it stands, with a warning.
+  bool allow_unfinished_tiles = false;
   double rev_radius_m = 0.05;    ///< the report's REVs: 0.1 m across
   double rev_height_m = 0.2;     ///< and 0.2 m long, end to end on the axis
   std::array<int, 3> grid = {1, 1, 10};  ///< box REVs over the footprint, floor to surface
@@ -70,8 +76,11 @@ void check_revs_fit(const AssemblyScene& scene);
 AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Library* library,
                                   const std::string& library_path);
 
-/// Packs every unit's tile with its own packing recipe (seed and size of the
-/// scene), then refuses, before tiling, a body the memory cannot hold.
+/// Packs every unit's tile with its own packing recipe (seed, size and step
+/// limit of the scene), then refuses, before tiling, a body the memory cannot
+/// hold. A tile whose packing stops short of its stop rule is a
+/// SimulationError naming the keys that remedy it, unless the scene allows
+/// unfinished tiles (then a warning on `log`).
 void pack_tiles(AssemblyScene& scene, std::ostream& log);
 
 /// Sets a periodic box's edges and spans its layers over them (a box given

@@ -231,6 +231,7 @@ void run_assemble(const AssembleArgs& a) {
                        {"void_ratio", u.tile_void_ratio},
                        {"packing_converged", u.tile_packing.converged},
                        {"packing_steps", u.tile_packing.steps},
+                       {"packing_max_steps", u.tile_packing_max_steps},
                        {"mean_stress_Pa", u.tile_packing.stress_Pa.trace() / 3},
                        {"target_pressure_Pa", u.config.packing_compression.pressure_Pa},
                        {"unbalanced_force_ratio", u.tile_packing.unbalanced_force_ratio}});

@@ -47,6 +47,7 @@ struct AssemblyUnit {
   /// The tile's isotropic compression: a tile that stopped at max_steps short
   /// of its stop rule starts the region from an unfinished packing.
   lab::CompressionResult tile_packing{};
+  std::uint64_t tile_packing_max_steps = 0;  ///< the step limit it ran under
   double tile_void_ratio = 0;
 };
 

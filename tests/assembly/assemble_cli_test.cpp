@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -60,7 +61,8 @@ TEST_F(AssembleCli, ALayerFromALabConfigSettlesAndCarriesItsWeight) {
   EXPECT_TRUE(tile.at("packing_converged").get<bool>()) << tile.dump();
   EXPECT_EQ(tile.at("particles").get<int>(), 200);
   EXPECT_NEAR(tile.at("mean_stress_Pa").get<double>(), 2000, 20) << tile.dump();
-  EXPECT_EQ(log().find("did NOT meet its stop rule"), std::string::npos) << log();
+  EXPECT_EQ(tile.at("packing_max_steps").get<std::uint64_t>(), 2'000'000u);  // the unit's own limit
+  EXPECT_EQ(log().find("did NOT meet"), std::string::npos) << log();
   // The periodic layer's vertical stress is its overburden: the two middle
   // cells of the grid (a quarter of the depth each, ~2 diameters) read
   // within 10% (the unit test's slab of 1/3 depth reads within 2%; a thinner
@@ -116,26 +118,74 @@ TEST_F(AssembleCli, ALayerFromALabConfigSettlesAndCarriesItsWeight) {
   EXPECT_FALSE(fs::exists(dir_ / "other"));
 }
 
-TEST_F(AssembleCli, ATileWhosePackingStoppedShortIsReported) {
+TEST_F(AssembleCli, ATileWhosePackingStoppedShortIsRefusedUnlessTheSceneAllowsIt) {
   // 2,000 steps leave the 200-sphere gas far from its 2 kPa (the full packing
   // takes tens of thousands): the region would start from an unfinished packing.
   json unit = json::parse(kUnit);
   unit["packing"]["max_steps"] = 2000;
-  write("unit.json", unit.dump());
-  const std::string scene = write("scene.json", R"({
+  write("short.json", unit.dump());
+  write("unit.json", kUnit);
+  const std::string out = (dir_ / "out").string();
+  const std::string refused = write("refused.json", R"({
     "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
-    "regions": [{"name": "sand", "z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}],
-    "settle": {"max_steps": 1000},
+    "regions": [{"name": "sand", "z_m": [0, 0.02], "unit": {"lab_config": "short.json", "mu_sliding": 0.4}}],
     "revs": {"radius_m": 0.01, "height_m": 0.01}
   })");
-  EXPECT_EQ(run("assemble \"" + scene + "\" --out \"" + (dir_ / "out").string() + "\""), 3) << log();
-  EXPECT_NE(log().find("the tile's packing did NOT meet its stop rule in packing.max_steps = 2000 steps"),
+  EXPECT_EQ(run("assemble \"" + refused + "\" --out \"" + out + "\""), 3) << log();
+  // The unit is named with the friction the scene gave it.
+  EXPECT_NE(log().find("the tile of " + (dir_ / "short.json").string() +
+                       " at mu_sliding 0.4 did NOT meet its packing's stop rule in 2000 steps"),
             std::string::npos)
       << log();
   EXPECT_NE(log().find("Pa against its 2000 Pa within 1%"), std::string::npos) << log();
-  EXPECT_NE(log().find("raise packing.max_steps of " + (dir_ / "unit.json").string() + "'s packing recipe"),
+  EXPECT_NE(log().find(refused + "): set the scene's tile_packing_max_steps above it (now the unit's own packing.max_steps)"
+                       ", or set allow_unfinished_tiles"),
             std::string::npos)
       << log();
+  EXPECT_EQ(log().find("settled:"), std::string::npos) << log();  // refused before the settle
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+
+  // The scene's limit replaces the unit's own (2,000,000 here): the remedy a
+  // library row's recipe, which the scene cannot edit, leaves.
+  const std::string limited = write("limited.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "tile_packing_max_steps": 2000,
+    "regions": [{"name": "sand", "z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}],
+    "revs": {"radius_m": 0.01, "height_m": 0.01}
+  })");
+  EXPECT_EQ(run("assemble \"" + limited + "\" --out \"" + out + "\""), 3) << log();
+  EXPECT_NE(log().find("the tile of " + (dir_ / "unit.json").string() + " did NOT meet its packing's stop rule in 2000 steps"),
+            std::string::npos)
+      << log();
+  EXPECT_NE(log().find("raise the scene's tile_packing_max_steps, or set"), std::string::npos) << log();
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+
+  // Allowed, the tile is used as it stands, with a warning, and the run goes
+  // on to the settle (which 1,000 steps do not finish).
+  const std::string allowed = write("allowed.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "allow_unfinished_tiles": true,
+    "regions": [{"name": "sand", "z_m": [0, 0.02], "unit": {"lab_config": "short.json"}}],
+    "settle": {"max_steps": 1000},
+    "revs": {"radius_m": 0.01, "height_m": 0.01}
+  })");
+  EXPECT_EQ(run("assemble \"" + allowed + "\" --out \"" + out + "\""), 3) << log();
+  EXPECT_NE(log().find("  warning: the tile of " + (dir_ / "short.json").string() +
+                       " did NOT meet its packing's stop rule in 2000 steps"),
+            std::string::npos)
+      << log();
+  EXPECT_NE(log().find("the region starts from an unfinished packing (allow_unfinished_tiles)"), std::string::npos)
+      << log();
+  EXPECT_NE(log().find("did not reach equilibrium within settle.max_steps = 1000"), std::string::npos) << log();
+
+  // Bad values are refused naming the key.
+  const std::string bad = write("bad.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "allow_unfinished_tiles": "yes",
+    "regions": [{"name": "sand", "z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}]
+  })");
+  EXPECT_EQ(run("assemble \"" + bad + "\" --out \"" + out + "\""), 2) << log();
+  EXPECT_NE(log().find(bad + ": /allow_unfinished_tiles: expected true or false, got \"yes\""), std::string::npos) << log();
 }
 
 TEST_F(AssembleCli, ABodyThatDoesNotReachEquilibriumWritesNothing) {
