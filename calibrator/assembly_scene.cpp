@@ -340,6 +340,10 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
 }
 
 void pack_tiles(AssemblyScene& scene, std::ostream& log) {
+  // Every tile is packed before any is refused: the next run then knows all
+  // the tiles that need more steps, not only the first.
+  std::vector<std::string> unfinished;
+  bool lab_config_unfinished = false;
   for (std::size_t k = 0; k < scene.spec.units.size(); ++k) {
     assembly::AssemblyUnit& u = scene.spec.units[k];
     lab::LabConfig config = u.config;
@@ -353,24 +357,32 @@ void pack_tiles(AssemblyScene& scene, std::ostream& log) {
     u.tile_void_ratio = r.void_ratio;
     log << "tile of " << u.label << ": " << config.specimen.particles << " spheres packed to e " << format_number(r.void_ratio)
         << " (D_rel " << format_number(100 * r.relative_density) << "%) in " << format_number(r.wall_s) << " s\n";
-    if (!r.compression.converged) {  // the region would start from a packing its recipe did not finish
-      const Mat3& sigma = r.compression.stress_Pa;
-      const std::string what =
-          "the tile of " + u.label + " did NOT meet its packing's stop rule in " +
-          std::to_string(config.packing_compression.max_steps) + " steps (axial stresses " + brief(sigma(0, 0)) + ", " +
-          brief(sigma(1, 1)) + ", " + brief(sigma(2, 2)) + " Pa against its " +
-          brief(config.packing_compression.pressure_Pa, "%g") + " Pa within " +
-          brief(100 * config.packing_compression.stress_tolerance, "%g") + "%, unbalanced-force ratio " +
-          brief(r.compression.unbalanced_force_ratio, "%.3g") + " against " +
-          brief(config.packing_compression.unbalanced_force_tolerance, "%g") + ")";
-      if (!scene.allow_unfinished_tiles)
-        throw SimulationError(what + " (" + scene.source + "): " +
-                              (scene.tile_packing_max_steps > 0
-                                   ? std::string("raise the scene's tile_packing_max_steps")
-                                   : std::string("set the scene's tile_packing_max_steps above it (now the unit's own packing.max_steps)")) +
-                              ", or set allow_unfinished_tiles to start the region from it as it stands; nothing was written");
+    if (r.compression.converged) continue;
+    // The region would start from a packing its recipe did not finish.
+    const Mat3& sigma = r.compression.stress_Pa;
+    const std::string what =
+        "the tile of " + u.label + " did NOT meet its packing's stop rule in " +
+        std::to_string(config.packing_compression.max_steps) + " steps (axial stresses " + brief(sigma(0, 0)) + ", " +
+        brief(sigma(1, 1)) + ", " + brief(sigma(2, 2)) + " Pa against its " +
+        brief(config.packing_compression.pressure_Pa, "%g") + " Pa within " +
+        brief(100 * config.packing_compression.stress_tolerance, "%g") + "%, unbalanced-force ratio " +
+        brief(r.compression.unbalanced_force_ratio, "%.3g") + " against " +
+        brief(config.packing_compression.unbalanced_force_tolerance, "%g") + ")";
+    if (scene.allow_unfinished_tiles)
       log << "  warning: " << what << ": the region starts from an unfinished packing (allow_unfinished_tiles)\n";
-    }
+    unfinished.push_back(what);
+    lab_config_unfinished = lab_config_unfinished || !scene.units[k].soil_unit_id;
+  }
+  if (!unfinished.empty() && !scene.allow_unfinished_tiles) {
+    std::string why = scene.source + ": ";
+    for (std::size_t k = 0; k < unfinished.size(); ++k) why += (k ? "; " : "") + unfinished[k];
+    why += scene.tile_packing_max_steps > 0
+               ? ": raise the scene's tile_packing_max_steps"
+               : std::string(": set the scene's tile_packing_max_steps above that step count (each unit's own "
+                             "packing.max_steps now)") +
+                     (lab_config_unfinished ? " or raise packing.max_steps in the lab config" : "");
+    throw SimulationError(why + ", or set allow_unfinished_tiles to start the regions from such tiles as they stand; "
+                                "nothing was written");
   }
   if (scene.periodic_tiles[0] > 0) {
     const Mat3& cell = scene.spec.units[scene.spec.regions[0].unit].tile.state.domain.cell_m;

@@ -50,8 +50,9 @@ struct AssemblyScene {
   std::vector<SceneUnit> units;  ///< parallel to spec.units
   std::uint64_t seed = 1;        ///< of every unit's tile
   std::uint64_t tile_particles = 0;  ///< 0: each unit's own calibration size
-  /// Steps each tile's isotropic compression may take (0: its unit's own
-  /// packing.max_steps): the one remedy a library row's fixed recipe allows.
+  /// Steps each tile's isotropic compression may take, in place of (not
+  /// beside) its unit's own packing.max_steps; 0: the unit's own. The one
+  /// remedy a library row's fixed recipe allows.
   std::uint64_t tile_packing_max_steps = 0;
   /// A tile whose packing stops short of its stop rule is refused unless this
   /// is set; then it is used as it stands, with a warning.
@@ -78,9 +79,9 @@ AssemblyScene load_assembly_scene(const std::filesystem::path& path, library::Li
 
 /// Packs every unit's tile with its own packing recipe (seed, size and step
 /// limit of the scene), then refuses, before tiling, a body the memory cannot
-/// hold. A tile whose packing stops short of its stop rule is a
-/// SimulationError naming the keys that remedy it, unless the scene allows
-/// unfinished tiles (then a warning on `log`).
+/// hold. Tiles whose packing stops short of its stop rule are, once all are
+/// packed, one SimulationError naming each and the keys that remedy it,
+/// unless the scene allows unfinished tiles (then a warning each on `log`).
 void pack_tiles(AssemblyScene& scene, std::ostream& log);
 
 /// Sets a periodic box's edges and spans its layers over them (a box given

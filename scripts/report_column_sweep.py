@@ -15,8 +15,9 @@ number of spheres, so its H_s is the region's: the table gives instead the heigh
 report's solids (V_solid = 8.24e-2 m3 in the same cylinder) would fill at the slab's porosity.
 The body's porosity includes its floor and surface layers, which a 0.7 m column dilutes 25 times
 more; the slab's leaves them out. --reuse keeps a case whose summary.json exists and whose
-saved scene equals the new one (its description aside). --seed sets the scene's tile seed
-(default the scene's own, 1); a case of another seed runs into its own folder. --settle sets a key of the scene's
+saved scene equals the new one (its description aside) and whose tile finished its packing.
+--seed sets the scene's tile seed (default: the scene's own, 1); a case given a seed runs into
+its own folder (mu_M_seed_N) and its table into table_seed_N.csv. --settle sets a key of the scene's
 "settle" object (configs/README.md) in every case, e.g. the stop rule's unbalanced_force_tolerance.
 """
 import argparse
@@ -53,7 +54,10 @@ def run_one(mu, out_root, binary, reuse, settle, seed):
     if reuse and os.path.exists(os.path.join(case, "summary.json")) and os.path.exists(scene_path):
         with open(scene_path) as f:
             ran = json.load(f)
-        if {k: v for k, v in ran.items() if k != "description"} == {k: v for k, v in scene.items() if k != "description"}:
+        with open(os.path.join(case, "summary.json")) as f:
+            tiles = json.load(f).get("tiles", [])  # older runs did not record their tile's packing
+        if ({k: v for k, v in ran.items() if k != "description"} == {k: v for k, v in scene.items() if k != "description"}
+                and tiles and all(t["packing_converged"] for t in tiles)):
             return mu, 0, case
     os.makedirs(out_root, exist_ok=True)
     # A failed run leaves an earlier run's folder as it was: its summary must not
@@ -79,6 +83,8 @@ def main():
     parser.add_argument("--settle", action="append", default=[], metavar="KEY=VALUE",
                         help="set settle.KEY to the number VALUE in every case's scene")
     args = parser.parse_args()
+    if args.seed is not None and args.seed < 0:
+        parser.error("--seed %d: expected a whole number >= 0" % args.seed)
     settle = {}
     for item in args.settle:
         key, sep, value = item.partition("=")
@@ -116,7 +122,8 @@ def main():
         })
     if not rows:
         sys.exit("report_column_sweep.py: no case finished")
-    with open(os.path.join(args.out, "table.csv"), "w", newline="") as f:
+    table = "table.csv" if args.seed is None else "table_seed_%d.csv" % args.seed
+    with open(os.path.join(args.out, table), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         w.writerows(rows)

@@ -44,8 +44,8 @@ struct AssemblyUnit {
   std::string label;  ///< for messages and the report ("soil unit 4", a file name)
   lab::LabConfig config;
   lab::Specimen tile;
-  /// The tile's isotropic compression: a tile that stopped at max_steps short
-  /// of its stop rule starts the region from an unfinished packing.
+  /// The tile's isotropic compression (one that stopped at its step limit
+  /// short of its stop rule is refused unless the scene allows it).
   lab::CompressionResult tile_packing{};
   std::uint64_t tile_packing_max_steps = 0;  ///< the step limit it ran under
   double tile_void_ratio = 0;

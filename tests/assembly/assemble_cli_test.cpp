@@ -45,6 +45,7 @@ TEST_F(AssembleCli, ALayerFromALabConfigSettlesAndCarriesItsWeight) {
   const std::string scene = write("scene.json", R"({
     "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
     "regions": [{"name": "sand", "z_m": [0, 0.04], "unit": {"lab_config": "unit.json", "phi_peak_deg": 30}}],
+    "tile_packing_max_steps": 1500000,
     "revs": {"radius_m": 0.01, "height_m": 0.01},
     "grid": {"cells": [1, 1, 4]}
   })");
@@ -61,8 +62,9 @@ TEST_F(AssembleCli, ALayerFromALabConfigSettlesAndCarriesItsWeight) {
   EXPECT_TRUE(tile.at("packing_converged").get<bool>()) << tile.dump();
   EXPECT_EQ(tile.at("particles").get<int>(), 200);
   EXPECT_NEAR(tile.at("mean_stress_Pa").get<double>(), 2000, 20) << tile.dump();
-  EXPECT_EQ(tile.at("packing_max_steps").get<std::uint64_t>(), 2'000'000u);  // the unit's own limit
-  EXPECT_EQ(log().find("did NOT meet"), std::string::npos) << log();
+  // The scene's step limit replaced the unit's own 2,000,000 (the tile needs
+  // far fewer: the same packing either way).
+  EXPECT_EQ(tile.at("packing_max_steps").get<std::uint64_t>(), 1'500'000u);
   // The periodic layer's vertical stress is its overburden: the two middle
   // cells of the grid (a quarter of the depth each, ~2 diameters) read
   // within 10% (the unit test's slab of 1/3 depth reads within 2%; a thinner
@@ -128,18 +130,24 @@ TEST_F(AssembleCli, ATileWhosePackingStoppedShortIsRefusedUnlessTheSceneAllowsIt
   const std::string out = (dir_ / "out").string();
   const std::string refused = write("refused.json", R"({
     "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
-    "regions": [{"name": "sand", "z_m": [0, 0.02], "unit": {"lab_config": "short.json", "mu_sliding": 0.4}}],
+    "regions": [{"name": "lower", "z_m": [0, 0.01], "unit": {"lab_config": "short.json", "mu_sliding": 0.4}},
+                {"name": "upper", "z_m": [0.01, 0.02], "unit": {"lab_config": "short.json", "mu_sliding": 0.5}}],
     "revs": {"radius_m": 0.01, "height_m": 0.01}
   })");
   EXPECT_EQ(run("assemble \"" + refused + "\" --out \"" + out + "\""), 3) << log();
-  // The unit is named with the friction the scene gave it.
-  EXPECT_NE(log().find("the tile of " + (dir_ / "short.json").string() +
-                       " at mu_sliding 0.4 did NOT meet its packing's stop rule in 2000 steps"),
+  // Both tiles are named, each with the friction the scene gave it: one run
+  // tells every unit that needs more steps.
+  const std::string short_json = (dir_ / "short.json").string();
+  EXPECT_NE(log().find(refused + ": the tile of " + short_json +
+                       " at mu_sliding 0.4 did NOT meet its packing's stop rule in 2000 steps (axial stresses "),
+            std::string::npos)
+      << log();
+  EXPECT_NE(log().find("; the tile of " + short_json + " at mu_sliding 0.5 did NOT meet its packing's stop rule in 2000 steps"),
             std::string::npos)
       << log();
   EXPECT_NE(log().find("Pa against its 2000 Pa within 1%"), std::string::npos) << log();
-  EXPECT_NE(log().find(refused + "): set the scene's tile_packing_max_steps above it (now the unit's own packing.max_steps)"
-                       ", or set allow_unfinished_tiles"),
+  EXPECT_NE(log().find("): set the scene's tile_packing_max_steps above that step count (each unit's own packing.max_steps "
+                       "now) or raise packing.max_steps in the lab config, or set allow_unfinished_tiles"),
             std::string::npos)
       << log();
   EXPECT_EQ(log().find("settled:"), std::string::npos) << log();  // refused before the settle
@@ -154,10 +162,11 @@ TEST_F(AssembleCli, ATileWhosePackingStoppedShortIsRefusedUnlessTheSceneAllowsIt
     "revs": {"radius_m": 0.01, "height_m": 0.01}
   })");
   EXPECT_EQ(run("assemble \"" + limited + "\" --out \"" + out + "\""), 3) << log();
-  EXPECT_NE(log().find("the tile of " + (dir_ / "unit.json").string() + " did NOT meet its packing's stop rule in 2000 steps"),
+  EXPECT_NE(log().find(limited + ": the tile of " + (dir_ / "unit.json").string() +
+                       " did NOT meet its packing's stop rule in 2000 steps"),
             std::string::npos)
       << log();
-  EXPECT_NE(log().find("raise the scene's tile_packing_max_steps, or set"), std::string::npos) << log();
+  EXPECT_NE(log().find("): raise the scene's tile_packing_max_steps, or set"), std::string::npos) << log();
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 
   // Allowed, the tile is used as it stands, with a warning, and the run goes
@@ -170,7 +179,7 @@ TEST_F(AssembleCli, ATileWhosePackingStoppedShortIsRefusedUnlessTheSceneAllowsIt
     "revs": {"radius_m": 0.01, "height_m": 0.01}
   })");
   EXPECT_EQ(run("assemble \"" + allowed + "\" --out \"" + out + "\""), 3) << log();
-  EXPECT_NE(log().find("  warning: the tile of " + (dir_ / "short.json").string() +
+  EXPECT_NE(log().find("  warning: the tile of " + short_json +
                        " did NOT meet its packing's stop rule in 2000 steps"),
             std::string::npos)
       << log();
@@ -186,6 +195,14 @@ TEST_F(AssembleCli, ATileWhosePackingStoppedShortIsRefusedUnlessTheSceneAllowsIt
   })");
   EXPECT_EQ(run("assemble \"" + bad + "\" --out \"" + out + "\""), 2) << log();
   EXPECT_NE(log().find(bad + ": /allow_unfinished_tiles: expected true or false, got \"yes\""), std::string::npos) << log();
+  const std::string fraction = write("fraction.json", R"({
+    "container": {"shape": "periodic_box", "tiles_x": 2, "tiles_y": 2},
+    "tile_packing_max_steps": 1.5,
+    "regions": [{"name": "sand", "z_m": [0, 0.02], "unit": {"lab_config": "unit.json"}}]
+  })");
+  EXPECT_EQ(run("assemble \"" + fraction + "\" --out \"" + out + "\""), 2) << log();
+  EXPECT_NE(log().find(fraction + ": /tile_packing_max_steps: "), std::string::npos) << log();
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
 TEST_F(AssembleCli, ABodyThatDoesNotReachEquilibriumWritesNothing) {
